@@ -1,0 +1,17 @@
+add_library(hush_planning
+  markov_game.cpp
+  gridworld.cpp
+  reach_avoid.cpp
+  transition_kernel.cpp
+  policy.cpp
+  occupancy.cpp
+  transient_program.cpp
+  soft_bellman.cpp
+  ipopt_program.cpp
+  baseline.cpp
+  ccp.cpp
+  internal/linear_solve.cpp
+)
+target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})
+# Eigen is PUBLIC: internal headers used by tests expose Eigen sparse types.
+target_link_libraries(hush_planning PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT Threads::Threads)

@@ -1,0 +1,59 @@
+// The baseline joint policy pi_base: maximizes the reach-avoid probability
+// under full communication (appendix D). Which optimal policy is returned
+// matters a great deal under communication loss, so it is chosen by name:
+//  - greedy: the argmax of value iteration, deterministic; among joint actions
+//    whose value is within `tie_tolerance` of the best, the lowest joint action
+//    index wins (agent 0's action most significant; local order right, up,
+//    left, down, stay). The default.
+//  - lp: the occupancy-measure LP solved by Ipopt's interior-point method, as
+//    in the paper. An interior-point solution mixes near-optimal actions; how
+//    much depends on the solver tolerance, so its behaviour without
+//    communication depends on solver settings.
+//  - a policy imported from CSV (policy.h).
+#pragma once
+
+#include <vector>
+
+#include "planning/ipopt_program.h"
+#include "planning/policy.h"
+#include "planning/reach_avoid.h"
+#include "planning/transient_program.h"
+
+namespace hush {
+
+struct ValueIterationOptions {
+  double tolerance = 1e-15;  // max change of a value between sweeps
+  int max_sweeps = 100000;
+  int threads = 0;
+};
+
+struct MaxReachAvoid {
+  std::vector<double> value;  // per transient slot: max reach-avoid probability
+  double initial_value = 0.0; // at the initial state
+  int sweeps = 0;
+};
+
+// Optimal reach-avoid values by value iteration (V = 1 on T, 0 on D').
+MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                 const TransientTables& tables,
+                                 const ValueIterationOptions& options = {});
+
+// The greedy baseline from optimal values (see above). Rows on transient states.
+Policy GreedyBaseline(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                      const TransientTables& tables, const MaxReachAvoid& values,
+                      double tie_tolerance = 1e-12);
+
+// The LP baseline: Ipopt solution of max v s.t. the flow constraints; the
+// policy is x / sum_a x (uniform where sum_a x = 0).
+struct LpBaseline {
+  Policy policy;
+  ProgramSolution solution;  // objective = LP optimum of v
+};
+LpBaseline SolveLpBaseline(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                           const TransientTables& tables, const IpoptOptions& options = {});
+
+// A dense policy over transient slots (layout j * |A| + a) as a sparse Policy.
+Policy PolicyFromDense(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                       const std::vector<double>& dense);
+
+}  // namespace hush

@@ -1,0 +1,271 @@
+#include "planning/ccp.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace hush {
+
+const char* ToString(SubproblemSolver solver) {
+  return solver == SubproblemSolver::kFast ? "fast" : "ipopt";
+}
+
+namespace {
+
+double ExpectedLengthOf(const ProgramSolution& solution, const TransientTables& tables) {
+  const int actions = tables.num_actions;
+  double length = 0.0;
+  for (size_t j = 0; j < solution.visits.size(); ++j) {
+    for (int a = 0; a < actions; ++a) {
+      length += solution.visits[j] * solution.policy[j * actions + a] *
+                tables.step_length[j * actions + a];
+    }
+  }
+  return length;
+}
+
+bool Usable(const ProgramSolution& s) {
+  return s.status == SolveStatus::kConverged && !s.visits.empty();
+}
+
+// Soft solve of the program with length cost shifted by lambda.
+ProgramSolution SolveShifted(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const TransientTables& tables, std::span<const double> reward,
+                             double weight, double lambda, const ProgramSolution* warm,
+                             const SoftBellmanOptions& options) {
+  std::vector<double> shifted(reward.begin(), reward.end());
+  for (size_t k = 0; k < shifted.size(); ++k) shifted[k] -= lambda * tables.step_length[k];
+  const std::vector<double>* warm_value =
+      warm != nullptr && !warm->value.empty() ? &warm->value : nullptr;
+  ProgramSolution solution = SolveSoftBellman(game, analysis, shifted, weight, warm_value, options);
+  // Report the objective of the original program: add back lambda * l.
+  if (Usable(solution)) solution.objective += lambda * ExpectedLengthOf(solution, tables);
+  return solution;
+}
+
+}  // namespace
+
+ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                   const TransientTables& tables, std::span<const double> reward,
+                                   double weight, std::optional<double> max_length,
+                                   SubproblemSolver solver, const ProgramSolution* warm,
+                                   const CcpOptions& options, double* multiplier) {
+  if (multiplier) *multiplier = 0.0;
+  if (solver == SubproblemSolver::kIpopt) {
+    return SolveWithIpopt(game, analysis, tables, reward, weight, max_length, warm, options.ipopt);
+  }
+  const auto started = std::chrono::steady_clock::now();
+  auto finish = [&](ProgramSolution s, int solves, double lambda) {
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    s.iterations = std::max(s.iterations, solves);
+    if (multiplier) *multiplier = lambda;
+    return s;
+  };
+
+  // Without a binding cap the multiplier is zero.
+  ProgramSolution free = SolveShifted(game, analysis, tables, reward, weight, 0.0, warm,
+                                      options.soft);
+  if (!max_length) return finish(std::move(free), 1, 0.0);
+  const double cap = *max_length;
+  if (Usable(free) && ExpectedLengthOf(free, tables) <= cap) return finish(std::move(free), 1, 0.0);
+
+  // An upper multiplier that makes every step cost more than it can earn.
+  double top = 0.0;
+  for (double c : reward) top = std::max(top, c);
+  double hi = top + weight * std::log(static_cast<double>(tables.num_actions)) + 1.0;
+  ProgramSolution high = SolveShifted(game, analysis, tables, reward, weight, hi, warm,
+                                      options.soft);
+  int solves = 2;
+  while (!(Usable(high) && ExpectedLengthOf(high, tables) <= cap) && solves < 60) {
+    hi *= 2.0;
+    high = SolveShifted(game, analysis, tables, reward, weight, hi, &high, options.soft);
+    ++solves;
+  }
+  if (!Usable(high)) return finish(std::move(high), solves, hi);
+
+  // Illinois (safeguarded regula falsi) on f(lambda) = l(lambda) - cap, which
+  // decreases in lambda; a diverged trial counts as f = +inf and bisects.
+  double lo = 0.0;
+  double f_lo = Usable(free) ? ExpectedLengthOf(free, tables) - cap
+                             : std::numeric_limits<double>::infinity();
+  double f_hi = ExpectedLengthOf(high, tables) - cap;
+  ProgramSolution best = high;
+  int side = 0;
+  for (int round = 0; round < 100; ++round) {
+    double trial;
+    if (std::isfinite(f_lo)) {
+      trial = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+      if (!(trial > lo && trial < hi)) trial = 0.5 * (lo + hi);
+    } else {
+      trial = 0.5 * (lo + hi);
+    }
+    ProgramSolution attempt = SolveShifted(game, analysis, tables, reward, weight, trial, &best,
+                                           options.soft);
+    ++solves;
+    if (!Usable(attempt)) {
+      lo = trial;
+      f_lo = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double f = ExpectedLengthOf(attempt, tables) - cap;
+    if (f > 0.0) {
+      lo = trial;
+      f_lo = f;
+      if (side == -1 && std::isfinite(f_hi)) f_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = trial;
+      f_hi = f;
+      best = std::move(attempt);
+      if (side == 1 && std::isfinite(f_lo)) f_lo *= 0.5;
+      side = 1;
+    }
+    if (std::abs(f) <= 1e-10 * cap || hi - lo <= 1e-14 * std::max(1.0, hi)) break;
+  }
+  return finish(std::move(best), solves, hi);
+}
+
+ProgramSolution SolveInitialGuess(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                  const TransientTables& tables, const CcpOptions& options,
+                                  double* multiplier) {
+  // c = reach * P(T) - length * step_length + entropy * H(T(s, a, .)).
+  const InitialGuessOptions& guess = options.initial_guess;
+  std::vector<double> reward(tables.step_length.size());
+  for (size_t k = 0; k < reward.size(); ++k) {
+    reward[k] = guess.reach_weight * tables.target_probability[k] -
+                guess.length_weight * tables.step_length[k] +
+                guess.entropy_weight * tables.transition_entropy[k];
+  }
+  return SolveCappedProgram(game, analysis, tables, reward, guess.entropy_weight,
+                            guess.max_length, options.solver, nullptr, options, multiplier);
+}
+
+std::vector<double> LinearizedReward(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     const TransientTables& tables,
+                                     const std::vector<double>& policy,
+                                     const std::vector<double>& visits, const CcpOptions& options) {
+  const int agents = game.num_agents();
+  const int actions = game.num_joint_actions();
+  const double beta = options.correlation_weight;
+  const PolicyRowFn rows = DenseRows(game, analysis, policy);
+  const OccupancyMeasure occupancy = OccupancyFromVisits(game, analysis, rows, visits);
+  const auto local = LocalOccupancies(game, analysis, rows, occupancy);
+
+  // log pi_i(a^i | s^i), the end action last; floored so that exp stays finite.
+  constexpr double kFloor = 1e-300;
+  std::vector<std::vector<double>> log_local(agents);
+  for (int i = 0; i < agents; ++i) {
+    const int width = game.agent(i).num_actions() + 1;
+    log_local[i].assign(local[i].size(), std::log(kFloor));
+    for (int s = 0; s < game.agent(i).num_states(); ++s) {
+      double y = 0.0;
+      for (int a = 0; a < width; ++a) y += local[i][s * width + a];
+      if (y <= 0.0) continue;
+      for (int a = 0; a < width; ++a) {
+        log_local[i][s * width + a] = std::log(std::max(kFloor, local[i][s * width + a] / y));
+      }
+    }
+  }
+
+  // Terminal part: beta * sum_i log pi_i(epsilon | s'^i) on absorbing s'.
+  std::vector<double> terminal(game.num_joint_states(), 0.0);
+  std::vector<int> locals(agents);
+  for (int s : analysis.absorbing) {
+    game.DecodeState(s, locals);
+    double log_prior = 0.0;
+    for (int i = 0; i < agents; ++i) {
+      const int width = game.agent(i).num_actions() + 1;
+      log_prior += log_local[i][locals[i] * width + width - 1];
+    }
+    terminal[s] = beta * log_prior;
+  }
+  std::vector<double> reward = PullBackTerminal(game, analysis, terminal);
+
+  // c = reach * P(T) - delta * step_length + beta * log rho_k(a | s).
+  for (size_t j = 0; j < analysis.transient.size(); ++j) {
+    game.DecodeState(analysis.transient[j], locals);
+    for (int a = 0; a < actions; ++a) {
+      double log_prior = 0.0;
+      for (int i = 0; i < agents; ++i) {
+        const int width = game.agent(i).num_actions() + 1;
+        log_prior += log_local[i][locals[i] * width + game.LocalAction(a, i)];
+      }
+      const size_t k = j * actions + a;
+      reward[k] += options.reach_weight * tables.target_probability[k] -
+                   options.length_weight * tables.step_length[k] + beta * log_prior;
+    }
+  }
+  return reward;
+}
+
+PolicyMetrics EvaluateDense(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                            const std::vector<double>& policy, const std::vector<double>& visits) {
+  const PolicyRowFn rows = DenseRows(game, analysis, policy);
+  return EvaluatePolicy(game, analysis, rows, OccupancyFromVisits(game, analysis, rows, visits));
+}
+
+MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
+                                            const ReachAvoidAnalysis& analysis,
+                                            const TransientTables& tables,
+                                            const CcpOptions& options,
+                                            const std::function<void(const CcpIterate&)>& progress) {
+  const auto started = std::chrono::steady_clock::now();
+  MinDependencyResult result;
+  auto record = [&](int iteration, const ProgramSolution& solution, double multiplier) {
+    CcpIterate row;
+    row.iteration = iteration;
+    row.status = solution.status;
+    row.message = solution.message;
+    row.solver_iterations = solution.iterations;
+    row.seconds = solution.seconds;
+    row.subproblem_objective = solution.objective;
+    row.length_multiplier = multiplier;
+    if (Usable(solution)) {
+      const PolicyMetrics m = EvaluateDense(game, analysis, solution.policy, solution.visits);
+      row.total_correlation_bound = m.total_correlation_bound;
+      row.reach_avoid = m.reach_avoid;
+      row.expected_length = m.expected_length;
+      row.objective = options.reach_weight * m.reach_avoid -
+                      options.length_weight * m.expected_length -
+                      options.correlation_weight * m.total_correlation_bound;
+    }
+    result.trace.push_back(row);
+    if (progress) progress(row);
+    return Usable(solution);
+  };
+
+  if (analysis.transient.empty()) {
+    result.ok = true;
+    result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
+    return result;
+  }
+  double multiplier = 0.0;
+  ProgramSolution current = SolveInitialGuess(game, analysis, tables, options, &multiplier);
+  if (!record(0, current, multiplier)) {
+    result.failure = std::string("initial guess: ") + ToString(current.status) + " " +
+                     current.message;
+  } else {
+    for (int k = 1; k <= options.iterations; ++k) {
+      const std::vector<double> reward =
+          LinearizedReward(game, analysis, tables, current.policy, current.visits, options);
+      ProgramSolution next =
+          SolveCappedProgram(game, analysis, tables, reward, options.correlation_weight,
+                             options.max_length, options.solver, &current, options, &multiplier);
+      if (!record(k, next, multiplier)) {
+        result.failure = "CCP iteration " + std::to_string(k) + ": " + ToString(next.status) +
+                         " " + next.message;
+        break;
+      }
+      current = std::move(next);
+    }
+  }
+  result.ok = result.failure.empty();
+  result.policy = current.policy;
+  result.visits = current.visits;
+  if (Usable(current)) result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace hush

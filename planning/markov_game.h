@@ -1,0 +1,114 @@
+// MarkovGame: N independent local MDPs composed into a cooperative Markov game
+// (paper section 3). Joint transitions are never stored: they are products of
+// the local ones, T(s, a, s') = prod_i T^i(s^i, a^i, s'^i).
+//
+// Index conventions (public: every export and import uses them):
+//  - joint state and joint action indices are mixed radix, agent 0 most
+//    significant: s = ((s^0 * |S^1| + s^1) * |S^2| + s^2) ...
+//  - a grid local state is row * cols + col, row 0 at the top;
+//  - local grid actions are ordered right, up, left, down, stay.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hush {
+
+// One successor of a local (state, action) pair.
+struct Successor {
+  int state = 0;
+  double probability = 0.0;
+};
+
+// A finite local MDP with a fixed action count in every state.
+class LocalMdp {
+ public:
+  // rows[s * num_actions + a] lists the successors of (s, a); every row must
+  // sum to 1 (checked, throws std::invalid_argument otherwise).
+  LocalMdp(int num_states, int num_actions, const std::vector<std::vector<Successor>>& rows);
+
+  int num_states() const { return num_states_; }
+  int num_actions() const { return num_actions_; }
+  std::span<const Successor> Successors(int state, int action) const {
+    const int row = state * num_actions_ + action;
+    return {successors_.data() + row_start_[row], successors_.data() + row_start_[row + 1]};
+  }
+  // Union over actions of the successor states of `state` (sorted, unique).
+  std::span<const int> Neighbours(int state) const {
+    return {neighbours_.data() + neighbour_start_[state],
+            neighbours_.data() + neighbour_start_[state + 1]};
+  }
+  // T(s, a, neighbours[k]) as a dense num_actions x |neighbours| block, row major.
+  std::span<const double> NeighbourBlock(int state) const {
+    return {block_.data() + block_start_[state],
+            block_.data() + block_start_[state + 1]};
+  }
+  // Shannon entropy (nats) of T(s, a, .).
+  double TransitionEntropy(int state, int action) const {
+    return transition_entropy_[state * num_actions_ + action];
+  }
+
+ private:
+  int num_states_;
+  int num_actions_;
+  std::vector<int> row_start_;
+  std::vector<Successor> successors_;
+  std::vector<int> neighbour_start_;
+  std::vector<int> neighbours_;
+  std::vector<int> block_start_;
+  std::vector<double> block_;
+  std::vector<double> transition_entropy_;
+};
+
+// Why a joint state belongs to the avoid set.
+enum class AvoidCause : std::uint8_t { kNone = 0, kCollision = 1, kWater = 2 };
+
+// A cooperative Markov game with a reach-avoid objective: reach a target joint
+// state before any avoid joint state.
+class MarkovGame {
+ public:
+  // target[s] != 0 marks target joint states, avoid[s] gives the cause of each
+  // avoid joint state (kNone: not in the avoid set). Throws std::invalid_argument
+  // on inconsistent sizes.
+  MarkovGame(std::vector<LocalMdp> agents, std::vector<int> initial_local_states,
+             std::vector<std::uint8_t> target, std::vector<AvoidCause> avoid);
+
+  int num_agents() const { return static_cast<int>(agents_.size()); }
+  const LocalMdp& agent(int i) const { return agents_[i]; }
+  int num_joint_states() const { return num_joint_states_; }
+  int num_joint_actions() const { return num_joint_actions_; }
+  int initial_state() const { return initial_state_; }
+  const std::vector<int>& initial_local_states() const { return initial_local_states_; }
+
+  bool IsTarget(int joint_state) const { return target_[joint_state] != 0; }
+  bool IsAvoid(int joint_state) const { return avoid_[joint_state] != AvoidCause::kNone; }
+  AvoidCause avoid_cause(int joint_state) const { return avoid_[joint_state]; }
+
+  // Mixed-radix strides: joint = sum_i local_i * stride_i.
+  int state_stride(int agent) const { return state_stride_[agent]; }
+  int action_stride(int agent) const { return action_stride_[agent]; }
+  int LocalState(int joint_state, int agent) const {
+    return (joint_state / state_stride_[agent]) % agents_[agent].num_states();
+  }
+  int LocalAction(int joint_action, int agent) const {
+    return (joint_action / action_stride_[agent]) % agents_[agent].num_actions();
+  }
+  void DecodeState(int joint_state, std::span<int> locals) const;
+  int EncodeState(std::span<const int> locals) const;
+  int EncodeAction(std::span<const int> locals) const;
+
+ private:
+  std::vector<LocalMdp> agents_;
+  std::vector<int> initial_local_states_;
+  std::vector<std::uint8_t> target_;
+  std::vector<AvoidCause> avoid_;
+  std::vector<int> state_stride_;
+  std::vector<int> action_stride_;
+  int num_joint_states_ = 1;
+  int num_joint_actions_ = 1;
+  int initial_state_ = 0;
+};
+
+}  // namespace hush

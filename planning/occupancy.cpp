@@ -1,0 +1,205 @@
+#include "planning/occupancy.h"
+
+#include <cmath>
+
+#include "planning/internal/linear_solve.h"
+#include "planning/transition_kernel.h"
+
+namespace hush {
+
+PolicyRowFn RowsOf(const Policy& policy) {
+  return [&policy](int s, std::span<double> row) {
+    if (policy.HasRow(s)) {
+      policy.DenseRow(s, row);
+    } else {
+      for (double& p : row) p = 1.0 / static_cast<double>(row.size());
+    }
+  };
+}
+
+OccupancyMeasure ComputeOccupancy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                  const PolicyRowFn& policy) {
+  const int n = static_cast<int>(analysis.transient.size());
+  OccupancyMeasure result;
+  result.state_visits.assign(game.num_joint_states(), 0.0);
+  const int start = game.initial_state();
+  if (!analysis.IsTransient(start)) {
+    result.state_visits[start] = 1.0;
+    return result;
+  }
+
+  // P_pi on the transient states, and the flows into absorbing states.
+  TransitionKernel kernel(game);
+  std::vector<double> row(game.num_joint_actions());
+  std::vector<double> next;
+  std::vector<Eigen::Triplet<double>> inner;
+  std::vector<Eigen::Triplet<double>> outer;
+  for (int slot = 0; slot < n; ++slot) {
+    const int s = analysis.transient[slot];
+    policy(s, row);
+    kernel.Bind(s);
+    next.resize(kernel.num_successors());
+    kernel.PushForward(row, next);
+    for (int k = 0; k < kernel.num_successors(); ++k) {
+      if (next[k] == 0.0) continue;
+      const int target = kernel.successors()[k];
+      const int target_slot = analysis.transient_slot[target];
+      if (target_slot >= 0) {
+        inner.emplace_back(slot, target_slot, next[k]);
+      } else {
+        outer.emplace_back(slot, target, next[k]);
+      }
+    }
+  }
+  internal::SparseRowMatrix p(n, n);
+  p.setFromTriplets(inner.begin(), inner.end());
+
+  // (I - P^T) y = e_{s0}
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  rhs[analysis.transient_slot[start]] = 1.0;
+  Eigen::VectorXd y;
+  internal::SolveTransient(p, /*transpose=*/true, rhs, y);
+  for (int slot = 0; slot < n; ++slot) result.state_visits[analysis.transient[slot]] = y[slot];
+  for (const auto& flow : outer) {
+    result.state_visits[flow.col()] += y[flow.row()] * flow.value();
+  }
+  return result;
+}
+
+std::vector<std::vector<double>> LocalOccupancies(const MarkovGame& game,
+                                                  const ReachAvoidAnalysis& analysis,
+                                                  const PolicyRowFn& policy,
+                                                  const OccupancyMeasure& occupancy) {
+  const int agents = game.num_agents();
+  std::vector<std::vector<double>> local(agents);
+  for (int i = 0; i < agents; ++i) {
+    local[i].assign(static_cast<size_t>(game.agent(i).num_states()) *
+                        (game.agent(i).num_actions() + 1),
+                    0.0);
+  }
+  std::vector<double> row(game.num_joint_actions());
+  std::vector<int> locals(agents);
+  for (int s : analysis.transient) {
+    const double visits = occupancy.state_visits[s];
+    if (visits == 0.0) continue;
+    policy(s, row);
+    game.DecodeState(s, locals);
+    for (int a = 0; a < game.num_joint_actions(); ++a) {
+      if (row[a] == 0.0) continue;
+      const double x = visits * row[a];
+      for (int i = 0; i < agents; ++i) {
+        const int width = game.agent(i).num_actions() + 1;
+        local[i][locals[i] * width + game.LocalAction(a, i)] += x;
+      }
+    }
+  }
+  for (int s : analysis.absorbing) {
+    const double visits = occupancy.state_visits[s];
+    if (visits == 0.0) continue;
+    game.DecodeState(s, locals);
+    for (int i = 0; i < agents; ++i) {
+      const int width = game.agent(i).num_actions() + 1;
+      local[i][locals[i] * width + width - 1] += visits;
+    }
+  }
+  return local;
+}
+
+double JointPolicyEntropy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                          const PolicyRowFn& policy, const OccupancyMeasure& occupancy) {
+  std::vector<double> row(game.num_joint_actions());
+  double entropy = 0.0;
+  for (int s : analysis.transient) {
+    const double visits = occupancy.state_visits[s];
+    if (visits == 0.0) continue;
+    policy(s, row);
+    double h = 0.0;
+    for (double p : row) {
+      if (p > 0.0) h -= p * std::log(p);
+    }
+    entropy += visits * h;
+  }
+  return entropy;
+}
+
+double LocalPolicyEntropySum(const std::vector<std::vector<double>>& local_occupancies,
+                             const MarkovGame& game) {
+  double entropy = 0.0;
+  for (int i = 0; i < game.num_agents(); ++i) {
+    const int width = game.agent(i).num_actions() + 1;
+    const std::vector<double>& x = local_occupancies[i];
+    for (int s = 0; s < game.agent(i).num_states(); ++s) {
+      double y = 0.0;
+      for (int a = 0; a < width; ++a) y += x[s * width + a];
+      if (y <= 0.0) continue;
+      for (int a = 0; a < width; ++a) {
+        const double v = x[s * width + a];
+        if (v > 0.0) entropy += v * std::log(y / v);
+      }
+    }
+  }
+  return entropy;
+}
+
+PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const PolicyRowFn& policy, const OccupancyMeasure& occupancy) {
+  PolicyMetrics metrics;
+  for (int s : analysis.transient) metrics.expected_length += occupancy.state_visits[s];
+  for (int s : analysis.absorbing) {
+    metrics.expected_length += occupancy.state_visits[s];
+    if (game.IsTarget(s)) metrics.reach_avoid += occupancy.state_visits[s];
+  }
+  const auto local = LocalOccupancies(game, analysis, policy, occupancy);
+  metrics.total_correlation_bound = LocalPolicyEntropySum(local, game) -
+                                    JointPolicyEntropy(game, analysis, policy, occupancy);
+  return metrics;
+}
+
+PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const Policy& policy) {
+  const PolicyRowFn rows = RowsOf(policy);
+  return EvaluatePolicy(game, analysis, rows, ComputeOccupancy(game, analysis, rows));
+}
+
+}  // namespace hush
+
+namespace hush {
+
+PolicyRowFn DenseRows(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                      const std::vector<double>& policy) {
+  const int actions = game.num_joint_actions();
+  return [&analysis, &policy, actions](int s, std::span<double> row) {
+    const int slot = analysis.transient_slot[s];
+    std::copy(policy.begin() + static_cast<long long>(slot) * actions,
+              policy.begin() + static_cast<long long>(slot + 1) * actions, row.begin());
+  };
+}
+
+OccupancyMeasure OccupancyFromVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     const PolicyRowFn& policy, const std::vector<double>& visits) {
+  OccupancyMeasure result;
+  result.state_visits.assign(game.num_joint_states(), 0.0);
+  if (!analysis.IsTransient(game.initial_state())) {
+    result.state_visits[game.initial_state()] = 1.0;
+    return result;
+  }
+  TransitionKernel kernel(game);
+  std::vector<double> row(game.num_joint_actions());
+  std::vector<double> next;
+  for (size_t j = 0; j < analysis.transient.size(); ++j) {
+    const int s = analysis.transient[j];
+    result.state_visits[s] = visits[j];
+    if (visits[j] == 0.0) continue;
+    policy(s, row);
+    kernel.Bind(s);
+    next.resize(kernel.num_successors());
+    kernel.PushForward(row, next);
+    for (int k = 0; k < kernel.num_successors(); ++k) {
+      const int target = kernel.successors()[k];
+      if (analysis.IsAbsorbing(target)) result.state_visits[target] += visits[j] * next[k];
+    }
+  }
+  return result;
+}
+
+}  // namespace hush

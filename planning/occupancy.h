@@ -1,0 +1,67 @@
+// Occupancy measures of a stationary joint policy and the quantities of the
+// paper built on them: reach-avoid probability, expected length and the
+// total-correlation bound C-bar (section 8, appendix B; with the end state).
+#pragma once
+
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "planning/markov_game.h"
+#include "planning/policy.h"
+#include "planning/reach_avoid.h"
+
+namespace hush {
+
+// Fills the dense row pi(. | s) (|A| entries) of a transient joint state.
+using PolicyRowFn = std::function<void(int joint_state, std::span<double> row)>;
+
+// Row function of a sparse policy; transient states without a row are uniform
+// (the paper's convention for states of zero occupancy).
+PolicyRowFn RowsOf(const Policy& policy);
+
+// y(s) for every joint state: expected visits for transient states, the
+// probability of absorption (= x(s, epsilon)) for T u D' states, 0 otherwise.
+// x(s, a) = y(s) pi(a | s). Solved exactly (sparse LU / BiCGSTAB).
+struct OccupancyMeasure {
+  std::vector<double> state_visits;
+};
+
+OccupancyMeasure ComputeOccupancy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                  const PolicyRowFn& policy);
+
+// Local occupancy measures x_i(s^i, a^i) of agent i, with the end action as
+// the last column: layout [s^i * (|A_i| + 1) + a^i], a^i = |A_i| is epsilon.
+std::vector<std::vector<double>> LocalOccupancies(const MarkovGame& game,
+                                                  const ReachAvoidAnalysis& analysis,
+                                                  const PolicyRowFn& policy,
+                                                  const OccupancyMeasure& occupancy);
+
+// Occupancy (transient visits and absorption probabilities) from a dense policy
+// and its transient visits.
+OccupancyMeasure OccupancyFromVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     const PolicyRowFn& policy, const std::vector<double>& visits);
+
+// Row function of a dense policy over transient slots (layout j * |A| + a).
+PolicyRowFn DenseRows(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                      const std::vector<double>& policy);
+
+struct PolicyMetrics {
+  double reach_avoid = 0.0;              // v_full: P(reach T before the avoid set)
+  double expected_length = 0.0;          // l_full = sum over all (s, a) incl. epsilon of x
+  double total_correlation_bound = 0.0;  // C-bar, nats
+};
+
+PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const PolicyRowFn& policy, const OccupancyMeasure& occupancy);
+PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const Policy& policy);
+
+// Joint policy entropy sum_{s transient, a} x log(y / x), nats.
+double JointPolicyEntropy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                          const PolicyRowFn& policy, const OccupancyMeasure& occupancy);
+// sum_i sum_{s^i, a^i incl. epsilon} x_i log(y_i / x_i), nats.
+double LocalPolicyEntropySum(const std::vector<std::vector<double>>& local_occupancies,
+                             const MarkovGame& game);
+
+}  // namespace hush

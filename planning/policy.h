@@ -1,0 +1,53 @@
+// Policy: a stationary joint policy pi(a | s) with sparse rows, and its CSV
+// form `state,action,probability` (public joint indices, nonzero rows only).
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "planning/markov_game.h"
+
+namespace hush {
+
+struct PolicyEntry {
+  int action = 0;
+  double probability = 0.0;
+};
+
+class Policy {
+ public:
+  Policy() = default;
+  // rows[s] lists the action probabilities of joint state s; an empty row means
+  // "not defined here" (absorbing or unreachable states).
+  Policy(int num_actions, std::vector<std::vector<PolicyEntry>> rows);
+
+  int num_states() const { return static_cast<int>(row_start_.size()) - 1; }
+  int num_actions() const { return num_actions_; }
+  std::span<const PolicyEntry> Row(int state) const {
+    return {entries_.data() + row_start_[state], entries_.data() + row_start_[state + 1]};
+  }
+  bool HasRow(int state) const { return row_start_[state + 1] > row_start_[state]; }
+  // Dense probabilities of one row (|A| entries, zeros where not listed).
+  void DenseRow(int state, std::span<double> out) const;
+
+ private:
+  int num_actions_ = 0;
+  std::vector<int> row_start_{0};
+  std::vector<PolicyEntry> entries_;
+};
+
+// The policy that is uniform over joint actions in every listed state.
+Policy UniformPolicy(const MarkovGame& game, std::span<const int> states);
+
+// Writes `state,action,probability` rows (probability > 0), rows in state order,
+// with 17 significant digits. Throws std::runtime_error on I/O failure.
+void WritePolicyCsv(const Policy& policy, const std::filesystem::path& path);
+
+// Reads a policy CSV for `game`. Throws std::runtime_error naming file:line on a
+// malformed row, an index out of range, a duplicate (state, action) or a row
+// that does not sum to 1 within 1e-6 (rows are renormalized exactly).
+Policy ReadPolicyCsv(const std::filesystem::path& path, const MarkovGame& game);
+
+}  // namespace hush

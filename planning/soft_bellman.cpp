@@ -1,0 +1,203 @@
+#include "planning/soft_bellman.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "planning/internal/linear_solve.h"
+#include "planning/internal/parallel.h"
+#include "planning/transition_kernel.h"
+
+namespace hush {
+
+const char* ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kDiverged: return "diverged";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kSolverFailure: return "solver_failure";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr long long kStatesPerThread = 256;
+
+// Q(j, a) = c(j, a) + sum_{s' transient} T(s_j, a, s') V(s'), then the soft
+// maximum per state: backup[j] = w log sum_a exp(Q / w), policy = softmax(Q / w).
+void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                std::span<const double> reward, double weight, const std::vector<double>& value,
+                std::vector<double>& backup, std::vector<double>& policy, int threads) {
+  const int actions = game.num_joint_actions();
+  const long long n = static_cast<long long>(analysis.transient.size());
+  internal::ParallelFor(n, threads, kStatesPerThread, [&](long long begin, long long end) {
+    TransitionKernel kernel(game);
+    std::vector<double> next_values;
+    for (long long j = begin; j < end; ++j) {
+      kernel.Bind(analysis.transient[j]);
+      next_values.resize(kernel.num_successors());
+      for (int k = 0; k < kernel.num_successors(); ++k) {
+        const int slot = analysis.transient_slot[kernel.successors()[k]];
+        next_values[k] = slot >= 0 ? value[slot] : 0.0;
+      }
+      double* q = policy.data() + j * actions;
+      kernel.PullBack(next_values, std::span<double>(q, actions));
+      const double* c = reward.data() + j * actions;
+      double top = -std::numeric_limits<double>::infinity();
+      for (int a = 0; a < actions; ++a) {
+        q[a] += c[a];
+        top = std::max(top, q[a]);
+      }
+      double sum = 0.0;
+      for (int a = 0; a < actions; ++a) {
+        q[a] = std::exp((q[a] - top) / weight);
+        sum += q[a];
+      }
+      const double inverse = 1.0 / sum;
+      for (int a = 0; a < actions; ++a) q[a] *= inverse;
+      backup[j] = top + weight * std::log(sum);
+    }
+  });
+}
+
+// P_pi restricted to transient slots.
+internal::SparseRowMatrix TransientChain(const MarkovGame& game,
+                                         const ReachAvoidAnalysis& analysis,
+                                         std::span<const double> policy, int threads) {
+  const int actions = game.num_joint_actions();
+  const long long n = static_cast<long long>(analysis.transient.size());
+  std::vector<Eigen::Triplet<double>> triplets;
+  std::vector<std::vector<Eigen::Triplet<double>>> per_state(n);
+  internal::ParallelFor(n, threads, kStatesPerThread, [&](long long begin, long long end) {
+    TransitionKernel kernel(game);
+    std::vector<double> next;
+    for (long long j = begin; j < end; ++j) {
+      kernel.Bind(analysis.transient[j]);
+      next.resize(kernel.num_successors());
+      kernel.PushForward(policy.subspan(j * actions, actions), next);
+      for (int k = 0; k < kernel.num_successors(); ++k) {
+        const int slot = analysis.transient_slot[kernel.successors()[k]];
+        if (slot >= 0 && next[k] != 0.0) per_state[j].emplace_back(j, slot, next[k]);
+      }
+    }
+  });
+  size_t total = 0;
+  for (const auto& row : per_state) total += row.size();
+  triplets.reserve(total);
+  for (const auto& row : per_state) triplets.insert(triplets.end(), row.begin(), row.end());
+  internal::SparseRowMatrix chain(n, n);
+  chain.setFromTriplets(triplets.begin(), triplets.end());
+  return chain;
+}
+
+}  // namespace
+
+std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                    std::span<const double> policy, int threads) {
+  const long long n = static_cast<long long>(analysis.transient.size());
+  std::vector<double> visits(n, 0.0);
+  if (n == 0) return visits;
+  const internal::SparseRowMatrix chain = TransientChain(game, analysis, policy, threads);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  rhs[analysis.transient_slot[game.initial_state()]] = 1.0;
+  Eigen::VectorXd y;
+  internal::SolveTransient(chain, /*transpose=*/true, rhs, y);
+  for (long long j = 0; j < n; ++j) visits[j] = y[j];
+  return visits;
+}
+
+ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                 std::span<const double> reward, double weight,
+                                 const std::vector<double>* warm_value,
+                                 const SoftBellmanOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  ProgramSolution solution;
+  const int actions = game.num_joint_actions();
+  const long long n = static_cast<long long>(analysis.transient.size());
+  if (n == 0 || weight <= 0.0) {
+    solution.status = n == 0 ? SolveStatus::kConverged : SolveStatus::kSolverFailure;
+    solution.message = n == 0 ? "no transient states" : "entropy weight must be positive";
+    return solution;
+  }
+  const int start_slot = analysis.transient_slot[game.initial_state()];
+  std::vector<double> value = warm_value && static_cast<long long>(warm_value->size()) == n
+                                  ? *warm_value
+                                  : std::vector<double>(n, 0.0);
+  std::vector<double> backup(n);
+  std::vector<double> policy(static_cast<size_t>(n) * actions);
+  Eigen::VectorXd evaluated(n);
+
+  for (int step = 0;; ++step) {
+    SoftBackup(game, analysis, reward, weight, value, backup, policy, options.threads);
+    double residual = 0.0;
+    bool finite = true;
+    for (long long j = 0; j < n; ++j) {
+      residual = std::max(residual, std::abs(backup[j] - value[j]));
+      finite = finite && std::isfinite(backup[j]);
+    }
+    solution.iterations = step;
+    if (!finite || std::abs(backup[start_slot]) > options.divergence_value) {
+      solution.status = SolveStatus::kDiverged;
+      solution.message = "soft values grow without bound";
+      break;
+    }
+    value.swap(backup);
+    if (residual <= options.residual_tolerance * std::max(1.0, std::abs(value[start_slot]))) {
+      solution.status = SolveStatus::kConverged;
+      break;
+    }
+    if (step >= options.max_newton_steps) {
+      solution.status = SolveStatus::kIterationLimit;
+      solution.message = "Bellman residual " + std::to_string(residual);
+      break;
+    }
+    // Newton step: evaluate the softmax policy exactly,
+    // (I - P_pi) V = sum_a pi (c - w log pi).
+    const internal::SparseRowMatrix chain = TransientChain(game, analysis, policy, options.threads);
+    Eigen::VectorXd gain(n);
+    for (long long j = 0; j < n; ++j) {
+      double g = 0.0;
+      for (int a = 0; a < actions; ++a) {
+        const double p = policy[j * actions + a];
+        if (p > 0.0) g += p * (reward[j * actions + a] - weight * std::log(p));
+      }
+      gain[j] = g;
+    }
+    for (long long j = 0; j < n; ++j) evaluated[j] = value[j];
+    internal::SolveTransient(chain, /*transpose=*/false, gain, evaluated);
+    bool bounded = true;
+    for (long long j = 0; j < n; ++j) {
+      bounded = bounded && std::isfinite(evaluated[j]) &&
+                std::abs(evaluated[j]) <= options.divergence_value;
+    }
+    if (!bounded) {
+      solution.status = SolveStatus::kDiverged;
+      solution.message = "policy evaluation unbounded";
+      break;
+    }
+    for (long long j = 0; j < n; ++j) value[j] = evaluated[j];
+  }
+
+  solution.policy = std::move(policy);
+  solution.value = value;
+  if (solution.status == SolveStatus::kConverged || solution.status == SolveStatus::kIterationLimit) {
+    solution.visits = TransientVisits(game, analysis, solution.policy, options.threads);
+    // Primal objective of the returned policy: sum x (c - w log pi).
+    double objective = 0.0;
+    for (long long j = 0; j < n; ++j) {
+      for (int a = 0; a < actions; ++a) {
+        const double p = solution.policy[j * actions + a];
+        if (p > 0.0) {
+          objective += solution.visits[j] * p * (reward[j * actions + a] - weight * std::log(p));
+        }
+      }
+    }
+    solution.objective = objective;
+  }
+  solution.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return solution;
+}
+
+}  // namespace hush

@@ -1,0 +1,56 @@
+#include "planning/transient_program.h"
+
+#include "planning/transition_kernel.h"
+
+namespace hush {
+
+std::vector<double> PullBackTerminal(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     std::span<const double> terminal) {
+  const int actions = game.num_joint_actions();
+  std::vector<double> out(analysis.transient.size() * actions, 0.0);
+  TransitionKernel kernel(game);
+  std::vector<double> values;
+  for (size_t j = 0; j < analysis.transient.size(); ++j) {
+    kernel.Bind(analysis.transient[j]);
+    values.resize(kernel.num_successors());
+    bool any = false;
+    for (int k = 0; k < kernel.num_successors(); ++k) {
+      const int next = kernel.successors()[k];
+      values[k] = analysis.IsAbsorbing(next) ? terminal[next] : 0.0;
+      any = any || values[k] != 0.0;
+    }
+    if (any) kernel.PullBack(values, std::span<double>(out.data() + j * actions, actions));
+  }
+  return out;
+}
+
+TransientTables BuildTransientTables(const MarkovGame& game, const ReachAvoidAnalysis& analysis) {
+  TransientTables tables;
+  tables.num_actions = game.num_joint_actions();
+  std::vector<double> is_target(game.num_joint_states(), 0.0);
+  std::vector<double> is_absorbing(game.num_joint_states(), 0.0);
+  for (int s : analysis.absorbing) {
+    is_absorbing[s] = 1.0;
+    is_target[s] = game.IsTarget(s) ? 1.0 : 0.0;
+  }
+  tables.target_probability = PullBackTerminal(game, analysis, is_target);
+  tables.step_length = PullBackTerminal(game, analysis, is_absorbing);
+  for (double& l : tables.step_length) l += 1.0;
+
+  // Joint transition entropy is the sum of the local ones (independent agents).
+  tables.transition_entropy.assign(tables.step_length.size(), 0.0);
+  std::vector<int> locals(game.num_agents());
+  for (size_t j = 0; j < analysis.transient.size(); ++j) {
+    game.DecodeState(analysis.transient[j], locals);
+    for (int a = 0; a < tables.num_actions; ++a) {
+      double h = 0.0;
+      for (int i = 0; i < game.num_agents(); ++i) {
+        h += game.agent(i).TransitionEntropy(locals[i], game.LocalAction(a, i));
+      }
+      tables.transition_entropy[j * tables.num_actions + a] = h;
+    }
+  }
+  return tables;
+}
+
+}  // namespace hush

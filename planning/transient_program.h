@@ -1,0 +1,33 @@
+// The occupancy-measure programs of the paper, all of one shape:
+//   maximize   sum_{s,a} x(s,a) c(s,a) + w * sum_{s,a} x(s,a) log(y_s / x(s,a))
+//   subject to the flow constraints of the transient states (appendix D),
+// where s ranges over transient joint states (terminal T u D' rewards are
+// folded into c through the transition into them). w = 0 gives the baseline LP;
+// the CCP subproblem and the entropy initial guess have w > 0 and c that
+// includes the log prior, the length cost and the terminal rewards.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "planning/markov_game.h"
+#include "planning/reach_avoid.h"
+
+namespace hush {
+
+// Per (transient slot j, joint action a) tables of a game, layout j * |A| + a.
+struct TransientTables {
+  int num_actions = 0;
+  std::vector<double> target_probability;   // P(s_{t+1} in T | s_j, a)
+  std::vector<double> step_length;          // 1 + P(s_{t+1} in T u D' | s_j, a)
+  std::vector<double> transition_entropy;   // H(T(s_j, a, .)) = sum_i H(T^i), nats
+};
+
+TransientTables BuildTransientTables(const MarkovGame& game, const ReachAvoidAnalysis& analysis);
+
+// out(j, a) = sum over absorbing successors s' of T(s_j, a, s') * terminal[s']
+// (terminal indexed by joint state; transient entries are ignored).
+std::vector<double> PullBackTerminal(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     std::span<const double> terminal);
+
+}  // namespace hush

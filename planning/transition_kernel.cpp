@@ -1,0 +1,99 @@
+#include "planning/transition_kernel.h"
+
+#include <algorithm>
+
+namespace hush {
+namespace {
+
+// out[o][j][i] = sum_l matrix(j, l) * in[o][l][i], where matrix(j, l) is
+// m[j * cols + l] or, transposed, m[l * cols + j].
+void ContractAxis(const double* in, double* out, int outer, int from, int inner, int to,
+                  const double* m, bool transposed, int cols) {
+  for (int o = 0; o < outer; ++o) {
+    const double* src = in + static_cast<size_t>(o) * from * inner;
+    double* dst = out + static_cast<size_t>(o) * to * inner;
+    std::fill(dst, dst + static_cast<size_t>(to) * inner, 0.0);
+    for (int j = 0; j < to; ++j) {
+      double* dst_row = dst + static_cast<size_t>(j) * inner;
+      for (int l = 0; l < from; ++l) {
+        const double w = transposed ? m[l * cols + j] : m[j * cols + l];
+        if (w == 0.0) continue;
+        const double* src_row = src + static_cast<size_t>(l) * inner;
+        for (int i = 0; i < inner; ++i) dst_row[i] += w * src_row[i];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TransitionKernel::TransitionKernel(const MarkovGame& game)
+    : game_(game),
+      locals_(game.num_agents()),
+      neighbour_count_(game.num_agents()),
+      blocks_(game.num_agents()) {}
+
+void TransitionKernel::Bind(int joint_state) {
+  const int n = game_.num_agents();
+  game_.DecodeState(joint_state, locals_);
+  int total = 1;
+  for (int i = 0; i < n; ++i) {
+    neighbour_count_[i] = static_cast<int>(game_.agent(i).Neighbours(locals_[i]).size());
+    blocks_[i] = game_.agent(i).NeighbourBlock(locals_[i]);
+    total *= neighbour_count_[i];
+  }
+  // Successor joint indices in odometer order, agent 0 most significant.
+  successors_.assign(total, 0);
+  int period = 1;
+  for (int i = n - 1; i >= 0; --i) {
+    const auto around = game_.agent(i).Neighbours(locals_[i]);
+    const int count = neighbour_count_[i];
+    for (int k = 0; k < total; ++k) {
+      successors_[k] += around[(k / period) % count] * game_.state_stride(i);
+    }
+    period *= count;
+  }
+}
+
+void TransitionKernel::PushForward(std::span<const double> action_weights, std::span<double> out) {
+  const int n = game_.num_agents();
+  // Axis i moves from actions A_i to neighbour slots L_i, one agent at a time.
+  std::vector<int> dims(n);
+  for (int i = 0; i < n; ++i) dims[i] = game_.agent(i).num_actions();
+  buffer_a_.assign(action_weights.begin(), action_weights.end());
+  for (int k = 0; k < n; ++k) {
+    int outer = 1, inner = 1;
+    for (int i = 0; i < k; ++i) outer *= dims[i];
+    for (int i = k + 1; i < n; ++i) inner *= dims[i];
+    const int from = dims[k];
+    const int to = neighbour_count_[k];
+    buffer_b_.resize(static_cast<size_t>(outer) * to * inner);
+    ContractAxis(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to, blocks_[k].data(),
+                 /*transposed=*/true, to);
+    dims[k] = to;
+    buffer_a_.swap(buffer_b_);
+  }
+  std::copy(buffer_a_.begin(), buffer_a_.end(), out.begin());
+}
+
+void TransitionKernel::PullBack(std::span<const double> successor_values, std::span<double> out) {
+  const int n = game_.num_agents();
+  // Axis i moves from neighbour slots L_i to actions A_i, one agent at a time.
+  std::vector<int> dims(neighbour_count_);
+  buffer_a_.assign(successor_values.begin(), successor_values.end());
+  for (int k = 0; k < n; ++k) {
+    int outer = 1, inner = 1;
+    for (int i = 0; i < k; ++i) outer *= dims[i];
+    for (int i = k + 1; i < n; ++i) inner *= dims[i];
+    const int from = dims[k];
+    const int to = game_.agent(k).num_actions();
+    buffer_b_.resize(static_cast<size_t>(outer) * to * inner);
+    ContractAxis(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to, blocks_[k].data(),
+                 /*transposed=*/false, from);
+    dims[k] = to;
+    buffer_a_.swap(buffer_b_);
+  }
+  std::copy(buffer_a_.begin(), buffer_a_.end(), out.begin());
+}
+
+}  // namespace hush

@@ -1,0 +1,67 @@
+// TransitionKernel: the joint transition T(s, a, .) of one joint state, applied
+// agent by agent (contracting one local transition at a time) so that nothing
+// of size |A| x |S'| is ever formed. One instance per thread.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "planning/markov_game.h"
+
+namespace hush {
+
+class TransitionKernel {
+ public:
+  explicit TransitionKernel(const MarkovGame& game);
+
+  // Prepares the kernel for `joint_state`; successors are the product of the
+  // agents' neighbour sets, in mixed-radix order of the neighbour slots.
+  void Bind(int joint_state);
+  int num_successors() const { return static_cast<int>(successors_.size()); }
+  std::span<const int> successors() const { return successors_; }
+
+  // out[k] = sum_a weights[a] * T(s, a, successor k)   (weights has |A| entries)
+  void PushForward(std::span<const double> action_weights, std::span<double> out);
+  // out[a] = sum_k T(s, a, successor k) * values[k]    (out has |A| entries)
+  void PullBack(std::span<const double> successor_values, std::span<double> out);
+
+ private:
+  const MarkovGame& game_;
+  std::vector<int> locals_;
+  std::vector<int> neighbour_count_;
+  std::vector<std::span<const double>> blocks_;  // per agent, A_i x L_i row major
+  std::vector<int> successors_;
+  std::vector<double> buffer_a_;
+  std::vector<double> buffer_b_;
+};
+
+}  // namespace hush
+
+namespace hush {
+
+// Calls visit(next_joint_state, probability) for every joint successor of
+// (locals, joint_action) with positive probability (product of local rows).
+template <typename Visit>
+void ForEachJointSuccessor(const MarkovGame& game, std::span<const int> locals, int joint_action,
+                           Visit&& visit) {
+  const int n = game.num_agents();
+  int digit[16] = {0};
+  std::span<const Successor> rows[16];
+  for (int i = 0; i < n; ++i) {
+    rows[i] = game.agent(i).Successors(locals[i], game.LocalAction(joint_action, i));
+  }
+  while (true) {
+    int next = 0;
+    double p = 1.0;
+    for (int i = 0; i < n; ++i) {
+      next += rows[i][digit[i]].state * game.state_stride(i);
+      p *= rows[i][digit[i]].probability;
+    }
+    visit(next, p);
+    int i = n - 1;
+    while (i >= 0 && ++digit[i] == static_cast<int>(rows[i].size())) digit[i--] = 0;
+    if (i < 0) return;
+  }
+}
+
+}  // namespace hush
