@@ -1,0 +1,7 @@
+add_library(hush_app synthesize.cpp prism_export.cpp)
+target_include_directories(hush_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hush_app PUBLIC hush_abstraction hush_planning hush_sim
+                      PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
+
+add_executable(hush main.cpp)
+target_link_libraries(hush PRIVATE hush_app CLI11::CLI11 spdlog::spdlog)

@@ -10,6 +10,7 @@ add_library(hush_planning
   ipopt_program.cpp
   baseline.cpp
   ccp.cpp
+  execution.cpp
   internal/linear_solve.cpp
 )
 target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})

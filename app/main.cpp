@@ -1,0 +1,60 @@
+// hush: the command line. Exit codes: 0 success, 1 a solver failure (reported
+// in the output), 2 bad input (world file, policy file, arguments).
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "app/synthesize.h"
+#include "sim/world_spec.h"
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
+  spdlog::set_pattern("[%H:%M:%S] %v");
+
+  CLI::App app{"hush: multi-robot navigation that plans not to talk"};
+  app.require_subcommand(1);
+  hush::SynthesizeOptions synth;
+  CLI::App* synthesize = app.add_subcommand(
+      "synthesize", "synthesize pi_base and pi_MD on a world's grid game and evaluate them");
+  synthesize->add_option("world", synth.world, "world file (YAML)")->required();
+  synthesize->add_option("--out", synth.out, "output directory (replaced)")->required();
+  synthesize->add_option("--seed", synth.seed, "Monte Carlo seed (overrides the world)");
+  synthesize->add_option("--solver", synth.solver, "CCP subproblem solver: fast | ipopt")
+      ->check(CLI::IsMember({"fast", "ipopt"}));
+  synthesize->add_option("--baseline", synth.baseline, "baseline: greedy | lp")
+      ->check(CLI::IsMember({"greedy", "lp"}));
+  synthesize->add_option("--baseline-file", synth.baseline_file,
+                         "import the baseline policy from a CSV (state,action,probability)");
+  synthesize->add_option("--episodes", synth.episodes, "Monte Carlo episodes per figure")
+      ->check(CLI::PositiveNumber);
+  synthesize->add_option("--iterations", synth.iterations, "CCP iterations")
+      ->check(CLI::NonNegativeNumber);
+  synthesize->add_option("--believed-end", synth.believed_end,
+                         "action when the imagined state is absorbing: uniform | stay | resample")
+      ->check(CLI::IsMember({"uniform", "stay", "resample"}));
+  synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (*synthesize) return hush::RunSynthesize(synth);
+  } catch (const hush::WorldError& e) {
+    std::fprintf(stderr, "hush: error: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "hush: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hush: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,59 @@
+#include "app/prism_export.h"
+
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+#include "planning/occupancy.h"
+#include "planning/transition_kernel.h"
+
+namespace hush {
+
+void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                     const Policy& policy, const std::filesystem::path& tra,
+                     const std::filesystem::path& lab) {
+  const int states = game.num_joint_states();
+  const PolicyRowFn rows = RowsOf(policy);
+  TransitionKernel kernel(game);
+  std::vector<double> row(game.num_joint_actions());
+  std::vector<double> next;
+  // Rows are built first: the header needs the transition count.
+  std::vector<std::vector<std::pair<int, double>>> chain(states);
+  long long transitions = 0;
+  for (int s = 0; s < states; ++s) {
+    if (analysis.IsTransient(s)) {
+      rows(s, row);
+      kernel.Bind(s);
+      next.resize(kernel.num_successors());
+      kernel.PushForward(row, next);
+      for (int k = 0; k < kernel.num_successors(); ++k) {
+        if (next[k] > 0.0) chain[s].emplace_back(kernel.successors()[k], next[k]);
+      }
+    } else {
+      chain[s].emplace_back(s, 1.0);
+    }
+    transitions += static_cast<long long>(chain[s].size());
+  }
+  std::FILE* out = std::fopen(tra.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write " + tra.string());
+  std::fprintf(out, "%d %lld\n", states, transitions);
+  for (int s = 0; s < states; ++s) {
+    for (const auto& [t, p] : chain[s]) std::fprintf(out, "%d %d %.17g\n", s, t, p);
+  }
+  if (std::fclose(out) != 0) throw std::runtime_error("cannot write " + tra.string());
+
+  out = std::fopen(lab.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write " + lab.string());
+  std::fprintf(out, "0=\"init\" 1=\"deadlock\" 2=\"target\" 3=\"avoid\"\n");
+  for (int s = 0; s < states; ++s) {
+    std::string labels;
+    if (s == game.initial_state()) labels += " 0";
+    if (game.IsTarget(s)) labels += " 2";
+    if (game.IsAvoid(s)) labels += " 3";
+    if (!labels.empty()) std::fprintf(out, "%d:%s\n", s, labels.c_str());
+  }
+  if (std::fclose(out) != 0) throw std::runtime_error("cannot write " + lab.string());
+}
+
+}  // namespace hush

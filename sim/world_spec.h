@@ -1,0 +1,80 @@
+// WorldSpec: the plain description of a world, parsed from a YAML world file.
+// In this version the grid part is complete (layout, slip, collision rule) with
+// the synthesis and evaluation settings; continuous geometry comes later and
+// will sit beside `grid:` without changing it.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hush {
+
+// A problem in a world file: what and where. what() reads "file:line: message".
+class WorldError : public std::runtime_error {
+ public:
+  WorldError(const std::filesystem::path& file, int line, const std::string& message);
+  const std::filesystem::path& file() const { return file_; }
+  int line() const { return line_; }
+
+ private:
+  std::filesystem::path file_;
+  int line_;
+};
+
+struct GridAgentSpec {
+  int start_row = -1, start_col = -1;
+  int goal_row = -1, goal_col = -1;
+  int start_line = 0;  // world-file lines, for messages
+  int goal_line = 0;
+};
+
+struct GridSpec {
+  int rows = 0;
+  int cols = 0;
+  std::vector<char> terrain;  // row major: '.' free, 'M' mountain, 'W' water
+  std::vector<GridAgentSpec> agents;
+  double slip = 0.05;                  // probability of slipping to another valid move
+  std::string collision = "same_cell";  // same_cell | adjacent
+  int line = 0;                         // line of `grid:`
+  int layout_line = 0;                  // line of the first layout row
+};
+
+struct SynthesisSpec {
+  double reach_weight = 1.0;        // weight of v_full
+  double length_weight = 0.01;      // delta
+  double correlation_weight = 0.4;  // beta
+  int iterations = 100;             // CCP iterations
+  std::optional<double> max_length; // optional cap on l in every CCP subproblem
+  double initial_length_weight = 0.1;
+  double initial_entropy_weight = 0.1;
+  double initial_max_length = 20.0;
+  std::string baseline = "greedy";  // greedy | lp
+  std::string solver = "fast";      // fast | ipopt
+};
+
+struct EvaluationSpec {
+  long long episodes = 10000;
+  int max_steps = 200;
+  unsigned long long seed = 1;
+  std::vector<double> q = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+  double loss_probability = 0.1;         // p of Theorem 2 (geometric loss)
+  std::string believed_end = "resample";  // uniform | stay | resample
+};
+
+struct WorldSpec {
+  std::filesystem::path source;
+  std::string name;
+  std::string description;
+  GridSpec grid;
+  SynthesisSpec synthesis;
+  EvaluationSpec evaluation;
+};
+
+// Parses a world file. Throws WorldError (file, line, what is wrong) on a
+// missing file, YAML syntax, unknown keys, wrong types or values out of range.
+WorldSpec LoadWorld(const std::filesystem::path& path);
+
+}  // namespace hush
