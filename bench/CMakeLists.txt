@@ -1,0 +1,2 @@
+add_executable(ccp_bench ccp_bench.cpp)
+target_link_libraries(ccp_bench PRIVATE hush_abstraction hush_planning)

@@ -109,6 +109,11 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
       continue;
     }
     const double f = ExpectedLengthOf(attempt, tables) - cap;
+    if (std::abs(f) <= 1e-10 * cap) {
+      best = std::move(attempt);
+      hi = trial;
+      break;
+    }
     if (f > 0.0) {
       lo = trial;
       f_lo = f;
@@ -121,7 +126,7 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
       if (side == 1 && std::isfinite(f_lo)) f_lo *= 0.5;
       side = 1;
     }
-    if (std::abs(f) <= 1e-10 * cap || hi - lo <= 1e-14 * std::max(1.0, hi)) break;
+    if (hi - lo <= 1e-14 * std::max(1.0, hi)) break;
   }
   return finish(std::move(best), solves, hi);
 }

@@ -271,10 +271,10 @@ ProgramSolution SolveWithIpopt(const MarkovGame& game, const ReachAvoidAnalysis&
     app->Options()->SetStringValue("jac_d_constant", "yes");
   }
   if (warm != nullptr && options.warm_start && !warm->visits.empty()) {
-    app->Options()->SetStringValue("warm_start_init_point", "yes");
-    app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
-    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
-    app->Options()->SetNumericValue("mu_init", 1e-6);
+    // Primal warm start from the previous iterate (interior by construction).
+    app->Options()->SetNumericValue("bound_push", 1e-10);
+    app->Options()->SetNumericValue("bound_frac", 1e-10);
+    app->Options()->SetNumericValue("mu_init", 1e-5);
   }
   ProgramSolution solution;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {

@@ -141,7 +141,7 @@ class Parser {
     if (grid.rows == 0) Fail(node, "grid.layout is empty");
     const int agents = static_cast<int>(std::max(starts.empty() ? 0 : starts.rbegin()->first,
                                                  goals.empty() ? 0 : goals.rbegin()->first));
-    if (agents == 0) Fail(node, "grid.layout has no agent (mark starts S1, S2, ... and goals G1, ...)");
+    if (agents == 0) return;  // agents may come from grid.agents
     for (int a = 1; a <= agents; ++a) {
       if (!starts.count(a)) Fail(node, "grid.layout: agent " + std::to_string(a) + " has no start S" + std::to_string(a));
       if (!goals.count(a)) Fail(node, "grid.layout: agent " + std::to_string(a) + " has no goal G" + std::to_string(a));
@@ -152,6 +152,36 @@ class Parser {
       spec.goal_col = goals[a].second;
       spec.start_line = start_lines[a];
       spec.goal_line = goal_lines[a];
+      grid.agents.push_back(spec);
+    }
+  }
+
+  // grid.agents: [{start: [row, col], goal: [row, col]}, ...] replaces the
+  // layout's S/G markers (useful when a start and a goal share a cell).
+  void ParseAgents(const YAML::Node& node, GridSpec& grid) const {
+    if (!node.IsSequence() || node.size() == 0) Fail(node, "grid.agents must be a non-empty list");
+    grid.agents.clear();
+    int index = 0;
+    for (const auto& item : node) {
+      ++index;
+      const std::string who = "grid.agents[" + std::to_string(index) + "]";
+      ExpectMap(item, who, {"start", "goal"});
+      GridAgentSpec spec;
+      auto cell = [&](const char* key, int& row, int& col, int& line) {
+        const YAML::Node at = item[key];
+        if (!at) Fail(item, who + ": missing `" + key + "`");
+        if (!at.IsSequence() || at.size() != 2) Fail(at, who + "." + key + " must be [row, col]");
+        row = Get<int>(at[0], who + "." + key + " row");
+        col = Get<int>(at[1], who + "." + key + " column");
+        line = at.Mark().line + 1;
+        if (row < 0 || row >= grid.rows || col < 0 || col >= grid.cols) {
+          Fail(at, who + "." + key + " [" + std::to_string(row) + ", " + std::to_string(col) +
+                       "] is outside the " + std::to_string(grid.rows) + " x " +
+                       std::to_string(grid.cols) + " grid");
+        }
+      };
+      cell("start", spec.start_row, spec.start_col, spec.start_line);
+      cell("goal", spec.goal_row, spec.goal_col, spec.goal_line);
       grid.agents.push_back(spec);
     }
   }
@@ -175,10 +205,15 @@ class Parser {
 
     const YAML::Node grid = root["grid"];
     if (!grid) throw WorldError(file_, 1, "missing `grid:` section");
-    ExpectMap(grid, "grid", {"layout", "slip", "collision"});
+    ExpectMap(grid, "grid", {"layout", "slip", "collision", "agents"});
     world.grid.line = grid.Mark().line + 1;
     if (!grid["layout"]) Fail(grid, "grid: missing `layout`");
     ParseLayout(grid["layout"], world.grid);
+    if (grid["agents"]) ParseAgents(grid["agents"], world.grid);
+    if (world.grid.agents.empty()) {
+      Fail(grid["layout"], "grid has no agent (mark starts S1, S2, ... and goals G1, ... in the "
+                           "layout, or list grid.agents)");
+    }
     if (grid["slip"]) {
       world.grid.slip = Probability(grid["slip"], "grid.slip");
       if (world.grid.slip >= 1.0) Fail(grid["slip"], "grid.slip must be below 1");

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Fast unit tests run under the sanitizers too; `slow` ones (paper
+# reproduction, Ipopt CCP, end-to-end) only in the normal build.
+function(hush_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hush_app GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE HUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             HUSH_BINARY="$<TARGET_FILE:hush>")
+  add_dependencies(${name} hush)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
+endfunction()
+
+hush_test(gridworld_test planning/gridworld_test.cpp)
+hush_test(reach_avoid_test planning/reach_avoid_test.cpp)
+hush_test(occupancy_test planning/occupancy_test.cpp)
+hush_test(baseline_test planning/baseline_test.cpp)
+hush_test(bounds_test planning/bounds_test.cpp)
+hush_test(execution_test planning/execution_test.cpp)
+hush_test(ccp_test planning/ccp_test.cpp)
+hush_test(world_spec_test sim/world_spec_test.cpp)
+hush_test(synthesize_test app/synthesize_test.cpp)

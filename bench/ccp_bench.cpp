@@ -1,0 +1,62 @@
+// Prints figures: CCP synthesis of pi_MD (initial guess + N iterations) with
+// the fast and the Ipopt subproblem solvers side by side, and imaginary-play
+// rollouts per second with pi_base.
+// Usage: ccp_bench [world.yaml] [iterations] [--no-ipopt]
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "abstraction/grid_abstraction.h"
+#include "planning/baseline.h"
+#include "planning/ccp.h"
+#include "planning/execution.h"
+
+using namespace hush;
+
+int main(int argc, char** argv) {
+  const std::string world_path = argc > 1 ? argv[1] : "worlds/paper_two_agent.yaml";
+  const int iterations = argc > 2 ? std::atoi(argv[2]) : 100;
+  const bool with_ipopt = !(argc > 3 && std::strcmp(argv[3], "--no-ipopt") == 0);
+  const WorldSpec world = LoadWorld(world_path);
+  const GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  CcpOptions options;
+  options.reach_weight = world.synthesis.reach_weight;
+  options.length_weight = world.synthesis.length_weight;
+  options.correlation_weight = world.synthesis.correlation_weight;
+  options.iterations = iterations;
+
+  std::printf("world %s: %zu transient joint states, %d joint actions\n", world.name.c_str(),
+              problem.analysis.transient.size(), problem.game.num_joint_actions());
+  const MinDependencyResult fast =
+      SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+  std::printf("fast : %d iterations + initial guess  %.3f s  (initial guess %.3f s)  C-bar %.4f  v %.4f\n",
+              iterations, fast.seconds, fast.trace[0].seconds, fast.metrics.total_correlation_bound,
+              fast.metrics.reach_avoid);
+  if (with_ipopt) {
+    options.solver = SubproblemSolver::kIpopt;
+    const MinDependencyResult ipopt =
+        SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+    std::printf("ipopt: %d iterations + initial guess  %.3f s  C-bar %.4f  v %.4f  ok %d %s\n",
+                iterations, ipopt.seconds, ipopt.metrics.total_correlation_bound,
+                ipopt.metrics.reach_avoid, ipopt.ok, ipopt.failure.c_str());
+    std::printf("ratio ipopt / fast: %.1f\n", ipopt.seconds / fast.seconds);
+  }
+
+  const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+  const Policy baseline = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+  const PolicyExecutor executor(problem.game, problem.analysis, baseline);
+  RolloutOptions rollouts;
+  rollouts.episodes = 2000000;
+  for (const auto& [name, comm] : {std::pair{"full communication", CommunicationModel::Full()},
+                                   std::pair{"imaginary play (no comm)", CommunicationModel::Never()}}) {
+    const auto started = std::chrono::steady_clock::now();
+    const SuccessEstimate e = executor.Estimate(comm, rollouts);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::printf("rollouts, %s: %.0f rollouts/s (%lld in %.2f s, success %.4f)\n", name,
+                rollouts.episodes / seconds, rollouts.episodes, seconds, e.rate);
+  }
+  return 0;
+}

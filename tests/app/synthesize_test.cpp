@@ -1,0 +1,185 @@
+#include "app/synthesize.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+// Reach-avoid probability of a CSV policy, recomputed from scratch: a dense
+// joint chain built by enumerating every joint successor, then value iteration
+// on it. Shares no code with occupancy.cpp or policy.cpp.
+double IndependentReachAvoid(const MarkovGame& game, const std::filesystem::path& csv) {
+  const int states = game.num_joint_states();
+  const int actions = game.num_joint_actions();
+  std::vector<std::map<int, double>> policy(states);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string s, a, p;
+    std::getline(fields, s, ',');
+    std::getline(fields, a, ',');
+    std::getline(fields, p, ',');
+    policy[std::stoi(s)][std::stoi(a)] = std::stod(p);
+  }
+  std::vector<double> value(states, 0.0), next(states, 0.0);
+  for (int s = 0; s < states; ++s) value[s] = game.IsTarget(s) ? 1.0 : 0.0;
+  std::vector<int> locals(game.num_agents());
+  for (int sweep = 0; sweep < 5000; ++sweep) {
+    double change = 0.0;
+    for (int s = 0; s < states; ++s) {
+      if (game.IsTarget(s) || game.IsAvoid(s) || policy[s].empty()) {
+        next[s] = value[s];
+        continue;
+      }
+      game.DecodeState(s, locals);
+      double v = 0.0;
+      for (const auto& [a, p] : policy[s]) {
+        // Enumerate the product of local successor rows by recursion.
+        std::function<void(int, int, double)> walk = [&](int agent, int joint, double prob) {
+          if (agent == game.num_agents()) {
+            v += p * prob * value[joint];
+            return;
+          }
+          const int local_action = (a / game.action_stride(agent)) % 5;
+          for (const Successor& x : game.agent(agent).Successors(locals[agent], local_action)) {
+            walk(agent + 1, joint + x.state * game.state_stride(agent), prob * x.probability);
+          }
+        };
+        walk(0, 0, 1.0);
+      }
+      next[s] = v;
+      change = std::max(change, std::abs(v - value[s]));
+    }
+    value.swap(next);
+    if (change < 1e-15) break;
+  }
+  (void)actions;
+  return value[game.initial_state()];
+}
+
+nlohmann::json ReadJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(Synthesize, WritesAReportWhosePoliciesCheckOut) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("paper_two_agent");
+  options.out = dir.path() / "out";
+  options.episodes = 2000;
+  ASSERT_EQ(RunSynthesize(options), 0);
+  const nlohmann::json report = ReadJson(options.out / "report.json");
+  EXPECT_EQ(report["game"]["agents"], 2);
+  EXPECT_EQ(report["game"]["joint_states"], 625);
+  EXPECT_EQ(report["game"]["joint_actions"], 25);
+  EXPECT_GT(report["game"]["variables"].get<int>(), 0);
+  EXPECT_GT(report["game"]["constraints"].get<int>(), 0);
+  EXPECT_EQ(report["policies"]["baseline"]["policy"]["kind"], "greedy");
+  const auto& md = report["policies"]["min_dependency"];
+  EXPECT_EQ(md["ccp_trace"].size(), 101u);
+  EXPECT_EQ(md["success"]["grid"]["q"].size(), 11u);
+  EXPECT_EQ(md["success"]["grid"]["ci95"].size(), 11u);
+  EXPECT_EQ(md["bounds"]["theorem3_intermittent"].size(), 11u);
+  EXPECT_LT(md["total_correlation_bound"].get<double>(),
+            report["policies"]["baseline"]["total_correlation_bound"].get<double>());
+
+  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  for (const char* name : {"baseline", "min_dependency"}) {
+    const double recomputed =
+        IndependentReachAvoid(problem.game, options.out / ("policy_" + std::string(name) + ".csv"));
+    EXPECT_NEAR(recomputed, report["policies"][name]["reach_avoid_full"].get<double>(), 1e-9)
+        << name;
+  }
+  EXPECT_NEAR(report["policies"]["baseline"]["reach_avoid_full"].get<double>(), 0.998639, 1e-6);
+
+  // PRISM explicit chain: header counts, rows are distributions, labels.
+  std::ifstream tra(options.out / "chain_min_dependency.tra");
+  long long states = 0, transitions = 0;
+  tra >> states >> transitions;
+  EXPECT_EQ(states, 625);
+  std::vector<double> sums(states, 0.0);
+  long long rows = 0;
+  int s, t;
+  double p;
+  while (tra >> s >> t >> p) {
+    sums[s] += p;
+    ++rows;
+  }
+  EXPECT_EQ(rows, transitions);
+  for (double sum : sums) EXPECT_NEAR(sum, 1.0, 1e-12);
+  std::ifstream lab(options.out / "chain_min_dependency.lab");
+  std::string header;
+  std::getline(lab, header);
+  EXPECT_EQ(header, "0=\"init\" 1=\"deadlock\" 2=\"target\" 3=\"avoid\"");
+}
+
+TEST(Synthesize, SameSeedSameFiguresWhateverTheThreads) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("paper_three_agent");
+  options.episodes = 3000;
+  options.iterations = 5;
+  std::vector<nlohmann::json> runs;
+  for (int threads : {1, 2}) {
+    options.threads = threads;
+    options.out = dir.path() / ("out" + std::to_string(threads));
+    ASSERT_EQ(RunSynthesize(options), 0);
+    runs.push_back(ReadJson(options.out / "report.json"));
+  }
+  for (const char* name : {"baseline", "min_dependency"}) {
+    EXPECT_EQ(runs[0]["policies"][name]["success"], runs[1]["policies"][name]["success"]) << name;
+    EXPECT_EQ(runs[0]["policies"][name]["total_correlation_bound"],
+              runs[1]["policies"][name]["total_correlation_bound"]);
+  }
+}
+
+TEST(Synthesize, ImportedReferenceBaselineIsReported) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("paper_two_agent");
+  options.out = dir.path() / "out";
+  options.episodes = 1000;
+  options.iterations = 2;
+  options.baseline_file = testing::ReferencePolicy("paper_two_agent");
+  ASSERT_EQ(RunSynthesize(options), 0);
+  const nlohmann::json report = ReadJson(options.out / "report.json");
+  EXPECT_EQ(report["policies"]["baseline"]["policy"]["kind"], "file");
+  EXPECT_NEAR(report["policies"]["baseline"]["total_correlation_bound"].get<double>(), 13.99, 0.005);
+}
+
+TEST(Synthesize, BadWorldExitsTwoAndLeavesNoOutput) {
+  testing::TempDir dir;
+  const auto world = dir.Write("bad.yaml", "grid:\n  layout: |\n    S1 . G1\n  slipp: 0.1\n");
+  const auto out = dir.path() / "out";
+  const std::string command = std::string(HUSH_BINARY) + " synthesize " + world.string() +
+                              " --out " + out.string() + " 2> " + (dir.path() / "err").string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().find("out.partial"), std::string::npos);
+  }
+  std::ifstream err(dir.path() / "err");
+  std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("bad.yaml:4: unknown key `slipp` in grid"), std::string::npos) << message;
+  // A bad command-line value is exit code 2 as well.
+  const std::string bad_flag = std::string(HUSH_BINARY) + " synthesize " + world.string() +
+                               " --out " + out.string() + " --solver magic 2> /dev/null";
+  const int flag_status = std::system(bad_flag.c_str());
+  EXPECT_EQ(WEXITSTATUS(flag_status), 2);
+}
+
+}  // namespace
+}  // namespace hush

@@ -1,0 +1,55 @@
+// Shared helpers for hush's tests: the shipped worlds, tiny games, temp dirs.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "abstraction/grid_abstraction.h"
+#include "planning/gridworld.h"
+#include "planning/markov_game.h"
+#include "sim/world_spec.h"
+
+namespace hush::testing {
+
+inline std::filesystem::path SourceDir() { return HUSH_SOURCE_DIR; }
+inline std::filesystem::path WorldPath(const std::string& name) {
+  return SourceDir() / "worlds" / (name + ".yaml");
+}
+inline std::filesystem::path ReferencePolicy(const std::string& name) {
+  return SourceDir().parent_path() / "shared" / "reference-policies" / (name + "_baseline.csv");
+}
+inline GridProblem LoadProblem(const std::string& name) {
+  return BuildGridProblem(LoadWorld(WorldPath(name)));
+}
+
+// A fresh directory under the system temp dir, removed on destruction.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device device;
+    path_ = std::filesystem::temp_directory_path() /
+            ("hush-test-" + std::to_string(device()) + std::to_string(device()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path Write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return path_ / name;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Three standard errors of a success rate estimated from n rollouts.
+inline double ThreeSigma(double p, long long n) {
+  return 3.0 * std::sqrt(std::max(p * (1.0 - p), 1e-4) / static_cast<double>(n));
+}
+
+}  // namespace hush::testing

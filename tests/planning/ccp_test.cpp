@@ -1,0 +1,158 @@
+#include "planning/ccp.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planning/baseline.h"
+#include "planning/execution.h"
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+CcpOptions OptionsFor(const WorldSpec& world) {
+  CcpOptions options;
+  options.reach_weight = world.synthesis.reach_weight;
+  options.length_weight = world.synthesis.length_weight;
+  options.correlation_weight = world.synthesis.correlation_weight;
+  options.iterations = world.synthesis.iterations;
+  return options;
+}
+
+struct Synthesized {
+  GridProblem problem;
+  MinDependencyResult result;
+  Policy policy;
+};
+
+Synthesized Synthesize(const std::string& name) {
+  const WorldSpec world = LoadWorld(testing::WorldPath(name));
+  GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  MinDependencyResult result =
+      SynthesizeMinDependency(problem.game, problem.analysis, tables, OptionsFor(world));
+  Policy policy = PolicyFromDense(problem.game, problem.analysis, result.policy);
+  return {std::move(problem), std::move(result), std::move(policy)};
+}
+
+double Success(const Synthesized& s, const CommunicationModel& comm, BelievedEnd behaviour,
+               long long episodes) {
+  const PolicyExecutor executor(s.problem.game, s.problem.analysis, s.policy);
+  RolloutOptions options;
+  options.episodes = episodes;
+  options.seed = 5;
+  options.believed_end = behaviour;
+  return executor.Estimate(comm, options).rate;
+}
+
+TEST(MinDependency, TwoAgentPaperWorld) {
+  const Synthesized s = Synthesize("paper_two_agent");
+  ASSERT_TRUE(s.result.ok) << s.result.failure;
+  ASSERT_EQ(s.result.trace.size(), 101u);
+  EXPECT_LE(s.result.metrics.total_correlation_bound, 3.5);
+  EXPECT_GE(s.result.metrics.reach_avoid, 0.95);
+  const long long n = 6000;
+  const double none = Success(s, CommunicationModel::Never(), BelievedEnd::kUniform, n);
+  EXPECT_GE(none, 0.93);
+  EXPECT_GE(Success(s, CommunicationModel::Full(), BelievedEnd::kUniform, n), 0.95);
+  // The CCP never makes the objective worse (up to solver tolerance).
+  for (size_t k = 1; k < s.result.trace.size(); ++k) {
+    EXPECT_GE(s.result.trace[k].objective, s.result.trace[k - 1].objective - 1e-8) << k;
+  }
+}
+
+TEST(MinDependency, ThreeAgentPaperWorld) {
+  const Synthesized s = Synthesize("paper_three_agent");
+  ASSERT_TRUE(s.result.ok) << s.result.failure;
+  EXPECT_LE(s.result.metrics.total_correlation_bound, 4.0);
+  EXPECT_GE(s.result.metrics.reach_avoid, 0.80);
+  const long long n = 6000;
+  EXPECT_GE(Success(s, CommunicationModel::Full(), BelievedEnd::kUniform, n), 0.80);
+  EXPECT_GE(Success(s, CommunicationModel::Never(), BelievedEnd::kUniform, n), 0.65);
+  EXPECT_GE(Success(s, CommunicationModel::Never(), BelievedEnd::kResample, n), 0.80);
+}
+
+TEST(LengthCap, BindsInTheInitialGuessOnly) {
+  for (const char* name : {"paper_two_agent", "paper_three_agent"}) {
+    const WorldSpec world = LoadWorld(testing::WorldPath(name));
+    const GridProblem problem = BuildGridProblem(world);
+    const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+    CcpOptions options = OptionsFor(world);
+    options.iterations = 3;
+    options.max_length = 100.0;  // the public reference code's cap on every subproblem
+    const MinDependencyResult r =
+        SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+    ASSERT_TRUE(r.ok) << r.failure;
+    // Initial guess: max v - 0.1 l + 0.1 H is unbounded without l <= 20.
+    EXPECT_GT(r.trace[0].length_multiplier, 0.0) << name;
+    EXPECT_NEAR(r.trace[0].expected_length, 20.0, 1e-7) << name;
+    for (size_t k = 1; k < r.trace.size(); ++k) {
+      EXPECT_EQ(r.trace[k].length_multiplier, 0.0) << name;
+      EXPECT_LT(r.trace[k].expected_length, 100.0) << name;
+    }
+  }
+}
+
+// The fast and Ipopt paths on the same programs.
+TEST(SolversAgree, CcpTraceOnTheTwoAgentWorld) {
+  const WorldSpec world = LoadWorld(testing::WorldPath("paper_two_agent"));
+  const GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  CcpOptions options = OptionsFor(world);
+  options.iterations = 10;
+  const MinDependencyResult fast =
+      SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+  options.solver = SubproblemSolver::kIpopt;
+  const MinDependencyResult ipopt =
+      SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+  ASSERT_TRUE(fast.ok) << fast.failure;
+  ASSERT_TRUE(ipopt.ok) << ipopt.failure;
+  for (int k = 0; k <= 10; ++k) {
+    EXPECT_NEAR(fast.trace[k].total_correlation_bound, ipopt.trace[k].total_correlation_bound, 1e-4)
+        << "iteration " << k;
+    EXPECT_NEAR(fast.trace[k].subproblem_objective, ipopt.trace[k].subproblem_objective,
+                1e-6 * std::abs(ipopt.trace[k].subproblem_objective))
+        << "iteration " << k;
+  }
+}
+
+// Random small games: two agents on random 3x3 maps, one CCP subproblem.
+TEST(SolversAgree, SubproblemOnRandomSmallGames) {
+  std::mt19937_64 rng(3);
+  int checked = 0;
+  for (int trial = 0; trial < 40 && checked < 5; ++trial) {
+    GridMap map{3, 3, std::vector<Terrain>(9, Terrain::kFree)};
+    for (int c = 0; c < 9; ++c) {
+      const auto roll = rng() % 10;
+      map.terrain[c] = roll == 0 ? Terrain::kMountain : roll == 1 ? Terrain::kWater : Terrain::kFree;
+    }
+    std::vector<int> free;
+    for (int c = 0; c < 9; ++c) if (map.terrain[c] == Terrain::kFree) free.push_back(c);
+    if (free.size() < 4) continue;
+    std::shuffle(free.begin(), free.end(), rng);
+    auto cell = [](int c) { return GridCell{c / 3, c % 3}; };
+    const MarkovGame game = MakeGridGame(
+        map, {{cell(free[0]), cell(free[1])}, {cell(free[2]), cell(free[3])}},
+        0.02 + 0.2 * (rng() % 100) / 100.0, CollisionRule::kSameCell);
+    const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
+    if (!analysis.IsTransient(game.initial_state())) continue;
+    const TransientTables tables = BuildTransientTables(game, analysis);
+    CcpOptions options;
+    options.iterations = 1;
+    const MinDependencyResult fast = SynthesizeMinDependency(game, analysis, tables, options);
+    options.solver = SubproblemSolver::kIpopt;
+    const MinDependencyResult ipopt = SynthesizeMinDependency(game, analysis, tables, options);
+    ASSERT_TRUE(fast.ok && ipopt.ok) << fast.failure << ipopt.failure;
+    for (int k = 0; k <= 1; ++k) {
+      EXPECT_NEAR(fast.trace[k].subproblem_objective, ipopt.trace[k].subproblem_objective,
+                  1e-6 * std::max(1e-3, std::abs(ipopt.trace[k].subproblem_objective)))
+          << "trial " << trial << " iteration " << k;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+}
+
+}  // namespace
+}  // namespace hush

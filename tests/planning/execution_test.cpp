@@ -1,0 +1,133 @@
+#include "planning/execution.h"
+
+#include <gtest/gtest.h>
+
+#include "planning/baseline.h"
+#include "planning/occupancy.h"
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+class ExecutionTest : public ::testing::Test {
+ protected:
+  ExecutionTest()
+      : problem_(testing::LoadProblem("paper_two_agent")),
+        policy_(ReadPolicyCsv(testing::ReferencePolicy("paper_two_agent"), problem_.game)),
+        executor_(problem_.game, problem_.analysis, policy_) {}
+  GridProblem problem_;
+  Policy policy_;
+  PolicyExecutor executor_;
+};
+
+TEST_F(ExecutionTest, BernoulliZeroMatchesFullCommunication) {
+  RolloutOptions options;
+  options.episodes = 20000;
+  options.seed = 11;
+  const double exact = EvaluatePolicy(problem_.game, problem_.analysis, policy_).reach_avoid;
+  const SuccessEstimate q0 = executor_.Estimate(CommunicationModel::Bernoulli(0.0), options);
+  const SuccessEstimate full = executor_.Estimate(CommunicationModel::Full(), options);
+  EXPECT_NEAR(q0.rate, exact, testing::ThreeSigma(exact, options.episodes));
+  EXPECT_NEAR(full.rate, exact, testing::ThreeSigma(exact, options.episodes));
+}
+
+TEST_F(ExecutionTest, BernoulliOneMatchesImaginaryPlayFromTheStart) {
+  RolloutOptions options;
+  options.episodes = 20000;
+  options.seed = 12;
+  options.believed_end = BelievedEnd::kUniform;
+  const SuccessEstimate q1 = executor_.Estimate(CommunicationModel::Bernoulli(1.0), options);
+  options.seed = 13;
+  const SuccessEstimate never = executor_.Estimate(CommunicationModel::LossAt(0), options);
+  const double p = 0.5 * (q1.rate + never.rate);
+  EXPECT_NEAR(q1.rate, never.rate, std::sqrt(2.0) * testing::ThreeSigma(p, options.episodes));
+  // And it is far from full communication: the baseline needs to talk.
+  EXPECT_LT(q1.rate, 0.9);
+}
+
+TEST_F(ExecutionTest, DeterministicWhateverTheThreadCount) {
+  RolloutOptions options;
+  options.episodes = 5000;
+  options.seed = 99;
+  std::vector<long long> successes;
+  for (int threads : {1, 2, 3}) {
+    options.threads = threads;
+    const SuccessEstimate e = executor_.Estimate(CommunicationModel::Bernoulli(0.5), options);
+    successes.push_back(e.successes * 1000000 + e.collisions * 1000 + e.water);
+  }
+  EXPECT_EQ(successes[0], successes[1]);
+  EXPECT_EQ(successes[0], successes[2]);
+  // A different seed gives a different sample.
+  options.seed = 100;
+  const SuccessEstimate other = executor_.Estimate(CommunicationModel::Bernoulli(0.5), options);
+  EXPECT_NE(other.successes * 1000000 + other.collisions * 1000 + other.water, successes[0]);
+}
+
+TEST_F(ExecutionTest, CustomAvailabilityFollowsTheHistoryFunction) {
+  RolloutOptions options;
+  options.episodes = 3000;
+  CommunicationModel always{CommunicationModel::Kind::kCustom, 0.0, 0,
+                            [](std::span<const int>, std::span<const int>) { return true; }};
+  CommunicationModel never{CommunicationModel::Kind::kCustom, 0.0, 0,
+                           [](std::span<const int>, std::span<const int>) { return false; }};
+  const auto a = executor_.Estimate(always, options);
+  const auto f = executor_.Estimate(CommunicationModel::Full(), options);
+  const auto n = executor_.Estimate(never, options);
+  const auto z = executor_.Estimate(CommunicationModel::Never(), options);
+  EXPECT_EQ(a.successes, f.successes);
+  EXPECT_EQ(n.successes, z.successes);
+  // History-dependent: talk only while the joint state has been seen once.
+  CommunicationModel first_step{CommunicationModel::Kind::kCustom, 0.0, 0,
+                                [](std::span<const int> states, std::span<const int> actions) {
+                                  EXPECT_EQ(states.size(), actions.size() + 1);
+                                  return states.size() <= 1;
+                                }};
+  const auto one = executor_.Estimate(first_step, options);
+  const auto loss1 = executor_.Estimate(CommunicationModel::LossAt(1), options);
+  EXPECT_EQ(one.successes, loss1.successes);
+}
+
+TEST(WilsonInterval, ContainsTheRateAndShrinks) {
+  double lo, hi;
+  WilsonInterval(90, 100, lo, hi);
+  EXPECT_LT(lo, 0.9);
+  EXPECT_GT(hi, 0.9);
+  double lo2, hi2;
+  WilsonInterval(9000, 10000, lo2, hi2);
+  EXPECT_LT(hi2 - lo2, hi - lo);
+  EXPECT_NEAR(lo2, 0.8940, 5e-4);
+  EXPECT_NEAR(hi2, 0.9058, 5e-4);
+}
+
+// Paper fig. 4 and appendix E: the reference baseline policies under
+// Algorithm 2 with the uniform believed-end behaviour, point by point.
+struct Reproduction {
+  const char* world;
+  std::vector<double> rates;  // q = 0, 0.1, ..., 1
+};
+
+TEST(PaperReproduction, ReferenceBaselineSuccessVersusQ) {
+  const std::vector<Reproduction> cases = {
+      {"paper_two_agent",
+       {.9985, .9969, .9974, .9946, .9918, .9825, .9718, .9515, .9253, .8816, .8192}},
+      {"paper_three_agent",
+       {.9911, .9792, .9518, .907, .8539, .7722, .681, .5753, .4481, .3189, .1698}}};
+  for (const Reproduction& c : cases) {
+    const GridProblem problem = testing::LoadProblem(c.world);
+    const Policy policy = ReadPolicyCsv(testing::ReferencePolicy(c.world), problem.game);
+    const PolicyExecutor executor(problem.game, problem.analysis, policy);
+    RolloutOptions options;
+    options.episodes = 6000;  // 3 standard errors <= 0.0194 at any rate
+    options.seed = 2022;
+    options.believed_end = BelievedEnd::kUniform;
+    for (int k = 0; k <= 10; ++k) {
+      const double q = k / 10.0;
+      const SuccessEstimate e = executor.Estimate(CommunicationModel::Bernoulli(q), options);
+      EXPECT_NEAR(e.rate, c.rates[k], 0.02) << c.world << " q = " << q;
+      ASSERT_LE(testing::ThreeSigma(e.rate, options.episodes), 0.02);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hush

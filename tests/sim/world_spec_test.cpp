@@ -1,0 +1,111 @@
+#include "sim/world_spec.h"
+
+#include <gtest/gtest.h>
+
+#include "abstraction/grid_abstraction.h"
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+constexpr const char* kGood = R"(name: tiny
+grid:
+  layout: |
+    S1 .  G2
+    .  M  .
+    G1 .  S2
+  slip: 0.05
+)";
+
+// Loads `text` (and builds its game); returns the error message or "".
+std::string ErrorOf(const std::string& text) {
+  testing::TempDir dir;
+  const auto path = dir.Write("world.yaml", text);
+  try {
+    BuildGridProblem(LoadWorld(path));
+  } catch (const WorldError& e) {
+    return std::string(e.what()).substr(e.file().string().size());
+  }
+  return "";
+}
+
+TEST(WorldSpec, ParsesTheLayout) {
+  testing::TempDir dir;
+  const WorldSpec world = LoadWorld(dir.Write("world.yaml", kGood));
+  EXPECT_EQ(world.grid.rows, 3);
+  EXPECT_EQ(world.grid.cols, 3);
+  ASSERT_EQ(world.grid.agents.size(), 2u);
+  EXPECT_EQ(world.grid.agents[0].start_row, 0);
+  EXPECT_EQ(world.grid.agents[0].goal_row, 2);
+  EXPECT_EQ(world.grid.agents[1].start_col, 2);
+  EXPECT_EQ(world.grid.terrain[4], 'M');
+  EXPECT_EQ(world.synthesis.correlation_weight, 0.4);
+  EXPECT_EQ(world.evaluation.believed_end, "resample");
+  EXPECT_EQ(ErrorOf(kGood), "");
+}
+
+TEST(WorldSpec, ShippedWorldsLoad) {
+  for (const char* name : {"paper_two_agent", "paper_three_agent"}) {
+    const GridProblem problem = testing::LoadProblem(name);
+    EXPECT_GE(problem.game.num_agents(), 2);
+  }
+}
+
+TEST(WorldSpec, UnknownKeyNamesLineAndKey) {
+  std::string text = kGood;
+  text += "synthesis:\n  betta: 0.4\n";
+  EXPECT_EQ(ErrorOf(text), ":9: unknown key `betta` in synthesis (allowed: baseline, "
+                           "correlation_weight, initial_guess, iterations, length_weight, "
+                           "max_length, reach_weight, solver)");
+}
+
+TEST(WorldSpec, MissingGoal) {
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 . .\n    . . S2\n    . G1 .\n"),
+            ":2: grid.layout: agent 2 has no goal G2");
+}
+
+TEST(WorldSpec, StartInAMountain) {
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . M .\n    . . .\n  agents:\n"
+                    "    - {start: [0, 1], goal: [1, 1]}\n"),
+            ":6: agent 1 starts in a mountain");
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . W .\n    . . .\n  agents:\n"
+                    "    - {start: [0, 0], goal: [0, 1]}\n"),
+            ":6: agent 1 has its goal in water");
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . . .\n  agents:\n    - {start: [0, 0], goal: [3, 1]}\n"),
+            ":5: grid.agents[1].goal [3, 1] is outside the 1 x 3 grid");
+}
+
+TEST(WorldSpec, StartWalledInByMountains) {
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 M  G2\n    M  .  .\n    G1 .  S2\n"),
+            ":5: agent 1's goal is unreachable from its start (mountains and water block it)");
+}
+
+TEST(WorldSpec, GoalUnreachableBehindWater) {
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 W  G1\n    W  W  .\n    G2 .  S2\n"),
+            ":3: agent 1's goal is unreachable from its start (mountains and water block it)");
+}
+
+TEST(WorldSpec, BadProbability) {
+  std::string text = kGood;
+  text.replace(text.find("slip: 0.05"), 10, "slip: 1.5");
+  EXPECT_EQ(ErrorOf(text), ":7: grid.slip must be a probability in [0, 1]");
+  std::string q = kGood;
+  q += "evaluation:\n  q: [0.0, 0.5, 2]\n";
+  EXPECT_EQ(ErrorOf(q), ":9: evaluation.q entry must be a probability in [0, 1]");
+}
+
+TEST(WorldSpec, OtherMistakes) {
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 X G1\n"),
+            ":3: grid.layout: unknown cell `X` (use `.`, `M`, `W`, or markers like S1, G2, S2G1)");
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 . G1\n    . .\n"),
+            ":4: grid.layout: row has 2 cells, expected 3");
+  EXPECT_EQ(ErrorOf("name: a\ngrid: [1, 2\nsynthesis: {}\n").substr(0, 22),
+            ":3: YAML syntax error:");
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 G2 S2 G1\n  collision: swap\n"),
+            ":4: grid.collision must be one of adjacent, same_cell, not `swap`");
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 G1G2 S2\n"),
+            ":3: agent 2 has the same goal as agent 1");
+}
+
+}  // namespace
+}  // namespace hush
