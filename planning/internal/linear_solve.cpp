@@ -6,6 +6,19 @@
 #include <cstdlib>
 
 namespace hush::internal {
+namespace {
+
+Eigen::VectorXd SolveDirect(const Eigen::SparseMatrix<double>& system, const Eigen::VectorXd& b) {
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(system);
+  if (lu.info() != Eigen::Success) {
+    std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
+    std::abort();
+  }
+  return lu.solve(b);
+}
+
+}  // namespace
 
 void SolveTransient(const SparseRowMatrix& p, bool transpose, const Eigen::VectorXd& b,
                     Eigen::VectorXd& z) {
@@ -19,13 +32,7 @@ void SolveTransient(const SparseRowMatrix& p, bool transpose, const Eigen::Vecto
   }
   system.makeCompressed();
   if (n <= 6000) {
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-    lu.compute(system);
-    if (lu.info() != Eigen::Success) {
-      std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
-      std::abort();
-    }
-    z = lu.solve(b);
+    z = SolveDirect(system, b);
     return;
   }
   Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::IncompleteLUT<double>> solver;
@@ -37,13 +44,7 @@ void SolveTransient(const SparseRowMatrix& p, bool transpose, const Eigen::Vecto
   z = solver.solveWithGuess(b, z);
   if (solver.info() != Eigen::Success) {
     // Fall back on the direct factorization rather than returning a poor answer.
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-    lu.compute(system);
-    if (lu.info() != Eigen::Success) {
-      std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
-      std::abort();
-    }
-    z = lu.solve(b);
+    z = SolveDirect(system, b);
   }
 }
 
