@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "planning/internal/linear_solve.h"
+#include "planning/internal/parallel.h"
+#include "planning/internal/transient_chain.h"
 #include "planning/transition_kernel.h"
 
 namespace hush {
@@ -17,53 +19,58 @@ PolicyRowFn RowsOf(const Policy& policy) {
   };
 }
 
-OccupancyMeasure ComputeOccupancy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                                  const PolicyRowFn& policy) {
-  const int n = static_cast<int>(analysis.transient.size());
-  OccupancyMeasure result;
-  result.state_visits.assign(game.num_joint_states(), 0.0);
-  const int start = game.initial_state();
-  if (!analysis.IsTransient(start)) {
-    result.state_visits[start] = 1.0;
-    return result;
-  }
+namespace internal {
 
-  // P_pi on the transient states, and the flows into absorbing states.
-  TransitionKernel kernel(game);
-  std::vector<double> row(game.num_joint_actions());
-  std::vector<double> next;
-  std::vector<Eigen::Triplet<double>> inner;
-  std::vector<Eigen::Triplet<double>> outer;
-  for (int slot = 0; slot < n; ++slot) {
-    const int s = analysis.transient[slot];
-    policy(s, row);
-    kernel.Bind(s);
-    next.resize(kernel.num_successors());
-    kernel.PushForward(row, next);
-    for (int k = 0; k < kernel.num_successors(); ++k) {
-      if (next[k] == 0.0) continue;
-      const int target = kernel.successors()[k];
-      const int target_slot = analysis.transient_slot[target];
-      if (target_slot >= 0) {
-        inner.emplace_back(slot, target_slot, next[k]);
-      } else {
-        outer.emplace_back(slot, target, next[k]);
+SparseRowMatrix TransientChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                               const PolicyRowFn& policy, int threads) {
+  const long long n = static_cast<long long>(analysis.transient.size());
+  std::vector<std::vector<Eigen::Triplet<double>>> per_state(n);
+  ParallelFor(n, threads, 256, [&](long long begin, long long end) {
+    TransitionKernel kernel(game);
+    std::vector<double> row(game.num_joint_actions());
+    std::vector<double> next;
+    for (long long j = begin; j < end; ++j) {
+      const int s = analysis.transient[j];
+      policy(s, row);
+      kernel.Bind(s);
+      next.resize(kernel.num_successors());
+      kernel.PushForward(row, next);
+      for (int k = 0; k < kernel.num_successors(); ++k) {
+        const int slot = analysis.transient_slot[kernel.successors()[k]];
+        if (slot >= 0 && next[k] != 0.0) per_state[j].emplace_back(j, slot, next[k]);
       }
     }
-  }
-  internal::SparseRowMatrix p(n, n);
-  p.setFromTriplets(inner.begin(), inner.end());
+  });
+  std::vector<Eigen::Triplet<double>> triplets;
+  size_t total = 0;
+  for (const auto& row : per_state) total += row.size();
+  triplets.reserve(total);
+  for (const auto& row : per_state) triplets.insert(triplets.end(), row.begin(), row.end());
+  SparseRowMatrix chain(n, n);
+  chain.setFromTriplets(triplets.begin(), triplets.end());
+  return chain;
+}
 
+}  // namespace internal
+
+std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                    const PolicyRowFn& policy, int threads) {
+  const long long n = static_cast<long long>(analysis.transient.size());
+  std::vector<double> visits(n, 0.0);
+  if (n == 0 || !analysis.IsTransient(game.initial_state())) return visits;
   // (I - P^T) y = e_{s0}
+  const internal::SparseRowMatrix chain = internal::TransientChain(game, analysis, policy, threads);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  rhs[analysis.transient_slot[start]] = 1.0;
+  rhs[analysis.transient_slot[game.initial_state()]] = 1.0;
   Eigen::VectorXd y;
-  internal::SolveTransient(p, /*transpose=*/true, rhs, y);
-  for (int slot = 0; slot < n; ++slot) result.state_visits[analysis.transient[slot]] = y[slot];
-  for (const auto& flow : outer) {
-    result.state_visits[flow.col()] += y[flow.row()] * flow.value();
-  }
-  return result;
+  internal::SolveTransient(chain, /*transpose=*/true, rhs, y);
+  for (long long j = 0; j < n; ++j) visits[j] = y[j];
+  return visits;
+}
+
+OccupancyMeasure ComputeOccupancy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                  const PolicyRowFn& policy) {
+  return OccupancyFromVisits(game, analysis, policy, TransientVisits(game, analysis, policy));
 }
 
 std::vector<std::vector<double>> LocalOccupancies(const MarkovGame& game,
@@ -166,9 +173,9 @@ PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& a
 namespace hush {
 
 PolicyRowFn DenseRows(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                      const std::vector<double>& policy) {
+                      std::span<const double> policy) {
   const int actions = game.num_joint_actions();
-  return [&analysis, &policy, actions](int s, std::span<double> row) {
+  return [&analysis, policy, actions](int s, std::span<double> row) {
     const int slot = analysis.transient_slot[s];
     std::copy(policy.begin() + static_cast<long long>(slot) * actions,
               policy.begin() + static_cast<long long>(slot + 1) * actions, row.begin());

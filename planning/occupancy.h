@@ -44,7 +44,12 @@ OccupancyMeasure OccupancyFromVisits(const MarkovGame& game, const ReachAvoidAna
 
 // Row function of a dense policy over transient slots (layout j * |A| + a).
 PolicyRowFn DenseRows(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                      const std::vector<double>& policy);
+                      std::span<const double> policy);
+
+// Expected visits y_j of the transient slots under `policy` (sparse solve of
+// (I - P_pi^T) y = e_{s0}); the row function is called from `threads` threads.
+std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                    const PolicyRowFn& policy, int threads = 0);
 
 struct PolicyMetrics {
   double reach_avoid = 0.0;              // v_full: P(reach T before the avoid set)

@@ -6,6 +6,8 @@
 
 #include "planning/internal/linear_solve.h"
 #include "planning/internal/parallel.h"
+#include "planning/internal/transient_chain.h"
+#include "planning/occupancy.h"
 #include "planning/transition_kernel.h"
 
 namespace hush {
@@ -61,50 +63,11 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   });
 }
 
-// P_pi restricted to transient slots.
-internal::SparseRowMatrix TransientChain(const MarkovGame& game,
-                                         const ReachAvoidAnalysis& analysis,
-                                         std::span<const double> policy, int threads) {
-  const int actions = game.num_joint_actions();
-  const long long n = static_cast<long long>(analysis.transient.size());
-  std::vector<Eigen::Triplet<double>> triplets;
-  std::vector<std::vector<Eigen::Triplet<double>>> per_state(n);
-  internal::ParallelFor(n, threads, kStatesPerThread, [&](long long begin, long long end) {
-    TransitionKernel kernel(game);
-    std::vector<double> next;
-    for (long long j = begin; j < end; ++j) {
-      kernel.Bind(analysis.transient[j]);
-      next.resize(kernel.num_successors());
-      kernel.PushForward(policy.subspan(j * actions, actions), next);
-      for (int k = 0; k < kernel.num_successors(); ++k) {
-        const int slot = analysis.transient_slot[kernel.successors()[k]];
-        if (slot >= 0 && next[k] != 0.0) per_state[j].emplace_back(j, slot, next[k]);
-      }
-    }
-  });
-  size_t total = 0;
-  for (const auto& row : per_state) total += row.size();
-  triplets.reserve(total);
-  for (const auto& row : per_state) triplets.insert(triplets.end(), row.begin(), row.end());
-  internal::SparseRowMatrix chain(n, n);
-  chain.setFromTriplets(triplets.begin(), triplets.end());
-  return chain;
-}
-
 }  // namespace
 
 std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                     std::span<const double> policy, int threads) {
-  const long long n = static_cast<long long>(analysis.transient.size());
-  std::vector<double> visits(n, 0.0);
-  if (n == 0) return visits;
-  const internal::SparseRowMatrix chain = TransientChain(game, analysis, policy, threads);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  rhs[analysis.transient_slot[game.initial_state()]] = 1.0;
-  Eigen::VectorXd y;
-  internal::SolveTransient(chain, /*transpose=*/true, rhs, y);
-  for (long long j = 0; j < n; ++j) visits[j] = y[j];
-  return visits;
+  return TransientVisits(game, analysis, DenseRows(game, analysis, policy), threads);
 }
 
 ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -154,7 +117,8 @@ ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysi
     }
     // Newton step: evaluate the softmax policy exactly,
     // (I - P_pi) V = sum_a pi (c - w log pi).
-    const internal::SparseRowMatrix chain = TransientChain(game, analysis, policy, options.threads);
+    const internal::SparseRowMatrix chain =
+        internal::TransientChain(game, analysis, DenseRows(game, analysis, policy), options.threads);
     Eigen::VectorXd gain(n);
     for (long long j = 0; j < n; ++j) {
       double g = 0.0;

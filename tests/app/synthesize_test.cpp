@@ -18,7 +18,6 @@ namespace {
 // on it. Shares no code with occupancy.cpp or policy.cpp.
 double IndependentReachAvoid(const MarkovGame& game, const std::filesystem::path& csv) {
   const int states = game.num_joint_states();
-  const int actions = game.num_joint_actions();
   std::vector<std::map<int, double>> policy(states);
   std::ifstream in(csv);
   std::string line;
@@ -63,7 +62,6 @@ double IndependentReachAvoid(const MarkovGame& game, const std::filesystem::path
     value.swap(next);
     if (change < 1e-15) break;
   }
-  (void)actions;
   return value[game.initial_state()];
 }
 
