@@ -12,6 +12,7 @@ add_library(hush_planning
   ccp.cpp
   execution.cpp
   internal/linear_solve.cpp
+  internal/transient_chain.cpp
 )
 target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})
 # Eigen is PUBLIC: internal headers used by tests expose Eigen sparse types.

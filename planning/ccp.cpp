@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace hush {
 
@@ -25,20 +26,21 @@ double ExpectedLengthOf(const ProgramSolution& solution, const TransientTables& 
   return length;
 }
 
+constexpr int kTrialSteps = 30;
+
 bool Usable(const ProgramSolution& s) {
   return s.status == SolveStatus::kConverged && !s.visits.empty();
 }
 
 // Soft solve of the program with length cost shifted by lambda.
-ProgramSolution SolveShifted(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                             const TransientTables& tables, std::span<const double> reward,
-                             double weight, double lambda, const ProgramSolution* warm,
-                             const SoftBellmanOptions& options) {
+ProgramSolution SolveShifted(SoftBellmanSolver& solver, const TransientTables& tables,
+                             std::span<const double> reward, double weight, double lambda,
+                             const ProgramSolution* warm, int max_steps = -1) {
   std::vector<double> shifted(reward.begin(), reward.end());
   for (size_t k = 0; k < shifted.size(); ++k) shifted[k] -= lambda * tables.step_length[k];
   const std::vector<double>* warm_value =
       warm != nullptr && !warm->value.empty() ? &warm->value : nullptr;
-  ProgramSolution solution = SolveSoftBellman(game, analysis, shifted, weight, warm_value, options);
+  ProgramSolution solution = solver.Solve(shifted, weight, warm_value, max_steps);
   // Report the objective of the original program: add back lambda * l.
   if (Usable(solution)) solution.objective += lambda * ExpectedLengthOf(solution, tables);
   return solution;
@@ -50,11 +52,18 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
                                    const TransientTables& tables, std::span<const double> reward,
                                    double weight, std::optional<double> max_length,
                                    SubproblemSolver solver, const ProgramSolution* warm,
-                                   const CcpOptions& options, double* multiplier) {
+                                   const CcpOptions& options, double* multiplier,
+                                   SoftBellmanSolver* soft_solver) {
   if (multiplier) *multiplier = 0.0;
   if (solver == SubproblemSolver::kIpopt) {
     return SolveWithIpopt(game, analysis, tables, reward, weight, max_length, warm, options.ipopt);
   }
+  std::unique_ptr<SoftBellmanSolver> own;
+  if (soft_solver == nullptr) {
+    own = std::make_unique<SoftBellmanSolver>(game, analysis, options.soft);
+    soft_solver = own.get();
+  }
+  SoftBellmanSolver& soft = *soft_solver;
   const auto started = std::chrono::steady_clock::now();
   auto finish = [&](ProgramSolution s, int solves, double lambda) {
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -64,8 +73,7 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
   };
 
   // Without a binding cap the multiplier is zero.
-  ProgramSolution free = SolveShifted(game, analysis, tables, reward, weight, 0.0, warm,
-                                      options.soft);
+  ProgramSolution free = SolveShifted(soft, tables, reward, weight, 0.0, warm);
   if (!max_length) return finish(std::move(free), 1, 0.0);
   const double cap = *max_length;
   if (Usable(free) && ExpectedLengthOf(free, tables) <= cap) return finish(std::move(free), 1, 0.0);
@@ -74,56 +82,50 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
   double top = 0.0;
   for (double c : reward) top = std::max(top, c);
   double hi = top + weight * std::log(static_cast<double>(tables.num_actions)) + 1.0;
-  ProgramSolution high = SolveShifted(game, analysis, tables, reward, weight, hi, warm,
-                                      options.soft);
+  ProgramSolution high = SolveShifted(soft, tables, reward, weight, hi, warm);
   int solves = 2;
   while (!(Usable(high) && ExpectedLengthOf(high, tables) <= cap) && solves < 60) {
     hi *= 2.0;
-    high = SolveShifted(game, analysis, tables, reward, weight, hi, &high, options.soft);
+    high = SolveShifted(soft, tables, reward, weight, hi, &high);
     ++solves;
   }
   if (!Usable(high)) return finish(std::move(high), solves, hi);
 
-  // Illinois (safeguarded regula falsi) on f(lambda) = l(lambda) - cap, which
-  // decreases in lambda; a diverged trial counts as f = +inf and bisects.
+  // Illinois (safeguarded regula falsi) on g(lambda) = 1/cap - 1/l(lambda),
+  // which decreases in lambda and stays finite where the program is unbounded
+  // (l = inf there, g = 1/cap), so no trial is wasted on blind bisection.
+  auto gap = [&](const ProgramSolution& s) {
+    return Usable(s) ? 1.0 / cap - 1.0 / ExpectedLengthOf(s, tables) : 1.0 / cap;
+  };
   double lo = 0.0;
-  double f_lo = Usable(free) ? ExpectedLengthOf(free, tables) - cap
-                             : std::numeric_limits<double>::infinity();
-  double f_hi = ExpectedLengthOf(high, tables) - cap;
+  double g_lo = gap(free);
+  double g_hi = gap(high);
   ProgramSolution best = high;
   int side = 0;
   for (int round = 0; round < 100; ++round) {
-    double trial;
-    if (std::isfinite(f_lo)) {
-      trial = hi - f_hi * (hi - lo) / (f_hi - f_lo);
-      if (!(trial > lo && trial < hi)) trial = 0.5 * (lo + hi);
-    } else {
-      trial = 0.5 * (lo + hi);
-    }
-    ProgramSolution attempt = SolveShifted(game, analysis, tables, reward, weight, trial, &best,
-                                           options.soft);
+    double trial = hi - g_hi * (hi - lo) / (g_hi - g_lo);
+    if (!(trial > lo && trial < hi)) trial = 0.5 * (lo + hi);
+    // Near the critical multiplier l grows without bound and Newton slows
+    // down; a trial that has not converged after kTrialSteps counts as too long.
+    ProgramSolution attempt =
+        SolveShifted(soft, tables, reward, weight, trial, &best, kTrialSteps);
     ++solves;
-    if (!Usable(attempt)) {
-      lo = trial;
-      f_lo = std::numeric_limits<double>::infinity();
-      continue;
-    }
-    const double f = ExpectedLengthOf(attempt, tables) - cap;
-    if (std::abs(f) <= 1e-10 * cap) {
+    const double g = gap(attempt);
+    if (Usable(attempt) && std::abs(ExpectedLengthOf(attempt, tables) - cap) <= 1e-10 * cap) {
       best = std::move(attempt);
       hi = trial;
       break;
     }
-    if (f > 0.0) {
+    if (g > 0.0) {
       lo = trial;
-      f_lo = f;
-      if (side == -1 && std::isfinite(f_hi)) f_hi *= 0.5;
+      g_lo = g;
+      if (side == -1) g_hi *= 0.5;
       side = -1;
     } else {
       hi = trial;
-      f_hi = f;
+      g_hi = g;
       best = std::move(attempt);
-      if (side == 1 && std::isfinite(f_lo)) f_lo *= 0.5;
+      if (side == 1) g_lo *= 0.5;
       side = 1;
     }
     if (hi - lo <= 1e-14 * std::max(1.0, hi)) break;
@@ -133,7 +135,7 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
 
 ProgramSolution SolveInitialGuess(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                   const TransientTables& tables, const CcpOptions& options,
-                                  double* multiplier) {
+                                  double* multiplier, SoftBellmanSolver* soft_solver) {
   // c = reach * P(T) - length * step_length + entropy * H(T(s, a, .)).
   const InitialGuessOptions& guess = options.initial_guess;
   std::vector<double> reward(tables.step_length.size());
@@ -143,19 +145,27 @@ ProgramSolution SolveInitialGuess(const MarkovGame& game, const ReachAvoidAnalys
                 guess.entropy_weight * tables.transition_entropy[k];
   }
   return SolveCappedProgram(game, analysis, tables, reward, guess.entropy_weight,
-                            guess.max_length, options.solver, nullptr, options, multiplier);
+                            guess.max_length, options.solver, nullptr, options, multiplier,
+                            soft_solver);
 }
 
 std::vector<double> LinearizedReward(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                      const TransientTables& tables,
                                      const std::vector<double>& policy,
                                      const std::vector<double>& visits, const CcpOptions& options) {
+  const PolicyRowFn rows = DenseRows(game, analysis, policy);
+  const OccupancyMeasure occupancy = OccupancyFromVisits(game, analysis, rows, visits);
+  return LinearizedReward(game, analysis, tables, LocalOccupancies(game, analysis, rows, occupancy),
+                          options);
+}
+
+std::vector<double> LinearizedReward(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     const TransientTables& tables,
+                                     const std::vector<std::vector<double>>& local,
+                                     const CcpOptions& options) {
   const int agents = game.num_agents();
   const int actions = game.num_joint_actions();
   const double beta = options.correlation_weight;
-  const PolicyRowFn rows = DenseRows(game, analysis, policy);
-  const OccupancyMeasure occupancy = OccupancyFromVisits(game, analysis, rows, visits);
-  const auto local = LocalOccupancies(game, analysis, rows, occupancy);
 
   // log pi_i(a^i | s^i), the end action last; floored so that exp stays finite.
   constexpr double kFloor = 1e-300;
@@ -217,6 +227,9 @@ MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
                                             const std::function<void(const CcpIterate&)>& progress) {
   const auto started = std::chrono::steady_clock::now();
   MinDependencyResult result;
+  // Local occupancies of the last iterate: C-bar of the trace row and the
+  // linearization point of the next subproblem.
+  std::vector<std::vector<double>> local;
   auto record = [&](int iteration, const ProgramSolution& solution, double multiplier) {
     CcpIterate row;
     row.iteration = iteration;
@@ -227,7 +240,10 @@ MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
     row.subproblem_objective = solution.objective;
     row.length_multiplier = multiplier;
     if (Usable(solution)) {
-      const PolicyMetrics m = EvaluateDense(game, analysis, solution.policy, solution.visits);
+      const PolicyRowFn rows = DenseRows(game, analysis, solution.policy);
+      const OccupancyMeasure occupancy = OccupancyFromVisits(game, analysis, rows, solution.visits);
+      local = LocalOccupancies(game, analysis, rows, occupancy);
+      const PolicyMetrics m = EvaluatePolicy(game, analysis, rows, occupancy, local);
       row.total_correlation_bound = m.total_correlation_bound;
       row.reach_avoid = m.reach_avoid;
       row.expected_length = m.expected_length;
@@ -246,17 +262,18 @@ MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
     return result;
   }
   double multiplier = 0.0;
-  ProgramSolution current = SolveInitialGuess(game, analysis, tables, options, &multiplier);
+  SoftBellmanSolver soft(game, analysis, options.soft);
+  ProgramSolution current = SolveInitialGuess(game, analysis, tables, options, &multiplier, &soft);
   if (!record(0, current, multiplier)) {
     result.failure = std::string("initial guess: ") + ToString(current.status) + " " +
                      current.message;
   } else {
     for (int k = 1; k <= options.iterations; ++k) {
-      const std::vector<double> reward =
-          LinearizedReward(game, analysis, tables, current.policy, current.visits, options);
+      const std::vector<double> reward = LinearizedReward(game, analysis, tables, local, options);
       ProgramSolution next =
           SolveCappedProgram(game, analysis, tables, reward, options.correlation_weight,
-                             options.max_length, options.solver, &current, options, &multiplier);
+                             options.max_length, options.solver, &current, options, &multiplier,
+                             &soft);
       if (!record(k, next, multiplier)) {
         result.failure = "CCP iteration " + std::to_string(k) + ": " + ToString(next.status) +
                          " " + next.message;

@@ -73,18 +73,26 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
                                    const TransientTables& tables, std::span<const double> reward,
                                    double weight, std::optional<double> max_length,
                                    SubproblemSolver solver, const ProgramSolution* warm,
-                                   const CcpOptions& options, double* multiplier);
+                                   const CcpOptions& options, double* multiplier,
+                                   SoftBellmanSolver* soft_solver = nullptr);
 
 // The entropy-regularized initial guess.
 ProgramSolution SolveInitialGuess(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                   const TransientTables& tables, const CcpOptions& options,
-                                  double* multiplier = nullptr);
+                                  double* multiplier = nullptr,
+                                  SoftBellmanSolver* soft_solver = nullptr);
 
 // Reward c(j, a) of the CCP subproblem linearized at (policy, visits).
 std::vector<double> LinearizedReward(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                      const TransientTables& tables,
                                      const std::vector<double>& policy,
                                      const std::vector<double>& visits, const CcpOptions& options);
+// The same from the local occupancies x_i of the linearization point
+// (LocalOccupancies layout).
+std::vector<double> LinearizedReward(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     const TransientTables& tables,
+                                     const std::vector<std::vector<double>>& local,
+                                     const CcpOptions& options);
 
 // Metrics of a dense policy with known transient visits.
 PolicyMetrics EvaluateDense(const MarkovGame& game, const ReachAvoidAnalysis& analysis,

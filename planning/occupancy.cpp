@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "planning/internal/linear_solve.h"
-#include "planning/internal/parallel.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/transition_kernel.h"
 
@@ -19,53 +18,11 @@ PolicyRowFn RowsOf(const Policy& policy) {
   };
 }
 
-namespace internal {
-
-SparseRowMatrix TransientChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                               const PolicyRowFn& policy, int threads) {
-  const long long n = static_cast<long long>(analysis.transient.size());
-  std::vector<std::vector<Eigen::Triplet<double>>> per_state(n);
-  ParallelFor(n, threads, 256, [&](long long begin, long long end) {
-    TransitionKernel kernel(game);
-    std::vector<double> row(game.num_joint_actions());
-    std::vector<double> next;
-    for (long long j = begin; j < end; ++j) {
-      const int s = analysis.transient[j];
-      policy(s, row);
-      kernel.Bind(s);
-      next.resize(kernel.num_successors());
-      kernel.PushForward(row, next);
-      for (int k = 0; k < kernel.num_successors(); ++k) {
-        const int slot = analysis.transient_slot[kernel.successors()[k]];
-        if (slot >= 0 && next[k] != 0.0) per_state[j].emplace_back(j, slot, next[k]);
-      }
-    }
-  });
-  std::vector<Eigen::Triplet<double>> triplets;
-  size_t total = 0;
-  for (const auto& row : per_state) total += row.size();
-  triplets.reserve(total);
-  for (const auto& row : per_state) triplets.insert(triplets.end(), row.begin(), row.end());
-  SparseRowMatrix chain(n, n);
-  chain.setFromTriplets(triplets.begin(), triplets.end());
-  return chain;
-}
-
-}  // namespace internal
-
 std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                     const PolicyRowFn& policy, int threads) {
-  const long long n = static_cast<long long>(analysis.transient.size());
-  std::vector<double> visits(n, 0.0);
-  if (n == 0 || !analysis.IsTransient(game.initial_state())) return visits;
-  // (I - P^T) y = e_{s0}
-  const internal::SparseRowMatrix chain = internal::TransientChain(game, analysis, policy, threads);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  rhs[analysis.transient_slot[game.initial_state()]] = 1.0;
-  Eigen::VectorXd y;
-  internal::SolveTransient(chain, /*transpose=*/true, rhs, y);
-  for (long long j = 0; j < n; ++j) visits[j] = y[j];
-  return visits;
+  internal::TransientChainSolver chain(game, analysis);
+  chain.SetPolicy(policy, threads);
+  return chain.Visits();
 }
 
 OccupancyMeasure ComputeOccupancy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -150,13 +107,19 @@ double LocalPolicyEntropySum(const std::vector<std::vector<double>>& local_occup
 
 PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                              const PolicyRowFn& policy, const OccupancyMeasure& occupancy) {
+  return EvaluatePolicy(game, analysis, policy, occupancy,
+                        LocalOccupancies(game, analysis, policy, occupancy));
+}
+
+PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const PolicyRowFn& policy, const OccupancyMeasure& occupancy,
+                             const std::vector<std::vector<double>>& local) {
   PolicyMetrics metrics;
   for (int s : analysis.transient) metrics.expected_length += occupancy.state_visits[s];
   for (int s : analysis.absorbing) {
     metrics.expected_length += occupancy.state_visits[s];
     if (game.IsTarget(s)) metrics.reach_avoid += occupancy.state_visits[s];
   }
-  const auto local = LocalOccupancies(game, analysis, policy, occupancy);
   metrics.total_correlation_bound = LocalPolicyEntropySum(local, game) -
                                     JointPolicyEntropy(game, analysis, policy, occupancy);
   return metrics;

@@ -61,6 +61,10 @@ PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& a
                              const PolicyRowFn& policy, const OccupancyMeasure& occupancy);
 PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                              const Policy& policy);
+// With the local occupancies already computed (LocalOccupancies of the same).
+PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const PolicyRowFn& policy, const OccupancyMeasure& occupancy,
+                             const std::vector<std::vector<double>>& local);
 
 // Joint policy entropy sum_{s transient, a} x log(y / x), nats.
 double JointPolicyEntropy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,

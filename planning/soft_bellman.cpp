@@ -26,16 +26,20 @@ namespace {
 
 constexpr long long kStatesPerThread = 256;
 
-// Q(j, a) = c(j, a) + sum_{s' transient} T(s_j, a, s') V(s'), then the soft
-// maximum per state: backup[j] = w log sum_a exp(Q / w), policy = softmax(Q / w).
+// Q(j, a) = c(j, a) + E_a with E_a = sum_{s' transient} T(s_j, a, s') V(s'),
+// then the soft maximum per state: backup[j] = w log sum_a exp(Q / w), policy =
+// softmax(Q / w), and the one-step gain of that policy, sum_a pi (c - w log pi)
+// = backup[j] - sum_a pi E_a (since w log pi = Q - backup): no logarithms.
 void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                 std::span<const double> reward, double weight, const std::vector<double>& value,
-                std::vector<double>& backup, std::vector<double>& policy, int threads) {
+                std::vector<double>& backup, std::vector<double>& policy,
+                Eigen::VectorXd& gain, int threads) {
   const int actions = game.num_joint_actions();
   const long long n = static_cast<long long>(analysis.transient.size());
   internal::ParallelFor(n, threads, kStatesPerThread, [&](long long begin, long long end) {
     TransitionKernel kernel(game);
     std::vector<double> next_values;
+    std::vector<double> expected(actions);
     for (long long j = begin; j < end; ++j) {
       kernel.Bind(analysis.transient[j]);
       next_values.resize(kernel.num_successors());
@@ -44,21 +48,24 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
         next_values[k] = slot >= 0 ? value[slot] : 0.0;
       }
       double* q = policy.data() + j * actions;
-      kernel.PullBack(next_values, std::span<double>(q, actions));
+      kernel.PullBack(next_values, expected);
       const double* c = reward.data() + j * actions;
       double top = -std::numeric_limits<double>::infinity();
       for (int a = 0; a < actions; ++a) {
-        q[a] += c[a];
+        q[a] = c[a] + expected[a];
         top = std::max(top, q[a]);
       }
       double sum = 0.0;
+      double weighted = 0.0;
       for (int a = 0; a < actions; ++a) {
         q[a] = std::exp((q[a] - top) / weight);
         sum += q[a];
+        weighted += q[a] * expected[a];
       }
       const double inverse = 1.0 / sum;
       for (int a = 0; a < actions; ++a) q[a] *= inverse;
       backup[j] = top + weight * std::log(sum);
+      gain[j] = backup[j] - weighted * inverse;
     }
   });
 }
@@ -70,10 +77,29 @@ std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnal
   return TransientVisits(game, analysis, DenseRows(game, analysis, policy), threads);
 }
 
+SoftBellmanSolver::SoftBellmanSolver(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     const SoftBellmanOptions& options)
+    : game_(game),
+      analysis_(analysis),
+      options_(options),
+      chain_(std::make_unique<internal::TransientChainSolver>(game, analysis)) {}
+
+SoftBellmanSolver::~SoftBellmanSolver() = default;
+
 ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                  std::span<const double> reward, double weight,
                                  const std::vector<double>* warm_value,
                                  const SoftBellmanOptions& options) {
+  SoftBellmanSolver solver(game, analysis, options);
+  return solver.Solve(reward, weight, warm_value);
+}
+
+ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double weight,
+                                         const std::vector<double>* warm_value,
+                                         int max_newton_steps) {
+  const MarkovGame& game = game_;
+  const ReachAvoidAnalysis& analysis = analysis_;
+  const SoftBellmanOptions& options = options_;
   const auto started = std::chrono::steady_clock::now();
   ProgramSolution solution;
   const int actions = game.num_joint_actions();
@@ -90,9 +116,10 @@ ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysi
   std::vector<double> backup(n);
   std::vector<double> policy(static_cast<size_t>(n) * actions);
   Eigen::VectorXd evaluated(n);
+  Eigen::VectorXd gain(n);
 
   for (int step = 0;; ++step) {
-    SoftBackup(game, analysis, reward, weight, value, backup, policy, options.threads);
+    SoftBackup(game, analysis, reward, weight, value, backup, policy, gain, options.threads);
     double residual = 0.0;
     bool finite = true;
     for (long long j = 0; j < n; ++j) {
@@ -110,26 +137,18 @@ ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysi
       solution.status = SolveStatus::kConverged;
       break;
     }
-    if (step >= options.max_newton_steps) {
+    if (step >= (max_newton_steps >= 0 ? max_newton_steps : options.max_newton_steps)) {
       solution.status = SolveStatus::kIterationLimit;
       solution.message = "Bellman residual " + std::to_string(residual);
       break;
     }
     // Newton step: evaluate the softmax policy exactly,
     // (I - P_pi) V = sum_a pi (c - w log pi).
-    const internal::SparseRowMatrix chain =
-        internal::TransientChain(game, analysis, DenseRows(game, analysis, policy), options.threads);
-    Eigen::VectorXd gain(n);
-    for (long long j = 0; j < n; ++j) {
-      double g = 0.0;
-      for (int a = 0; a < actions; ++a) {
-        const double p = policy[j * actions + a];
-        if (p > 0.0) g += p * (reward[j * actions + a] - weight * std::log(p));
-      }
-      gain[j] = g;
-    }
+    chain_->SetPolicy(DenseRows(game, analysis, policy), options.threads);
     for (long long j = 0; j < n; ++j) evaluated[j] = value[j];
-    internal::SolveTransient(chain, /*transpose=*/false, gain, evaluated);
+    // Inexact Newton: the evaluation only needs to be well below the current
+    // Bellman residual; the stopping rule above is on the residual itself.
+    chain_->Solve(/*transpose=*/false, gain, evaluated, 1e-3 * residual);
     bool bounded = true;
     for (long long j = 0; j < n; ++j) {
       bounded = bounded && std::isfinite(evaluated[j]) &&
@@ -146,17 +165,11 @@ ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysi
   solution.policy = std::move(policy);
   solution.value = value;
   if (solution.status == SolveStatus::kConverged || solution.status == SolveStatus::kIterationLimit) {
-    solution.visits = TransientVisits(game, analysis, solution.policy, options.threads);
-    // Primal objective of the returned policy: sum x (c - w log pi).
+    chain_->SetPolicy(DenseRows(game, analysis, solution.policy), options.threads);
+    solution.visits = chain_->Visits();
+    // Primal objective of the returned policy: sum_j y_j sum_a pi (c - w log pi).
     double objective = 0.0;
-    for (long long j = 0; j < n; ++j) {
-      for (int a = 0; a < actions; ++a) {
-        const double p = solution.policy[j * actions + a];
-        if (p > 0.0) {
-          objective += solution.visits[j] * p * (reward[j * actions + a] - weight * std::log(p));
-        }
-      }
-    }
+    for (long long j = 0; j < n; ++j) objective += solution.visits[j] * gain[j];
     solution.objective = objective;
   }
   solution.seconds =

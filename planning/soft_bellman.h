@@ -5,6 +5,7 @@
 // The fast path of the CCP (DESIGN.md); the Ipopt path is its reference.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -36,6 +37,32 @@ struct SoftBellmanOptions {
   int threads = 0;                    // 0: all hardware threads
 };
 
+namespace internal {
+class TransientChainSolver;
+}
+
+// Solves a sequence of programs on one game, keeping the chain's sparsity
+// pattern and factorization between them (the CCP solves 100+ in a row).
+class SoftBellmanSolver {
+ public:
+  SoftBellmanSolver(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                    const SoftBellmanOptions& options = {});
+  ~SoftBellmanSolver();
+  // reward: c(j, a) over transient slots; weight: w > 0; warm_value (per
+  // transient slot) seeds the iteration; max_newton_steps >= 0 overrides the
+  // option of that name.
+  ProgramSolution Solve(std::span<const double> reward, double weight,
+                        const std::vector<double>* warm_value, int max_newton_steps = -1);
+  const SoftBellmanOptions& options() const { return options_; }
+
+ private:
+  const MarkovGame& game_;
+  const ReachAvoidAnalysis& analysis_;
+  SoftBellmanOptions options_;
+  std::unique_ptr<internal::TransientChainSolver> chain_;
+};
+
+// One program with a solver of its own.
 // reward: c(j, a) over transient slots; weight: w >= 0. warm_value (per
 // transient slot) seeds the iteration, e.g. from the previous CCP iteration.
 ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysis& analysis,

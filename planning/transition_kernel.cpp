@@ -7,18 +7,32 @@ namespace {
 
 // out[o][j][i] = sum_l matrix(j, l) * in[o][l][i], where matrix(j, l) is
 // m[j * cols + l] or, transposed, m[l * cols + j].
+template <bool kTransposed>
 void ContractAxis(const double* in, double* out, int outer, int from, int inner, int to,
-                  const double* m, bool transposed, int cols) {
+                  const double* m, int cols) {
+  std::fill(out, out + static_cast<size_t>(outer) * to * inner, 0.0);
+  if (inner == 1) {
+    // The last axis: one small matrix-vector product per outer index.
+    for (int o = 0; o < outer; ++o) {
+      const double* src = in + static_cast<size_t>(o) * from;
+      double* dst = out + static_cast<size_t>(o) * to;
+      for (int l = 0; l < from; ++l) {
+        const double x = src[l];
+        if (x == 0.0) continue;
+        for (int j = 0; j < to; ++j) dst[j] += (kTransposed ? m[l * cols + j] : m[j * cols + l]) * x;
+      }
+    }
+    return;
+  }
   for (int o = 0; o < outer; ++o) {
     const double* src = in + static_cast<size_t>(o) * from * inner;
     double* dst = out + static_cast<size_t>(o) * to * inner;
-    std::fill(dst, dst + static_cast<size_t>(to) * inner, 0.0);
-    for (int j = 0; j < to; ++j) {
-      double* dst_row = dst + static_cast<size_t>(j) * inner;
-      for (int l = 0; l < from; ++l) {
-        const double w = transposed ? m[l * cols + j] : m[j * cols + l];
+    for (int l = 0; l < from; ++l) {
+      const double* src_row = src + static_cast<size_t>(l) * inner;
+      for (int j = 0; j < to; ++j) {
+        const double w = kTransposed ? m[l * cols + j] : m[j * cols + l];
         if (w == 0.0) continue;
-        const double* src_row = src + static_cast<size_t>(l) * inner;
+        double* dst_row = dst + static_cast<size_t>(j) * inner;
         for (int i = 0; i < inner; ++i) dst_row[i] += w * src_row[i];
       }
     }
@@ -31,7 +45,8 @@ TransitionKernel::TransitionKernel(const MarkovGame& game)
     : game_(game),
       locals_(game.num_agents()),
       neighbour_count_(game.num_agents()),
-      blocks_(game.num_agents()) {}
+      blocks_(game.num_agents()),
+      dims_(game.num_agents()) {}
 
 void TransitionKernel::Bind(int joint_state) {
   const int n = game_.num_agents();
@@ -43,22 +58,27 @@ void TransitionKernel::Bind(int joint_state) {
     total *= neighbour_count_[i];
   }
   // Successor joint indices in odometer order, agent 0 most significant.
-  successors_.assign(total, 0);
-  int period = 1;
-  for (int i = n - 1; i >= 0; --i) {
+  // Built agent by agent: each step repeats the prefix for every neighbour.
+  successors_.resize(total);
+  successors_[0] = 0;
+  int filled = 1;
+  for (int i = 0; i < n; ++i) {
     const auto around = game_.agent(i).Neighbours(locals_[i]);
-    const int count = neighbour_count_[i];
-    for (int k = 0; k < total; ++k) {
-      successors_[k] += around[(k / period) % count] * game_.state_stride(i);
+    const int stride = game_.state_stride(i);
+    for (int k = filled - 1; k >= 0; --k) {
+      const int base = successors_[k];
+      for (int m = neighbour_count_[i] - 1; m >= 0; --m) {
+        successors_[k * neighbour_count_[i] + m] = base + around[m] * stride;
+      }
     }
-    period *= count;
+    filled *= neighbour_count_[i];
   }
 }
 
 void TransitionKernel::PushForward(std::span<const double> action_weights, std::span<double> out) {
   const int n = game_.num_agents();
   // Axis i moves from actions A_i to neighbour slots L_i, one agent at a time.
-  std::vector<int> dims(n);
+  std::vector<int>& dims = dims_;
   for (int i = 0; i < n; ++i) dims[i] = game_.agent(i).num_actions();
   buffer_a_.assign(action_weights.begin(), action_weights.end());
   for (int k = 0; k < n; ++k) {
@@ -68,8 +88,8 @@ void TransitionKernel::PushForward(std::span<const double> action_weights, std::
     const int from = dims[k];
     const int to = neighbour_count_[k];
     buffer_b_.resize(static_cast<size_t>(outer) * to * inner);
-    ContractAxis(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to, blocks_[k].data(),
-                 /*transposed=*/true, to);
+    ContractAxis<true>(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to,
+                       blocks_[k].data(), to);
     dims[k] = to;
     buffer_a_.swap(buffer_b_);
   }
@@ -79,7 +99,8 @@ void TransitionKernel::PushForward(std::span<const double> action_weights, std::
 void TransitionKernel::PullBack(std::span<const double> successor_values, std::span<double> out) {
   const int n = game_.num_agents();
   // Axis i moves from neighbour slots L_i to actions A_i, one agent at a time.
-  std::vector<int> dims(neighbour_count_);
+  std::vector<int>& dims = dims_;
+  std::copy(neighbour_count_.begin(), neighbour_count_.end(), dims.begin());
   buffer_a_.assign(successor_values.begin(), successor_values.end());
   for (int k = 0; k < n; ++k) {
     int outer = 1, inner = 1;
@@ -88,8 +109,8 @@ void TransitionKernel::PullBack(std::span<const double> successor_values, std::s
     const int from = dims[k];
     const int to = game_.agent(k).num_actions();
     buffer_b_.resize(static_cast<size_t>(outer) * to * inner);
-    ContractAxis(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to, blocks_[k].data(),
-                 /*transposed=*/false, from);
+    ContractAxis<false>(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to,
+                        blocks_[k].data(), from);
     dims[k] = to;
     buffer_a_.swap(buffer_b_);
   }

@@ -33,6 +33,7 @@ class TransitionKernel {
   std::vector<int> successors_;
   std::vector<double> buffer_a_;
   std::vector<double> buffer_b_;
+  std::vector<int> dims_;
 };
 
 }  // namespace hush
