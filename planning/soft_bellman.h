@@ -31,7 +31,9 @@ struct ProgramSolution {
 };
 
 struct SoftBellmanOptions {
-  double residual_tolerance = 1e-12;  // max |TV - V| relative to max(1, |V(s0)|)
+  // max |TV - V| relative to max(1, |V(s0)|); the objective error is at most
+  // this times the expected length, so 1e-11 keeps it below 1e-9 for l < 100.
+  double residual_tolerance = 1e-11;
   int max_newton_steps = 200;
   double divergence_value = 1e9;      // |V| above this: the program is unbounded
   int threads = 0;                    // 0: all hardware threads

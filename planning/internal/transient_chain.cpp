@@ -145,7 +145,7 @@ std::vector<double> TransientChainSolver::Visits() {
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_);
   rhs[analysis_.transient_slot[game_.initial_state()]] = 1.0;
   Eigen::VectorXd y = rhs;
-  Solve(/*transpose=*/true, rhs, y);
+  Solve(/*transpose=*/true, rhs, y, 1e-12);
   for (long long j = 0; j < n_; ++j) visits[j] = y[j];
   return visits;
 }
