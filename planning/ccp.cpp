@@ -26,7 +26,7 @@ double ExpectedLengthOf(const ProgramSolution& solution, const TransientTables& 
   return length;
 }
 
-constexpr int kTrialSteps = 30;
+constexpr int kTrialSteps = 12;
 
 bool Usable(const ProgramSolution& s) {
   return s.status == SolveStatus::kConverged && !s.visits.empty();
@@ -73,8 +73,10 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
   };
 
   // Without a binding cap the multiplier is zero.
-  ProgramSolution free = SolveShifted(soft, tables, reward, weight, 0.0, warm);
-  if (!max_length) return finish(std::move(free), 1, 0.0);
+  if (!max_length) {
+    return finish(SolveShifted(soft, tables, reward, weight, 0.0, warm), 1, 0.0);
+  }
+  ProgramSolution free = SolveShifted(soft, tables, reward, weight, 0.0, warm, kTrialSteps);
   const double cap = *max_length;
   if (Usable(free) && ExpectedLengthOf(free, tables) <= cap) return finish(std::move(free), 1, 0.0);
 
@@ -106,7 +108,8 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
     double trial = hi - g_hi * (hi - lo) / (g_hi - g_lo);
     if (!(trial > lo && trial < hi)) trial = 0.5 * (lo + hi);
     // Near the critical multiplier l grows without bound and Newton slows
-    // down; a trial that has not converged after kTrialSteps counts as too long.
+    // down; a trial that has not converged after kTrialSteps counts as too
+    // long. The answer is always a converged solution with l <= cap.
     ProgramSolution attempt =
         SolveShifted(soft, tables, reward, weight, trial, &best, kTrialSteps);
     ++solves;

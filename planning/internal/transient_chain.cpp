@@ -1,6 +1,7 @@
 #include "planning/internal/transient_chain.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,13 +11,6 @@
 #include "planning/transition_kernel.h"
 
 namespace hush::internal {
-namespace {
-
-// Systems up to this size are factorized exactly (and the LU reused).
-constexpr long long kDirectLimit = 6000;
-constexpr int kMaxRefinements = 8;
-
-}  // namespace
 
 TransientChainSolver::TransientChainSolver(const MarkovGame& game,
                                            const ReachAvoidAnalysis& analysis)
@@ -87,7 +81,10 @@ void TransientChainSolver::Factorize() {
     lu_ = std::make_unique<Eigen::SparseLU<Eigen::SparseMatrix<double>>>();
     lu_->analyzePattern(system_);
   }
+  const auto started = std::chrono::steady_clock::now();
   lu_->factorize(system_);
+  factor_seconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (lu_->info() != Eigen::Success) {
     std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
     std::abort();
@@ -98,14 +95,7 @@ void TransientChainSolver::Factorize() {
 
 void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
-  if (n_ > kDirectLimit) {
-    // Large chains: preconditioned BiCGSTAB (linear_solve.h) on the current matrix.
-    Eigen::SparseMatrix<double> identity(n_, n_);
-    identity.setIdentity();
-    SolveTransient(SparseRowMatrix(identity - system_), transpose, b, z);
-    return;
-  }
-  if (z.size() != n_) z = Eigen::VectorXd::Zero(n_);
+  if (z.size() != n_ || !z.allFinite()) z = Eigen::VectorXd::Zero(n_);
   auto apply = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
     return transpose ? Eigen::VectorXd(system_.transpose() * v) : Eigen::VectorXd(system_ * v);
   };
@@ -113,25 +103,40 @@ void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen
     return transpose ? Eigen::VectorXd(lu_->transpose().solve(r)) : Eigen::VectorXd(lu_->solve(r));
   };
   if (!lu_) Factorize();
-  // Iterative refinement with the (possibly older) LU; refresh it when slow.
+
+  // Iterative refinement with the (possibly older) LU as approximate inverse.
+  // A fresh LU costs as much as many refinement rounds on large chains, so it
+  // is refreshed only when the rounds still needed at the observed rate would
+  // cost more than a factorization (or when the iterate diverges).
+  const int budget = std::clamp(
+      static_cast<int>(factor_seconds_ / std::max(1e-9, round_seconds_)), 8, 1000);
   double previous = std::numeric_limits<double>::infinity();
+  int rounds_here = 0;
   for (int round = 0;; ++round) {
+    const auto started = std::chrono::steady_clock::now();
     const Eigen::VectorXd step = precondition(b - apply(z));
     z += step;
+    round_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    ++rounds_here;
     double size = step.lpNorm<Eigen::Infinity>();
     if (!std::isfinite(size)) {
       z.setZero();  // a stale factorization sent the iterate off: start over
       size = std::numeric_limits<double>::infinity();
     }
     const double scale = std::max(1.0, z.lpNorm<Eigen::Infinity>());
-    if (size <= std::max(tolerance, 1e-14) * scale) return;
-    const bool slow = round >= kMaxRefinements || size > 0.25 * previous;
+    const double goal = std::max(tolerance, 1e-14) * scale;
+    if (size <= goal) return;
+    const double rate = size / previous;
+    const double needed = rate < 1.0 ? std::log(goal / size) / std::log(rate) : 1e9;
+    const bool slow = rounds_here + needed > budget;
     if (slow) {
       if (lu_current_) {
-        if (round >= 2 * kMaxRefinements) return;  // at the rounding floor
+        if (round >= 2 * budget) return;  // at the rounding floor
       } else {
         Factorize();
         previous = std::numeric_limits<double>::infinity();
+        rounds_here = 0;
         continue;
       }
     }

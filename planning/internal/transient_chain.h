@@ -1,10 +1,10 @@
 // The chain P_pi a policy induces on the transient joint states, and linear
 // solves with I - P_pi: the one place that assembles it (occupancy measures,
 // Newton steps of soft value iteration). The sparsity pattern (all transient
-// neighbours) is fixed per game, so it is built once; for small chains the LU
-// factorization is reused across policies as a preconditioner of iterative
-// refinement and refreshed only when refinement converges slowly. Solutions
-// are exact to ~1e-14 either way.
+// neighbours) is fixed per game, so it is built once; the LU factorization is
+// reused across policies as the approximate inverse of iterative refinement
+// and refreshed only when that costs less than refining on. Corrections are
+// driven to ~1e-14 relative.
 #pragma once
 
 #include <Eigen/SparseCore>
@@ -46,6 +46,8 @@ class TransientChainSolver {
   std::vector<int> position_;           // per (slot, kernel successor): value index or -1
   std::unique_ptr<Eigen::SparseLU<Eigen::SparseMatrix<double>>> lu_;
   bool lu_current_ = false;
+  double factor_seconds_ = 0.0;     // last factorization
+  double round_seconds_ = 0.0;      // last refinement round
   int factorizations_ = 0;
 };
 
