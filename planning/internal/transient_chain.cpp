@@ -1,7 +1,6 @@
 #include "planning/internal/transient_chain.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -81,10 +80,7 @@ void TransientChainSolver::Factorize() {
     lu_ = std::make_unique<Eigen::SparseLU<Eigen::SparseMatrix<double>>>();
     lu_->analyzePattern(system_);
   }
-  const auto started = std::chrono::steady_clock::now();
   lu_->factorize(system_);
-  factor_seconds_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (lu_->info() != Eigen::Success) {
     std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
     std::abort();
@@ -106,18 +102,16 @@ void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen
 
   // Iterative refinement with the (possibly older) LU as approximate inverse.
   // A fresh LU costs as much as many refinement rounds on large chains, so it
-  // is refreshed only when the rounds still needed at the observed rate would
-  // cost more than a factorization (or when the iterate diverges).
-  const int budget = std::clamp(
-      static_cast<int>(factor_seconds_ / std::max(1e-9, round_seconds_)), 8, 1000);
+  // is refreshed only when the rounds still needed at the observed rate exceed
+  // a budget that grows with the chain (fill-in grows faster than the rounds'
+  // cost). The budget depends on the size only, never on timings, so results
+  // are the same on every run.
+  const int budget = static_cast<int>(std::clamp<long long>(n_ / 50, 8, 400));
   double previous = std::numeric_limits<double>::infinity();
   int rounds_here = 0;
   for (int round = 0;; ++round) {
-    const auto started = std::chrono::steady_clock::now();
     const Eigen::VectorXd step = precondition(b - apply(z));
     z += step;
-    round_seconds_ =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     ++rounds_here;
     double size = step.lpNorm<Eigen::Infinity>();
     if (!std::isfinite(size)) {

@@ -46,8 +46,6 @@ class TransientChainSolver {
   std::vector<int> position_;           // per (slot, kernel successor): value index or -1
   std::unique_ptr<Eigen::SparseLU<Eigen::SparseMatrix<double>>> lu_;
   bool lu_current_ = false;
-  double factor_seconds_ = 0.0;     // last factorization
-  double round_seconds_ = 0.0;      // last refinement round
   int factorizations_ = 0;
 };
 
