@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   synthesize->add_option("--believed-end", synth.believed_end,
                          "action when the imagined state is absorbing: uniform | stay | resample")
       ->check(CLI::IsMember({"uniform", "stay", "resample"}));
+  synthesize->add_option("--starts", synth.starts, "random CCP starts besides entropy, reach, baseline")
+      ->check(CLI::NonNegativeNumber);
+  synthesize->add_flag("--single-start", synth.single_start,
+                       "run the CCP from the paper's entropy initial guess only");
   synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
 

@@ -13,6 +13,7 @@
 #include "planning/bounds.h"
 #include "planning/ccp.h"
 #include "planning/execution.h"
+#include "planning/multistart.h"
 #include "planning/occupancy.h"
 #include "planning/policy.h"
 #include "sim/world_spec.h"
@@ -126,6 +127,7 @@ int RunSynthesize(const SynthesizeOptions& options) {
   if (options.episodes) world.evaluation.episodes = *options.episodes;
   if (options.iterations) world.synthesis.iterations = *options.iterations;
   if (options.believed_end) world.evaluation.believed_end = *options.believed_end;
+  if (options.starts) world.synthesis.starts = *options.starts;
   BelievedEnd believed_end;
   if (!ParseBelievedEnd(world.evaluation.believed_end, believed_end)) {
     throw std::invalid_argument("--believed-end must be uniform, stay or resample");
@@ -192,14 +194,37 @@ int RunSynthesize(const SynthesizeOptions& options) {
   ccp.soft.threads = options.threads;
   spdlog::info("synthesizing pi_MD: {} CCP iterations, {} solver", ccp.iterations,
                ToString(ccp.solver));
-  const MinDependencyResult md = SynthesizeMinDependency(
-      game, problem.analysis, tables, ccp, [&](const CcpIterate& it) {
-        if (it.iteration % 10 == 0 || it.status != SolveStatus::kConverged) {
-          spdlog::info("CCP {:3d}/{}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}  ({})",
-                       it.iteration, ccp.iterations, it.objective, it.total_correlation_bound,
-                       it.reach_avoid, ToString(it.status));
-        }
-      });
+  // Multi-start by default (the CCP has local optima); --single-start runs the
+  // paper's procedure alone.
+  MultiStartResult multi;
+  MinDependencyResult md;
+  const bool single = options.single_start || !world.synthesis.multistart;
+  if (single) {
+    md = SynthesizeMinDependency(game, problem.analysis, tables, ccp, [&](const CcpIterate& it) {
+      if (it.iteration % 10 == 0 || it.status != SolveStatus::kConverged) {
+        spdlog::info("CCP {:3d}/{}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}  ({})",
+                     it.iteration, ccp.iterations, it.objective, it.total_correlation_bound,
+                     it.reach_avoid, ToString(it.status));
+      }
+    });
+  } else {
+    MultiStartOptions starts;
+    starts.random_starts = world.synthesis.starts;
+    starts.seed = world.evaluation.seed;
+    starts.threads = options.threads;
+    spdlog::info("multi-start CCP: entropy, reach, baseline and {} random starts",
+                 starts.random_starts);
+    multi = SynthesizeMultiStart(game, problem.analysis, tables, ccp, starts, &baseline,
+                                 optimum.initial_value);
+    for (const StartOutcome& s : multi.starts) {
+      spdlog::info("start {:10s}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}  ({:.2f} s){}",
+                   s.name, s.objective, s.result.metrics.total_correlation_bound,
+                   s.result.metrics.reach_avoid, s.result.seconds,
+                   &s == &multi.starts[std::max(0, multi.best)] ? "  <- best" : "");
+    }
+    md = multi.best >= 0 ? multi.starts[multi.best].result : multi.starts.front().result;
+    for (const std::string& w : multi.warnings) spdlog::warn("{}", w);
+  }
   if (!md.ok) spdlog::error("pi_MD synthesis failed: {}", md.failure);
   const Policy min_dependency = PolicyFromDense(game, problem.analysis, md.policy);
 
@@ -233,6 +258,20 @@ int RunSynthesize(const SynthesizeOptions& options) {
                             {"correlation_weight", ccp.correlation_weight},
                             {"seconds", md.seconds}};
     md_json["ccp_trace"] = TraceJson(md.trace);
+    Json start_rows = Json::array();
+    for (const StartOutcome& s : multi.starts) {
+      start_rows.push_back({{"start", s.name},
+                            {"ok", s.result.ok},
+                            {"objective", s.result.ok ? Json(s.objective) : Json(nullptr)},
+                            {"reach_avoid_full", s.result.metrics.reach_avoid},
+                            {"total_correlation_bound", s.result.metrics.total_correlation_bound},
+                            {"expected_length", s.result.metrics.expected_length},
+                            {"seconds", s.result.seconds}});
+    }
+    md_json["multistart"] = {
+        {"enabled", !single},
+        {"starts", start_rows},
+        {"best", multi.best >= 0 ? Json(multi.starts[multi.best].name) : Json(nullptr)}};
 
     const long long transient = static_cast<long long>(problem.analysis.transient.size());
     Json report;
@@ -261,6 +300,7 @@ int RunSynthesize(const SynthesizeOptions& options) {
                             {"loss_probability", world.evaluation.loss_probability}};
     report["policies"]["baseline"] = base.json;
     report["policies"]["min_dependency"] = md_json;
+    report["warnings"] = multi.warnings;
     report["seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     WriteText(staging / "report.json", report.dump(2) + "\n");
@@ -287,6 +327,12 @@ int RunSynthesize(const SynthesizeOptions& options) {
     };
     summary += line("baseline (" + baseline_info["kind"].get<std::string>() + ")", base.json);
     if (md.ok) summary += line("min-dependency", md_json);
+    if (!multi.starts.empty()) {
+      summary += "\npi_MD from the best of " + std::to_string(multi.starts.size()) +
+                 " CCP starts: " +
+                 (multi.best >= 0 ? multi.starts[multi.best].name : std::string("none")) + ".\n";
+    }
+    for (const std::string& w : multi.warnings) summary += "\n**Warning:** " + w + "\n";
     summary += "\nBelieved-end behaviour: " + std::string(ToString(believed_end)) + "; " +
                std::to_string(rollouts.episodes) + " episodes per figure, seed " +
                std::to_string(rollouts.seed) + ".\n";

@@ -18,6 +18,8 @@ struct SynthesizeOptions {
   std::optional<long long> episodes;           // overrides evaluation.episodes
   std::optional<int> iterations;               // overrides synthesis.iterations
   std::optional<std::string> believed_end;     // uniform | stay | resample
+  std::optional<int> starts;                   // random CCP starts (overrides synthesis.starts)
+  bool single_start = false;                   // the paper's single entropy start only
   int threads = 0;                             // 0: all cores
 };
 

@@ -11,6 +11,7 @@ add_library(hush_planning
   baseline.cpp
   ccp.cpp
   execution.cpp
+  multistart.cpp
   internal/linear_solve.cpp
   internal/transient_chain.cpp
 )

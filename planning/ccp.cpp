@@ -223,17 +223,20 @@ PolicyMetrics EvaluateDense(const MarkovGame& game, const ReachAvoidAnalysis& an
   return EvaluatePolicy(game, analysis, rows, OccupancyFromVisits(game, analysis, rows, visits));
 }
 
-MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
-                                            const ReachAvoidAnalysis& analysis,
-                                            const TransientTables& tables,
-                                            const CcpOptions& options,
-                                            const std::function<void(const CcpIterate&)>& progress) {
-  const auto started = std::chrono::steady_clock::now();
+namespace {
+
+// CCP iterations from `current` (trace row 0 is `current` itself).
+MinDependencyResult RunCcp(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                           const TransientTables& tables, const CcpOptions& options,
+                           ProgramSolution current, double multiplier, SoftBellmanSolver& soft,
+                           const std::string& start_name,
+                           const std::function<void(const CcpIterate&)>& progress,
+                           std::chrono::steady_clock::time_point started) {
   MinDependencyResult result;
   // Local occupancies of the last iterate: C-bar of the trace row and the
   // linearization point of the next subproblem.
   std::vector<std::vector<double>> local;
-  auto record = [&](int iteration, const ProgramSolution& solution, double multiplier) {
+  auto record = [&](int iteration, const ProgramSolution& solution, double lambda) {
     CcpIterate row;
     row.iteration = iteration;
     row.status = solution.status;
@@ -241,7 +244,7 @@ MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
     row.solver_iterations = solution.iterations;
     row.seconds = solution.seconds;
     row.subproblem_objective = solution.objective;
-    row.length_multiplier = multiplier;
+    row.length_multiplier = lambda;
     if (Usable(solution)) {
       const PolicyRowFn rows = DenseRows(game, analysis, solution.policy);
       const OccupancyMeasure occupancy = OccupancyFromVisits(game, analysis, rows, solution.visits);
@@ -259,17 +262,8 @@ MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
     return Usable(solution);
   };
 
-  if (analysis.transient.empty()) {
-    result.ok = true;
-    result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
-    return result;
-  }
-  double multiplier = 0.0;
-  SoftBellmanSolver soft(game, analysis, options.soft);
-  ProgramSolution current = SolveInitialGuess(game, analysis, tables, options, &multiplier, &soft);
   if (!record(0, current, multiplier)) {
-    result.failure = std::string("initial guess: ") + ToString(current.status) + " " +
-                     current.message;
+    result.failure = start_name + ": " + ToString(current.status) + " " + current.message;
   } else {
     for (int k = 1; k <= options.iterations; ++k) {
       const std::vector<double> reward = LinearizedReward(game, analysis, tables, local, options);
@@ -291,6 +285,43 @@ MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
   if (Usable(current)) result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
+}
+
+}  // namespace
+
+MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
+                                            const ReachAvoidAnalysis& analysis,
+                                            const TransientTables& tables,
+                                            const CcpOptions& options,
+                                            const std::function<void(const CcpIterate&)>& progress) {
+  const auto started = std::chrono::steady_clock::now();
+  if (analysis.transient.empty()) {
+    MinDependencyResult result;
+    result.ok = true;
+    result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
+    return result;
+  }
+  double multiplier = 0.0;
+  SoftBellmanSolver soft(game, analysis, options.soft);
+  ProgramSolution start = SolveInitialGuess(game, analysis, tables, options, &multiplier, &soft);
+  return RunCcp(game, analysis, tables, options, std::move(start), multiplier, soft,
+                "initial guess", progress, started);
+}
+
+MinDependencyResult SynthesizeMinDependencyFrom(
+    const MarkovGame& game, const ReachAvoidAnalysis& analysis, const TransientTables& tables,
+    const CcpOptions& options, ProgramSolution start,
+    const std::function<void(const CcpIterate&)>& progress) {
+  const auto started = std::chrono::steady_clock::now();
+  if (analysis.transient.empty()) {
+    MinDependencyResult result;
+    result.ok = true;
+    result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
+    return result;
+  }
+  SoftBellmanSolver soft(game, analysis, options.soft);
+  return RunCcp(game, analysis, tables, options, std::move(start), 0.0, soft, "start", progress,
+                started);
 }
 
 }  // namespace hush

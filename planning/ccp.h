@@ -105,4 +105,10 @@ MinDependencyResult SynthesizeMinDependency(
     const CcpOptions& options = {},
     const std::function<void(const CcpIterate&)>& progress = nullptr);
 
+// The CCP from a given start (its policy and transient visits; trace row 0).
+MinDependencyResult SynthesizeMinDependencyFrom(
+    const MarkovGame& game, const ReachAvoidAnalysis& analysis, const TransientTables& tables,
+    const CcpOptions& options, ProgramSolution start,
+    const std::function<void(const CcpIterate&)>& progress = nullptr);
+
 }  // namespace hush

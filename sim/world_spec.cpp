@@ -225,7 +225,7 @@ class Parser {
     if (const YAML::Node s = root["synthesis"]) {
       ExpectMap(s, "synthesis",
                 {"reach_weight", "length_weight", "correlation_weight", "iterations", "max_length",
-                 "initial_guess", "baseline", "solver"});
+                 "initial_guess", "baseline", "solver", "multistart", "starts"});
       SynthesisSpec& out = world.synthesis;
       if (s["reach_weight"]) out.reach_weight = Positive(s["reach_weight"], "synthesis.reach_weight");
       if (s["length_weight"]) out.length_weight = Positive(s["length_weight"], "synthesis.length_weight");
@@ -238,6 +238,8 @@ class Parser {
       if (s["max_length"]) out.max_length = Positive(s["max_length"], "synthesis.max_length");
       if (s["baseline"]) out.baseline = OneOf(s["baseline"], "synthesis.baseline", {"greedy", "lp"});
       if (s["solver"]) out.solver = OneOf(s["solver"], "synthesis.solver", {"fast", "ipopt"});
+      if (s["multistart"]) out.multistart = Get<bool>(s["multistart"], "synthesis.multistart");
+      if (s["starts"]) out.starts = static_cast<int>(NonNegative(s["starts"], "synthesis.starts"));
       if (const YAML::Node g = s["initial_guess"]) {
         ExpectMap(g, "synthesis.initial_guess", {"length_weight", "entropy_weight", "max_length"});
         if (g["length_weight"]) {

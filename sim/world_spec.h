@@ -53,6 +53,8 @@ struct SynthesisSpec {
   double initial_max_length = 20.0;
   std::string baseline = "greedy";  // greedy | lp
   std::string solver = "fast";      // fast | ipopt
+  bool multistart = true;           // run the CCP from several starts, keep the best
+  int starts = 2;                   // random starts besides entropy, reach and baseline
 };
 
 struct EvaluationSpec {

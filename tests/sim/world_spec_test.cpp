@@ -56,7 +56,7 @@ TEST(WorldSpec, UnknownKeyNamesLineAndKey) {
   text += "synthesis:\n  betta: 0.4\n";
   EXPECT_EQ(ErrorOf(text), ":9: unknown key `betta` in synthesis (allowed: baseline, "
                            "correlation_weight, initial_guess, iterations, length_weight, "
-                           "max_length, reach_weight, solver)");
+                           "max_length, multistart, reach_weight, solver, starts)");
 }
 
 TEST(WorldSpec, MissingGoal) {

@@ -1,0 +1,162 @@
+#include "planning/multistart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <thread>
+
+#include "planning/internal/parallel.h"
+#include "planning/occupancy.h"
+
+namespace hush {
+namespace {
+
+// SplitMix64, for the random starts.
+std::uint64_t NextRandom(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+ProgramSolution StartFromPolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                std::vector<double> policy) {
+  ProgramSolution start;
+  start.visits = TransientVisits(game, analysis, DenseRows(game, analysis, policy), 1);
+  start.policy = std::move(policy);
+  start.status = SolveStatus::kConverged;
+  return start;
+}
+
+// A random soft policy: softmax of 2 * Gaussian-like noise per (state, action).
+std::vector<double> RandomPolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                 std::uint64_t seed) {
+  const int actions = game.num_joint_actions();
+  std::vector<double> policy(analysis.transient.size() * actions);
+  std::uint64_t state = seed;
+  for (size_t j = 0; j < analysis.transient.size(); ++j) {
+    double sum = 0.0;
+    for (int a = 0; a < actions; ++a) {
+      // Sum of 4 uniforms, centred: close to a normal with variance 1/3.
+      double noise = 0.0;
+      for (int k = 0; k < 4; ++k) noise += static_cast<double>(NextRandom(state) >> 11) * 0x1.0p-53;
+      const double p = std::exp(2.0 * std::sqrt(3.0) * (noise - 2.0));
+      policy[j * actions + a] = p;
+      sum += p;
+    }
+    for (int a = 0; a < actions; ++a) policy[j * actions + a] /= sum;
+  }
+  return policy;
+}
+
+}  // namespace
+
+std::vector<std::string> MultiStartWarnings(const MultiStartResult& result,
+                                            double max_reach_avoid) {
+  std::vector<std::string> warnings;
+  if (result.best < 0) {
+    warnings.push_back("every CCP start failed; no minimum-dependency policy was found");
+    return warnings;
+  }
+  const StartOutcome& best = result.starts[result.best];
+  char text[512];
+  const double v = best.result.metrics.reach_avoid;
+  if (v < 0.5 * max_reach_avoid) {
+    std::snprintf(text, sizeof text,
+                  "pi_MD reaches the goals with probability %.3f only, less than half of the "
+                  "best possible %.3f: the convex-concave procedure settled on a 'fail fast' "
+                  "optimum. Ask for a reach level with --min-reach (or --min-reach-fraction), "
+                  "or lower the correlation weight.",
+                  v, max_reach_avoid);
+    warnings.push_back(text);
+  }
+  // The paper's single start would have answered much worse: local optima.
+  for (const StartOutcome& s : result.starts) {
+    if (s.name != "entropy" || &s == &best || !std::isfinite(best.objective)) continue;
+    const double gap = best.objective - s.objective;
+    if (gap > 0.05 + 0.1 * std::abs(best.objective) || !std::isfinite(s.objective)) {
+      std::snprintf(text, sizeof text,
+                    "the CCP has several local optima here: the paper's single start (entropy) "
+                    "ends at objective %.4f (v_full %.3f), the best start (%s) at %.4f (v_full "
+                    "%.3f). hush returns the best; more starts (--starts) may find a better one, "
+                    "and --min-reach fixes the reach level.",
+                    s.objective, s.result.metrics.reach_avoid, best.name.c_str(), best.objective,
+                    best.result.metrics.reach_avoid);
+      warnings.push_back(text);
+    }
+  }
+  return warnings;
+}
+
+MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                      const TransientTables& tables, const CcpOptions& options,
+                                      const MultiStartOptions& starts, const Policy* baseline,
+                                      double max_reach_avoid) {
+  const int actions = game.num_joint_actions();
+  // The starts' names, in order; each is built inside its own task.
+  std::vector<std::string> names;
+  if (starts.entropy_start) names.push_back("entropy");
+  if (starts.reach_start) names.push_back("reach");
+  if (starts.baseline_start && baseline != nullptr) names.push_back("baseline");
+  for (int k = 0; k < starts.random_starts; ++k) names.push_back("random-" + std::to_string(k + 1));
+
+  MultiStartResult result;
+  result.starts.resize(names.size());
+  CcpOptions inner = options;
+  inner.soft.threads = 1;  // parallel across starts instead
+  internal::ParallelFor(static_cast<long long>(names.size()), starts.threads, 1,
+                        [&](long long begin, long long end) {
+    for (long long i = begin; i < end; ++i) {
+      const std::string& name = names[i];
+      StartOutcome& out = result.starts[i];
+      out.name = name;
+      if (name == "entropy") {
+        out.result = SynthesizeMinDependency(game, analysis, tables, inner);
+      } else {
+        ProgramSolution start;
+        if (name == "reach") {
+          // max v - delta_r l + w H with delta_r = 1.25 w log|A| (bounded).
+          const double w = starts.reach_entropy_weight;
+          const double delta = 1.25 * w * std::log(static_cast<double>(actions));
+          std::vector<double> reward(tables.step_length.size());
+          for (size_t k = 0; k < reward.size(); ++k) {
+            reward[k] = options.reach_weight * tables.target_probability[k] -
+                        delta * tables.step_length[k];
+          }
+          SoftBellmanOptions soft = inner.soft;
+          start = SolveSoftBellman(game, analysis, reward, w, nullptr, soft);
+        } else if (name == "baseline") {
+          std::vector<double> policy(analysis.transient.size() * actions);
+          std::vector<double> row(actions);
+          const PolicyRowFn rows = RowsOf(*baseline);
+          for (size_t j = 0; j < analysis.transient.size(); ++j) {
+            rows(analysis.transient[j], row);
+            for (int a = 0; a < actions; ++a) {
+              policy[j * actions + a] =
+                  (1.0 - starts.baseline_mix) * row[a] + starts.baseline_mix / actions;
+            }
+          }
+          start = StartFromPolicy(game, analysis, std::move(policy));
+        } else {
+          const std::uint64_t seed = starts.seed * 0x100000001b3ULL + std::stoull(name.substr(7));
+          start = StartFromPolicy(game, analysis, RandomPolicy(game, analysis, seed));
+        }
+        out.result = SynthesizeMinDependencyFrom(game, analysis, tables, inner, std::move(start));
+      }
+      out.objective = out.result.ok && !out.result.trace.empty()
+                          ? out.result.trace.back().objective
+                          : -std::numeric_limits<double>::infinity();
+    }
+  });
+  for (size_t i = 0; i < result.starts.size(); ++i) {
+    if (!std::isfinite(result.starts[i].objective)) continue;
+    if (result.best < 0 || result.starts[i].objective > result.starts[result.best].objective) {
+      result.best = static_cast<int>(i);
+    }
+  }
+  result.warnings = MultiStartWarnings(result, max_reach_avoid);
+  return result;
+}
+
+}  // namespace hush

@@ -1,0 +1,146 @@
+#include "planning/multistart.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "planning/baseline.h"
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+CcpOptions OptionsFor(const WorldSpec& world) {
+  CcpOptions options;
+  options.reach_weight = world.synthesis.reach_weight;
+  options.length_weight = world.synthesis.length_weight;
+  options.correlation_weight = world.synthesis.correlation_weight;
+  options.iterations = world.synthesis.iterations;
+  return options;
+}
+
+// long_valley: the paper's single start lands in the fail-fast optimum.
+TEST(MultiStart, EscapesTheFailFastOptimum) {
+  const WorldSpec world = LoadWorld(testing::WorldPath("long_valley"));
+  const GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  const CcpOptions options = OptionsFor(world);
+  const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+  const Policy baseline = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+
+  const MinDependencyResult single =
+      SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+  ASSERT_TRUE(single.ok);
+  EXPECT_LT(single.metrics.reach_avoid, 0.05);
+
+  const MultiStartResult multi = SynthesizeMultiStart(problem.game, problem.analysis, tables,
+                                                      options, {}, &baseline,
+                                                      optimum.initial_value);
+  ASSERT_GE(multi.best, 0);
+  ASSERT_EQ(multi.starts.size(), 5u);
+  const StartOutcome& best = multi.starts[multi.best];
+  EXPECT_GE(best.result.metrics.reach_avoid, 0.95);
+  EXPECT_GT(best.objective, single.trace.back().objective + 0.1);
+  // The entropy start of the multi-start run is the single run.
+  EXPECT_EQ(multi.starts[0].name, "entropy");
+  EXPECT_DOUBLE_EQ(multi.starts[0].objective, single.trace.back().objective);
+  // The user is told, in words.
+  ASSERT_EQ(multi.warnings.size(), 1u);
+  EXPECT_NE(multi.warnings[0].find("local optima"), std::string::npos);
+  EXPECT_NE(multi.warnings[0].find("--min-reach"), std::string::npos);
+  for (const StartOutcome& s : multi.starts) EXPECT_LE(s.objective, best.objective);
+}
+
+TEST(MultiStart, WarnsWhenTheBestStillFailsFast) {
+  MultiStartResult result;
+  StartOutcome only;
+  only.name = "entropy";
+  only.objective = -0.4;
+  only.result.ok = true;
+  only.result.metrics.reach_avoid = 0.2;
+  result.starts.push_back(only);
+  result.best = 0;
+  const auto warnings = MultiStartWarnings(result, 0.99);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("less than half"), std::string::npos);
+  result.starts[0].result.metrics.reach_avoid = 0.9;
+  EXPECT_TRUE(MultiStartWarnings(result, 0.99).empty());
+}
+
+// With one agent C-bar is 0, so the objective v - delta l is maximized by
+// value iteration exactly; on random single-agent grids multi-start finds it.
+TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
+  std::mt19937_64 rng(17);
+  int checked = 0;
+  for (int trial = 0; trial < 30 && checked < 4; ++trial) {
+    GridMap map{4, 4, std::vector<Terrain>(16, Terrain::kFree)};
+    for (int c = 0; c < 16; ++c) {
+      const auto roll = rng() % 8;
+      map.terrain[c] = roll == 0 ? Terrain::kMountain : roll == 1 ? Terrain::kWater : Terrain::kFree;
+    }
+    std::vector<int> free;
+    for (int c = 0; c < 16; ++c) if (map.terrain[c] == Terrain::kFree) free.push_back(c);
+    std::shuffle(free.begin(), free.end(), rng);
+    if (free.size() < 2) continue;
+    const MarkovGame game = MakeGridGame(map, {{{free[0] / 4, free[0] % 4}, {free[1] / 4, free[1] % 4}}},
+                                         0.1, CollisionRule::kSameCell);
+    const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
+    if (!analysis.IsTransient(game.initial_state())) continue;
+    const TransientTables tables = BuildTransientTables(game, analysis);
+    CcpOptions options;
+    options.length_weight = 0.02;
+    // Exact optimum of v - delta l by value iteration on r = P(T) - delta * step_length.
+    std::vector<double> value(analysis.transient.size(), 0.0);
+    const int actions = game.num_joint_actions();
+    for (int sweep = 0; sweep < 20000; ++sweep) {
+      double change = 0.0;
+      for (size_t j = 0; j < analysis.transient.size(); ++j) {
+        int locals[1];
+        game.DecodeState(analysis.transient[j], locals);
+        double best = -1e300;
+        for (int a = 0; a < actions; ++a) {
+          double q = tables.target_probability[j * actions + a] -
+                     options.length_weight * tables.step_length[j * actions + a];
+          for (const Successor& next : game.agent(0).Successors(locals[0], a)) {
+            const int slot = analysis.transient_slot[next.state];
+            if (slot >= 0) q += next.probability * value[slot];
+          }
+          best = std::max(best, q);
+        }
+        change = std::max(change, std::abs(best - value[j]));
+        value[j] = best;
+      }
+      if (change < 1e-14) break;
+    }
+    const double exact = value[analysis.transient_slot[game.initial_state()]];
+    const MultiStartResult multi =
+        SynthesizeMultiStart(game, analysis, tables, options, {}, nullptr, 1.0);
+    ASSERT_GE(multi.best, 0);
+    EXPECT_NEAR(multi.starts[multi.best].objective, exact, 1e-3) << "trial " << trial;
+    EXPECT_LE(multi.starts[multi.best].objective, exact + 1e-9) << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+TEST(MultiStart, SameAnswerWhateverTheThreadCount) {
+  const WorldSpec world = LoadWorld(testing::WorldPath("paper_two_agent"));
+  const GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  CcpOptions options = OptionsFor(world);
+  options.iterations = 10;
+  MultiStartOptions starts;
+  std::vector<double> objectives;
+  for (int threads : {1, 2}) {
+    starts.threads = threads;
+    const MultiStartResult r =
+        SynthesizeMultiStart(problem.game, problem.analysis, tables, options, starts, nullptr, 1.0);
+    for (const StartOutcome& s : r.starts) objectives.push_back(s.objective);
+  }
+  const size_t half = objectives.size() / 2;
+  for (size_t k = 0; k < half; ++k) EXPECT_EQ(objectives[k], objectives[k + half]);
+}
+
+}  // namespace
+}  // namespace hush
