@@ -8,6 +8,7 @@
 #include <exception>
 
 #include "app/synthesize.h"
+#include "app/tradeoff.h"
 #include "sim/world_spec.h"
 
 int main(int argc, char** argv) {
@@ -39,7 +40,33 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   synthesize->add_flag("--single-start", synth.single_start,
                        "run the CCP from the paper's entropy initial guess only");
+  auto* min_reach = synthesize->add_option(
+      "--min-reach", synth.min_reach,
+      "least correlated pi_MD with v_full at least this (search on the reach weight)");
+  min_reach->check(CLI::Range(0.0, 1.0));
+  synthesize->add_option("--min-reach-fraction", synth.min_reach_fraction,
+                         "as --min-reach, as a fraction of the maximum reach-avoid probability")
+      ->check(CLI::Range(0.0, 1.0))
+      ->excludes(min_reach);
   synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+
+  hush::TradeoffOptions trade;
+  CLI::App* tradeoff = app.add_subcommand(
+      "tradeoff", "sweep the correlation weight beta: v_full, no-comm success, length, C-bar");
+  tradeoff->add_option("world", trade.world, "world file (YAML)")->required();
+  tradeoff->add_option("--out", trade.out, "output directory (replaced)")->required();
+  tradeoff->add_option("--betas", trade.betas, "correlation weights to sweep")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  tradeoff->add_option("--episodes", trade.episodes, "Monte Carlo episodes per point")
+      ->check(CLI::PositiveNumber);
+  tradeoff->add_option("--iterations", trade.iterations, "CCP iterations")
+      ->check(CLI::NonNegativeNumber);
+  tradeoff->add_option("--starts", trade.starts, "random CCP starts per point")
+      ->check(CLI::NonNegativeNumber);
+  tradeoff->add_flag("--single-start", trade.single_start, "the paper's entropy start only");
+  tradeoff->add_option("--threads", trade.threads, "threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
 
   try {
@@ -50,6 +77,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*synthesize) return hush::RunSynthesize(synth);
+    if (*tradeoff) return hush::RunTradeoff(trade);
   } catch (const hush::WorldError& e) {
     std::fprintf(stderr, "hush: error: %s\n", e.what());
     return 2;

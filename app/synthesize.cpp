@@ -1,18 +1,19 @@
 #include "app/synthesize.h"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "abstraction/grid_abstraction.h"
+#include "app/common.h"
 #include "app/prism_export.h"
 #include "planning/baseline.h"
 #include "planning/bounds.h"
 #include "planning/ccp.h"
 #include "planning/execution.h"
+#include "planning/constrained.h"
 #include "planning/multistart.h"
 #include "planning/occupancy.h"
 #include "planning/policy.h"
@@ -109,11 +110,6 @@ Json TraceJson(const std::vector<CcpIterate>& trace) {
   return rows;
 }
 
-void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
 
 }  // namespace
 
@@ -134,6 +130,10 @@ int RunSynthesize(const SynthesizeOptions& options) {
   }
   if (world.synthesis.solver != "fast" && world.synthesis.solver != "ipopt") {
     throw std::invalid_argument("--solver must be fast or ipopt");
+  }
+  if ((options.min_reach || options.min_reach_fraction) &&
+      (options.single_start || !world.synthesis.multistart)) {
+    throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
   }
   if (world.synthesis.baseline != "greedy" && world.synthesis.baseline != "lp") {
     throw std::invalid_argument("--baseline must be greedy or lp");
@@ -181,23 +181,14 @@ int RunSynthesize(const SynthesizeOptions& options) {
   }
 
   // pi_MD by the CCP.
-  CcpOptions ccp;
-  ccp.reach_weight = world.synthesis.reach_weight;
-  ccp.length_weight = world.synthesis.length_weight;
-  ccp.correlation_weight = world.synthesis.correlation_weight;
-  ccp.iterations = world.synthesis.iterations;
-  ccp.max_length = world.synthesis.max_length;
-  ccp.initial_guess.length_weight = world.synthesis.initial_length_weight;
-  ccp.initial_guess.entropy_weight = world.synthesis.initial_entropy_weight;
-  ccp.initial_guess.max_length = world.synthesis.initial_max_length;
-  ccp.solver = world.synthesis.solver == "ipopt" ? SubproblemSolver::kIpopt : SubproblemSolver::kFast;
-  ccp.soft.threads = options.threads;
+  CcpOptions ccp = CcpOptionsFromWorld(world, options.threads);
   spdlog::info("synthesizing pi_MD: {} CCP iterations, {} solver", ccp.iterations,
                ToString(ccp.solver));
   // Multi-start by default (the CCP has local optima); --single-start runs the
   // paper's procedure alone.
   MultiStartResult multi;
   MinDependencyResult md;
+  Json constraint_json;
   const bool single = options.single_start || !world.synthesis.multistart;
   if (single) {
     md = SynthesizeMinDependency(game, problem.analysis, tables, ccp, [&](const CcpIterate& it) {
@@ -214,8 +205,34 @@ int RunSynthesize(const SynthesizeOptions& options) {
     starts.threads = options.threads;
     spdlog::info("multi-start CCP: entropy, reach, baseline and {} random starts",
                  starts.random_starts);
-    multi = SynthesizeMultiStart(game, problem.analysis, tables, ccp, starts, &baseline,
-                                 optimum.initial_value);
+    if (options.min_reach || options.min_reach_fraction) {
+      // Constrained form: the least correlated pi_MD with v_full >= v_min.
+      ConstrainedOptions constraint;
+      constraint.min_reach = options.min_reach
+                                 ? *options.min_reach
+                                 : *options.min_reach_fraction * optimum.initial_value;
+      spdlog::info("constrained synthesis: v_full >= {:.6f}", constraint.min_reach);
+      ConstrainedResult constrained =
+          SynthesizeWithMinReach(game, problem.analysis, tables, ccp, starts, &baseline,
+                                 optimum.initial_value, constraint);
+      Json trials = Json::array();
+      for (const ReachWeightTrial& t : constrained.trials) {
+        trials.push_back({{"reach_weight", t.reach_weight},
+                          {"reach_avoid_full", t.reach_avoid},
+                          {"total_correlation_bound", t.total_correlation_bound}});
+      }
+      constraint_json = {{"min_reach", constraint.min_reach},
+                         {"met", constrained.met},
+                         {"reach_weight", constrained.reach_weight},
+                         {"message", constrained.message},
+                         {"trials", trials}};
+      ccp.reach_weight = constrained.reach_weight;
+      multi = std::move(constrained.run);
+      if (!constrained.met) multi.warnings.insert(multi.warnings.begin(), constrained.message);
+    } else {
+      multi = SynthesizeMultiStart(game, problem.analysis, tables, ccp, starts, &baseline,
+                                   optimum.initial_value);
+    }
     for (const StartOutcome& s : multi.starts) {
       spdlog::info("start {:10s}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}  ({:.2f} s){}",
                    s.name, s.objective, s.result.metrics.total_correlation_bound,
@@ -236,12 +253,9 @@ int RunSynthesize(const SynthesizeOptions& options) {
   rollouts.believed_end = believed_end;
 
   // Stage every file in a private directory; it replaces `out` at the end.
-  const std::filesystem::path out = options.out;
-  const std::filesystem::path staging =
-      out.parent_path() / (out.filename().string() + ".partial-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(staging);
-  std::filesystem::create_directories(staging);
-  try {
+  StagedDirectory staged(options.out);
+  const std::filesystem::path& staging = staged.path();
+  {
     Evaluated base = EvaluateForReport(problem, baseline, world, rollouts, "baseline");
     base.json["policy"] = baseline_info;
     Json md_json;
@@ -299,6 +313,7 @@ int RunSynthesize(const SynthesizeOptions& options) {
                             {"believed_end", ToString(believed_end)},
                             {"loss_probability", world.evaluation.loss_probability}};
     report["policies"]["baseline"] = base.json;
+    if (!constraint_json.is_null()) md_json["constraint"] = constraint_json;
     report["policies"]["min_dependency"] = md_json;
     report["warnings"] = multi.warnings;
     report["seconds"] =
@@ -338,13 +353,9 @@ int RunSynthesize(const SynthesizeOptions& options) {
                std::to_string(rollouts.seed) + ".\n";
     WriteText(staging / "summary.md", summary);
 
-    std::filesystem::remove_all(out);
-    std::filesystem::rename(staging, out);
-  } catch (...) {
-    std::filesystem::remove_all(staging);
-    throw;
+    staged.Commit();
   }
-  spdlog::info("wrote {}", out.string());
+  spdlog::info("wrote {}", options.out.string());
   return md.ok ? 0 : 1;
 }
 

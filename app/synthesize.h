@@ -20,6 +20,8 @@ struct SynthesizeOptions {
   std::optional<std::string> believed_end;     // uniform | stay | resample
   std::optional<int> starts;                   // random CCP starts (overrides synthesis.starts)
   bool single_start = false;                   // the paper's single entropy start only
+  std::optional<double> min_reach;             // constrained form: v_full >= this
+  std::optional<double> min_reach_fraction;    // ... >= this times the maximum
   int threads = 0;                             // 0: all cores
 };
 

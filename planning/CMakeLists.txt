@@ -12,6 +12,7 @@ add_library(hush_planning
   ccp.cpp
   execution.cpp
   multistart.cpp
+  constrained.cpp
   internal/linear_solve.cpp
   internal/transient_chain.cpp
 )

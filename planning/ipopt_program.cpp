@@ -102,7 +102,7 @@ class OccupancyNlp : public Ipopt::TNLP {
         const double y = x[num_x_ + j];
         for (Index a = 0; a < actions_; ++a) {
           const double xa = x[j * actions_ + a];
-          if (xa > 0.0) value += weight_ * xa * std::log(y / xa);
+          if (xa > 0.0) value += weight_ * xa * (std::log(y) - std::log(xa));
         }
       }
     }
@@ -118,7 +118,7 @@ class OccupancyNlp : public Ipopt::TNLP {
         double sum = 0.0;
         for (Index a = 0; a < actions_; ++a) {
           const double xa = std::max(x[j * actions_ + a], 1e-300);
-          grad[j * actions_ + a] -= weight_ * (std::log(y / xa) - 1.0);
+          grad[j * actions_ + a] -= weight_ * (std::log(y) - std::log(xa) - 1.0);
           sum += xa;
         }
         grad[num_x_ + j] = -weight_ * sum / y;

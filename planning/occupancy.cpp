@@ -98,7 +98,8 @@ double LocalPolicyEntropySum(const std::vector<std::vector<double>>& local_occup
       if (y <= 0.0) continue;
       for (int a = 0; a < width; ++a) {
         const double v = x[s * width + a];
-        if (v > 0.0) entropy += v * std::log(y / v);
+        // log y - log v, not log(y / v): y / v overflows for denormal v.
+        if (v > 0.0) entropy += v * (std::log(y) - std::log(v));
       }
     }
   }

@@ -1,0 +1,27 @@
+// `hush tradeoff`: sweeps the correlation weight beta and tabulates, for each
+// point, v_full, the success rate without communication (Monte Carlo, Wilson
+// 95% interval), the expected length and C-bar: the curve a researcher reads
+// to choose beta. Writes DIR/tradeoff.csv and DIR/tradeoff.dat (pgfplots).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+namespace hush {
+
+struct TradeoffOptions {
+  std::filesystem::path world;
+  std::filesystem::path out;
+  std::vector<double> betas = {0.05, 0.1, 0.2, 0.4, 0.8, 1.6};
+  std::optional<long long> episodes;  // overrides evaluation.episodes
+  std::optional<int> iterations;      // overrides synthesis.iterations
+  std::optional<int> starts;          // random starts per point
+  bool single_start = false;          // the paper's entropy start only
+  int threads = 0;
+};
+
+// Returns the exit code (0); throws WorldError / std::invalid_argument on bad input.
+int RunTradeoff(const TradeoffOptions& options);
+
+}  // namespace hush
