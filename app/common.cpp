@@ -23,6 +23,17 @@ CcpOptions CcpOptionsFromWorld(const WorldSpec& world, int threads) {
   return ccp;
 }
 
+RolloutOptions RolloutOptionsFromWorld(const WorldSpec& world, int threads,
+                                       BelievedEnd believed_end) {
+  RolloutOptions rollouts;
+  rollouts.episodes = world.evaluation.episodes;
+  rollouts.max_steps = world.evaluation.max_steps;
+  rollouts.seed = world.evaluation.seed;
+  rollouts.threads = threads;
+  rollouts.believed_end = believed_end;
+  return rollouts;
+}
+
 StagedDirectory::StagedDirectory(std::filesystem::path out) : out_(std::move(out)) {
   staging_ = out_.parent_path() /
              (out_.filename().string() + ".partial-" + std::to_string(::getpid()));

@@ -6,12 +6,17 @@
 #include <string>
 
 #include "planning/ccp.h"
+#include "planning/execution.h"
 #include "sim/world_spec.h"
 
 namespace hush {
 
 // CCP options from the world's synthesis section.
 CcpOptions CcpOptionsFromWorld(const WorldSpec& world, int threads);
+
+// Rollout options from the world's evaluation section.
+RolloutOptions RolloutOptionsFromWorld(const WorldSpec& world, int threads,
+                                       BelievedEnd believed_end);
 
 // An output directory written atomically: files go into a private staging
 // directory beside `out`, which replaces `out` on Commit(); without Commit()

@@ -245,12 +245,7 @@ int RunSynthesize(const SynthesizeOptions& options) {
   if (!md.ok) spdlog::error("pi_MD synthesis failed: {}", md.failure);
   const Policy min_dependency = PolicyFromDense(game, problem.analysis, md.policy);
 
-  RolloutOptions rollouts;
-  rollouts.episodes = world.evaluation.episodes;
-  rollouts.max_steps = world.evaluation.max_steps;
-  rollouts.seed = world.evaluation.seed;
-  rollouts.threads = options.threads;
-  rollouts.believed_end = believed_end;
+  const RolloutOptions rollouts = RolloutOptionsFromWorld(world, options.threads, believed_end);
 
   // Stage every file in a private directory; it replaces `out` at the end.
   StagedDirectory staged(options.out);

@@ -32,12 +32,7 @@ int RunTradeoff(const TradeoffOptions& options) {
   const MaxReachAvoid optimum = SolveMaxReachAvoid(game, problem.analysis, tables);
   const Policy baseline = GreedyBaseline(game, problem.analysis, tables, optimum);
 
-  RolloutOptions rollouts;
-  rollouts.episodes = world.evaluation.episodes;
-  rollouts.max_steps = world.evaluation.max_steps;
-  rollouts.seed = world.evaluation.seed;
-  rollouts.threads = options.threads;
-  rollouts.believed_end = believed_end;
+  const RolloutOptions rollouts = RolloutOptionsFromWorld(world, options.threads, believed_end);
 
   const char* header =
       "beta,start,reach_avoid_full,success_no_comm,ci95_low,ci95_high,expected_length,"

@@ -287,6 +287,15 @@ MinDependencyResult RunCcp(const MarkovGame& game, const ReachAvoidAnalysis& ana
   return result;
 }
 
+// The initial state is absorbing: there is no policy to choose.
+MinDependencyResult NothingToSynthesize(const MarkovGame& game,
+                                        const ReachAvoidAnalysis& analysis) {
+  MinDependencyResult result;
+  result.ok = true;
+  result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
+  return result;
+}
+
 }  // namespace
 
 MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
@@ -295,12 +304,7 @@ MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
                                             const CcpOptions& options,
                                             const std::function<void(const CcpIterate&)>& progress) {
   const auto started = std::chrono::steady_clock::now();
-  if (analysis.transient.empty()) {
-    MinDependencyResult result;
-    result.ok = true;
-    result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
-    return result;
-  }
+  if (analysis.transient.empty()) return NothingToSynthesize(game, analysis);
   double multiplier = 0.0;
   SoftBellmanSolver soft(game, analysis, options.soft);
   ProgramSolution start = SolveInitialGuess(game, analysis, tables, options, &multiplier, &soft);
@@ -313,12 +317,7 @@ MinDependencyResult SynthesizeMinDependencyFrom(
     const CcpOptions& options, ProgramSolution start,
     const std::function<void(const CcpIterate&)>& progress) {
   const auto started = std::chrono::steady_clock::now();
-  if (analysis.transient.empty()) {
-    MinDependencyResult result;
-    result.ok = true;
-    result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
-    return result;
-  }
+  if (analysis.transient.empty()) return NothingToSynthesize(game, analysis);
   SoftBellmanSolver soft(game, analysis, options.soft);
   return RunCcp(game, analysis, tables, options, std::move(start), 0.0, soft, "start", progress,
                 started);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +47,23 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// A random rows x cols map: each cell a mountain with probability 1/odds,
+// water with 1/odds, free otherwise; `free` gets the free cells, shuffled.
+inline GridMap RandomGridMap(std::mt19937_64& rng, int rows, int cols, int odds,
+                             std::vector<int>& free) {
+  GridMap map{rows, cols, std::vector<Terrain>(rows * cols, Terrain::kFree)};
+  for (int c = 0; c < rows * cols; ++c) {
+    const auto roll = rng() % odds;
+    map.terrain[c] = roll == 0 ? Terrain::kMountain : roll == 1 ? Terrain::kWater : Terrain::kFree;
+  }
+  free.clear();
+  for (int c = 0; c < rows * cols; ++c) {
+    if (map.terrain[c] == Terrain::kFree) free.push_back(c);
+  }
+  std::shuffle(free.begin(), free.end(), rng);
+  return map;
+}
 
 // Three standard errors of a success rate estimated from n rollouts.
 inline double ThreeSigma(double p, long long n) {

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "app/common.h"
 #include "planning/baseline.h"
 #include "planning/execution.h"
 #include "tests/fixture.h"
@@ -11,14 +12,7 @@
 namespace hush {
 namespace {
 
-CcpOptions OptionsFor(const WorldSpec& world) {
-  CcpOptions options;
-  options.reach_weight = world.synthesis.reach_weight;
-  options.length_weight = world.synthesis.length_weight;
-  options.correlation_weight = world.synthesis.correlation_weight;
-  options.iterations = world.synthesis.iterations;
-  return options;
-}
+CcpOptions OptionsFor(const WorldSpec& world) { return CcpOptionsFromWorld(world, 0); }
 
 struct Synthesized {
   GridProblem problem;
@@ -122,15 +116,9 @@ TEST(SolversAgree, SubproblemOnRandomSmallGames) {
   std::mt19937_64 rng(3);
   int checked = 0;
   for (int trial = 0; trial < 40 && checked < 5; ++trial) {
-    GridMap map{3, 3, std::vector<Terrain>(9, Terrain::kFree)};
-    for (int c = 0; c < 9; ++c) {
-      const auto roll = rng() % 10;
-      map.terrain[c] = roll == 0 ? Terrain::kMountain : roll == 1 ? Terrain::kWater : Terrain::kFree;
-    }
     std::vector<int> free;
-    for (int c = 0; c < 9; ++c) if (map.terrain[c] == Terrain::kFree) free.push_back(c);
+    const GridMap map = testing::RandomGridMap(rng, 3, 3, 10, free);
     if (free.size() < 4) continue;
-    std::shuffle(free.begin(), free.end(), rng);
     auto cell = [](int c) { return GridCell{c / 3, c % 3}; };
     const MarkovGame game = MakeGridGame(
         map, {{cell(free[0]), cell(free[1])}, {cell(free[2]), cell(free[3])}},

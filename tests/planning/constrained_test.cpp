@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/common.h"
 #include "planning/baseline.h"
 #include "tests/fixture.h"
 
@@ -20,10 +21,7 @@ WorldSetup Load(const std::string& name) {
   const WorldSpec world = LoadWorld(testing::WorldPath(name));
   GridProblem problem = BuildGridProblem(world);
   TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
-  CcpOptions options;
-  options.reach_weight = world.synthesis.reach_weight;
-  options.length_weight = world.synthesis.length_weight;
-  options.correlation_weight = world.synthesis.correlation_weight;
+  CcpOptions options = CcpOptionsFromWorld(world, 0);
   MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
   Policy baseline = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
   return {std::move(problem), std::move(tables), options, std::move(optimum), std::move(baseline)};

@@ -5,20 +5,14 @@
 #include <algorithm>
 #include <random>
 
+#include "app/common.h"
 #include "planning/baseline.h"
 #include "tests/fixture.h"
 
 namespace hush {
 namespace {
 
-CcpOptions OptionsFor(const WorldSpec& world) {
-  CcpOptions options;
-  options.reach_weight = world.synthesis.reach_weight;
-  options.length_weight = world.synthesis.length_weight;
-  options.correlation_weight = world.synthesis.correlation_weight;
-  options.iterations = world.synthesis.iterations;
-  return options;
-}
+CcpOptions OptionsFor(const WorldSpec& world) { return CcpOptionsFromWorld(world, 0); }
 
 // long_valley: the paper's single start lands in the fail-fast optimum.
 TEST(MultiStart, EscapesTheFailFastOptimum) {
@@ -74,14 +68,8 @@ TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
   std::mt19937_64 rng(17);
   int checked = 0;
   for (int trial = 0; trial < 30 && checked < 4; ++trial) {
-    GridMap map{4, 4, std::vector<Terrain>(16, Terrain::kFree)};
-    for (int c = 0; c < 16; ++c) {
-      const auto roll = rng() % 8;
-      map.terrain[c] = roll == 0 ? Terrain::kMountain : roll == 1 ? Terrain::kWater : Terrain::kFree;
-    }
     std::vector<int> free;
-    for (int c = 0; c < 16; ++c) if (map.terrain[c] == Terrain::kFree) free.push_back(c);
-    std::shuffle(free.begin(), free.end(), rng);
+    const GridMap map = testing::RandomGridMap(rng, 4, 4, 8, free);
     if (free.size() < 2) continue;
     const MarkovGame game = MakeGridGame(map, {{{free[0] / 4, free[0] % 4}, {free[1] / 4, free[1] % 4}}},
                                          0.1, CollisionRule::kSameCell);
