@@ -11,6 +11,7 @@
 #include "planning/baseline.h"
 #include "planning/ccp.h"
 #include "planning/execution.h"
+#include "planning/multistart.h"
 
 using namespace hush;
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   const std::string world_path = argc > 1 ? argv[1] : "worlds/paper_two_agent.yaml";
   const int iterations = argc > 2 ? std::atoi(argv[2]) : 100;
   const bool with_ipopt = !(argc > 3 && std::strcmp(argv[3], "--no-ipopt") == 0);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const WorldSpec world = LoadWorld(world_path);
   const GridProblem problem = BuildGridProblem(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
@@ -46,6 +48,24 @@ int main(int argc, char** argv) {
 
   const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
   const Policy baseline = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+
+  // Multi-start (entropy, reach, baseline, 2 random) against the single start.
+  {
+    options.solver = SubproblemSolver::kFast;
+    const auto started = std::chrono::steady_clock::now();
+    const MultiStartResult multi = SynthesizeMultiStart(problem.game, problem.analysis, tables,
+                                                        options, {}, &baseline,
+                                                        optimum.initial_value);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::printf("multi-start: %zu starts in %.3f s (%.2f x one start, 2 threads), best %s: "
+                "C-bar %.4f v %.4f\n",
+                multi.starts.size(), seconds, seconds / fast.seconds,
+                multi.best >= 0 ? multi.starts[multi.best].name.c_str() : "none",
+                multi.best >= 0 ? multi.starts[multi.best].result.metrics.total_correlation_bound
+                                : 0.0,
+                multi.best >= 0 ? multi.starts[multi.best].result.metrics.reach_avoid : 0.0);
+  }
   const PolicyExecutor executor(problem.game, problem.analysis, baseline);
   RolloutOptions rollouts;
   rollouts.episodes = 2000000;

@@ -1,5 +1,6 @@
 #include "planning/internal/transient_chain.h"
 
+#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,12 @@
 #include "planning/transition_kernel.h"
 
 namespace hush::internal {
+namespace {
+
+// Chains up to this size are solved with a (reused) LU factorization.
+constexpr long long kDirectLimit = 6000;
+
+}  // namespace
 
 TransientChainSolver::TransientChainSolver(const MarkovGame& game,
                                            const ReachAvoidAnalysis& analysis)
@@ -92,6 +99,18 @@ void TransientChainSolver::Factorize() {
 void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
   if (z.size() != n_ || !z.allFinite()) z = Eigen::VectorXd::Zero(n_);
+  if (n_ > kDirectLimit) {
+    // Fill-in makes an LU of a large chain cost more memory and time than
+    // Krylov iterations: BiCGSTAB with a Jacobi preconditioner, warm-started.
+    Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> solver;
+    solver.setTolerance(std::max(tolerance, 1e-14));
+    solver.setMaxIterations(100000);
+    const Eigen::SparseMatrix<double> transposed =
+        transpose ? Eigen::SparseMatrix<double>(system_.transpose()) : Eigen::SparseMatrix<double>();
+    solver.compute(transpose ? transposed : system_);
+    z = solver.solveWithGuess(b, z);
+    return;
+  }
   auto apply = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
     return transpose ? Eigen::VectorXd(system_.transpose() * v) : Eigen::VectorXd(system_ * v);
   };
