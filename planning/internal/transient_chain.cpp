@@ -5,18 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 
 #include "planning/internal/parallel.h"
 #include "planning/transition_kernel.h"
 
 namespace hush::internal {
-namespace {
-
-// Chains up to this size are solved with a (reused) LU factorization.
-constexpr long long kDirectLimit = 6000;
-
-}  // namespace
 
 TransientChainSolver::TransientChainSolver(const MarkovGame& game,
                                            const ReachAvoidAnalysis& analysis)
@@ -79,82 +72,32 @@ void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
       }
     }
   });
-  lu_current_ = false;
-}
-
-void TransientChainSolver::Factorize() {
-  if (!lu_) {
-    lu_ = std::make_unique<Eigen::SparseLU<Eigen::SparseMatrix<double>>>();
-    lu_->analyzePattern(system_);
-  }
-  lu_->factorize(system_);
-  if (lu_->info() != Eigen::Success) {
-    std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
-    std::abort();
-  }
-  lu_current_ = true;
-  ++factorizations_;
 }
 
 void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
   if (z.size() != n_ || !z.allFinite()) z = Eigen::VectorXd::Zero(n_);
-  if (n_ > kDirectLimit) {
-    // Fill-in makes an LU of a large chain cost more memory and time than
-    // Krylov iterations: BiCGSTAB with a Jacobi preconditioner, warm-started.
-    Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> solver;
-    solver.setTolerance(std::max(tolerance, 1e-14));
-    solver.setMaxIterations(100000);
-    const Eigen::SparseMatrix<double> transposed =
-        transpose ? Eigen::SparseMatrix<double>(system_.transpose()) : Eigen::SparseMatrix<double>();
-    solver.compute(transpose ? transposed : system_);
-    z = solver.solveWithGuess(b, z);
-    return;
+  // BiCGSTAB with a Jacobi preconditioner, warm-started from z. Measured on
+  // the shipped worlds it beats an LU even when the LU is reused across
+  // policies (fill-in grows fast with the number of agents).
+  Eigen::SparseMatrix<double> transposed;
+  if (transpose) transposed = system_.transpose();
+  const Eigen::SparseMatrix<double>& matrix = transpose ? transposed : system_;
+  Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> solver;
+  solver.setTolerance(std::max(tolerance, 1e-14));
+  solver.setMaxIterations(static_cast<int>(std::min<long long>(100000, 20 * n_ + 100)));
+  solver.compute(matrix);
+  const Eigen::VectorXd guess = z;
+  z = solver.solveWithGuess(b, guess);
+  if (solver.info() == Eigen::Success && z.allFinite()) return;
+  // A nearly improper policy can stall the Krylov method: solve directly.
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(matrix);
+  if (lu.info() != Eigen::Success) {
+    std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
+    std::abort();
   }
-  auto apply = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
-    return transpose ? Eigen::VectorXd(system_.transpose() * v) : Eigen::VectorXd(system_ * v);
-  };
-  auto precondition = [&](const Eigen::VectorXd& r) -> Eigen::VectorXd {
-    return transpose ? Eigen::VectorXd(lu_->transpose().solve(r)) : Eigen::VectorXd(lu_->solve(r));
-  };
-  if (!lu_) Factorize();
-
-  // Iterative refinement with the (possibly older) LU as approximate inverse.
-  // A fresh LU costs as much as many refinement rounds on large chains, so it
-  // is refreshed only when the rounds still needed at the observed rate exceed
-  // a budget that grows with the chain (fill-in grows faster than the rounds'
-  // cost). The budget depends on the size only, never on timings, so results
-  // are the same on every run.
-  const int budget = static_cast<int>(std::clamp<long long>(n_ / 50, 8, 400));
-  double previous = std::numeric_limits<double>::infinity();
-  int rounds_here = 0;
-  for (int round = 0;; ++round) {
-    const Eigen::VectorXd step = precondition(b - apply(z));
-    z += step;
-    ++rounds_here;
-    double size = step.lpNorm<Eigen::Infinity>();
-    if (!std::isfinite(size)) {
-      z.setZero();  // a stale factorization sent the iterate off: start over
-      size = std::numeric_limits<double>::infinity();
-    }
-    const double scale = std::max(1.0, z.lpNorm<Eigen::Infinity>());
-    const double goal = std::max(tolerance, 1e-14) * scale;
-    if (size <= goal) return;
-    const double rate = size / previous;
-    const double needed = rate < 1.0 ? std::log(goal / size) / std::log(rate) : 1e9;
-    const bool slow = rounds_here + needed > budget;
-    if (slow) {
-      if (lu_current_) {
-        if (round >= 2 * budget) return;  // at the rounding floor
-      } else {
-        Factorize();
-        previous = std::numeric_limits<double>::infinity();
-        rounds_here = 0;
-        continue;
-      }
-    }
-    previous = size;
-  }
+  z = lu.solve(b);
 }
 
 std::vector<double> TransientChainSolver::Visits() {
