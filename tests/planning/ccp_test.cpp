@@ -88,9 +88,13 @@ TEST(LengthCap, BindsInTheInitialGuessOnly) {
   }
 }
 
-// The fast and Ipopt paths on the same programs.
-TEST(SolversAgree, CcpTraceOnTheTwoAgentWorld) {
-  const WorldSpec world = LoadWorld(testing::WorldPath("paper_two_agent"));
+// The fast and Ipopt paths on the same programs, on the two-agent worlds (the
+// three-agent ones take Ipopt minutes per subproblem).
+class SolversAgreeOnWorld : public ::testing::TestWithParam<const char*> {};
+
+// Each solver runs its own CCP: the C-bar traces agree over 10 iterations.
+TEST_P(SolversAgreeOnWorld, CcpTraceOverTenIterations) {
+  const WorldSpec world = LoadWorld(testing::WorldPath(GetParam()));
   const GridProblem problem = BuildGridProblem(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   CcpOptions options = OptionsFor(world);
@@ -105,11 +109,43 @@ TEST(SolversAgree, CcpTraceOnTheTwoAgentWorld) {
   for (int k = 0; k <= 10; ++k) {
     EXPECT_NEAR(fast.trace[k].total_correlation_bound, ipopt.trace[k].total_correlation_bound, 1e-4)
         << "iteration " << k;
-    EXPECT_NEAR(fast.trace[k].subproblem_objective, ipopt.trace[k].subproblem_objective,
-                1e-6 * std::abs(ipopt.trace[k].subproblem_objective))
-        << "iteration " << k;
   }
 }
+
+// Both solvers on the very same subproblems (those of the fast CCP's first 10
+// iterations, and the initial guess): objectives agree to 1e-6 relative.
+TEST_P(SolversAgreeOnWorld, SameSubproblemSameObjective) {
+  const WorldSpec world = LoadWorld(testing::WorldPath(GetParam()));
+  const GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  CcpOptions options = OptionsFor(world);
+  CcpOptions reference = options;
+  reference.solver = SubproblemSolver::kIpopt;
+  ProgramSolution current = SolveInitialGuess(problem.game, problem.analysis, tables, options);
+  const ProgramSolution guess =
+      SolveInitialGuess(problem.game, problem.analysis, tables, reference);
+  ASSERT_EQ(current.status, SolveStatus::kConverged);
+  ASSERT_EQ(guess.status, SolveStatus::kConverged) << guess.message;
+  EXPECT_NEAR(current.objective, guess.objective, 1e-6 * std::abs(guess.objective));
+  for (int k = 1; k <= 10; ++k) {
+    const std::vector<double> reward = LinearizedReward(problem.game, problem.analysis, tables,
+                                                        current.policy, current.visits, options);
+    ProgramSolution fast = SolveCappedProgram(
+        problem.game, problem.analysis, tables, reward, options.correlation_weight,
+        std::nullopt, SubproblemSolver::kFast, &current, options, nullptr);
+    const ProgramSolution ipopt = SolveCappedProgram(
+        problem.game, problem.analysis, tables, reward, options.correlation_weight,
+        std::nullopt, SubproblemSolver::kIpopt, &current, reference, nullptr);
+    ASSERT_EQ(fast.status, SolveStatus::kConverged);
+    ASSERT_EQ(ipopt.status, SolveStatus::kConverged) << ipopt.message;
+    EXPECT_NEAR(fast.objective, ipopt.objective, 1e-6 * std::abs(ipopt.objective))
+        << "iteration " << k;
+    current = std::move(fast);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(TwoAgentWorlds, SolversAgreeOnWorld,
+                         ::testing::Values("paper_two_agent", "long_valley"));
 
 // Random small games: two agents on random 3x3 maps, one CCP subproblem.
 TEST(SolversAgree, SubproblemOnRandomSmallGames) {
