@@ -31,6 +31,7 @@ constexpr long long kStatesPerThread = 256;
 // softmax(Q / w), and the one-step gain of that policy, sum_a pi (c - w log pi)
 // = backup[j] - sum_a pi E_a (since w log pi = Q - backup): no logarithms.
 void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                const internal::TransientChainSolver& chain,
                 std::span<const double> reward, double weight, const std::vector<double>& value,
                 std::vector<double>& backup, std::vector<double>& policy,
                 Eigen::VectorXd& gain, int threads) {
@@ -41,11 +42,11 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
     std::vector<double> next_values;
     std::vector<double> expected(actions);
     for (long long j = begin; j < end; ++j) {
-      kernel.Bind(analysis.transient[j]);
-      next_values.resize(kernel.num_successors());
-      for (int k = 0; k < kernel.num_successors(); ++k) {
-        const int slot = analysis.transient_slot[kernel.successors()[k]];
-        next_values[k] = slot >= 0 ? value[slot] : 0.0;
+      kernel.Bind(analysis.transient[j], /*with_successors=*/false);
+      const std::span<const int> slots = chain.SuccessorSlots(j);
+      next_values.resize(slots.size());
+      for (size_t k = 0; k < slots.size(); ++k) {
+        next_values[k] = slots[k] >= 0 ? value[slots[k]] : 0.0;
       }
       double* q = policy.data() + j * actions;
       kernel.PullBack(next_values, expected);
@@ -119,7 +120,8 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
   Eigen::VectorXd gain(n);
 
   for (int step = 0;; ++step) {
-    SoftBackup(game, analysis, reward, weight, value, backup, policy, gain, options.threads);
+    SoftBackup(game, analysis, *chain_, reward, weight, value, backup, policy, gain,
+               options.threads);
     double residual = 0.0;
     bool finite = true;
     for (long long j = 0; j < n; ++j) {

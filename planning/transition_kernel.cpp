@@ -48,7 +48,7 @@ TransitionKernel::TransitionKernel(const MarkovGame& game)
       blocks_(game.num_agents()),
       dims_(game.num_agents()) {}
 
-void TransitionKernel::Bind(int joint_state) {
+void TransitionKernel::Bind(int joint_state, bool with_successors) {
   const int n = game_.num_agents();
   game_.DecodeState(joint_state, locals_);
   int total = 1;
@@ -57,6 +57,8 @@ void TransitionKernel::Bind(int joint_state) {
     blocks_[i] = game_.agent(i).NeighbourBlock(locals_[i]);
     total *= neighbour_count_[i];
   }
+  total_ = total;
+  if (!with_successors) return;
   // Successor joint indices in odometer order, agent 0 most significant.
   // Built agent by agent: each step repeats the prefix for every neighbour.
   successors_.resize(total);
@@ -75,46 +77,41 @@ void TransitionKernel::Bind(int joint_state) {
   }
 }
 
-void TransitionKernel::PushForward(std::span<const double> action_weights, std::span<double> out) {
+template <bool kForward>
+void TransitionKernel::Contract(const double* input, double* output) {
   const int n = game_.num_agents();
-  // Axis i moves from actions A_i to neighbour slots L_i, one agent at a time.
+  // Axis k moves from actions A_k to neighbour slots L_k (forward) or back,
+  // one agent at a time; the buffers alternate and the last axis writes out.
   std::vector<int>& dims = dims_;
-  for (int i = 0; i < n; ++i) dims[i] = game_.agent(i).num_actions();
-  buffer_a_.assign(action_weights.begin(), action_weights.end());
+  for (int i = 0; i < n; ++i) {
+    dims[i] = kForward ? game_.agent(i).num_actions() : neighbour_count_[i];
+  }
+  const double* src = input;
   for (int k = 0; k < n; ++k) {
     int outer = 1, inner = 1;
     for (int i = 0; i < k; ++i) outer *= dims[i];
     for (int i = k + 1; i < n; ++i) inner *= dims[i];
     const int from = dims[k];
-    const int to = neighbour_count_[k];
-    buffer_b_.resize(static_cast<size_t>(outer) * to * inner);
-    ContractAxis<true>(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to,
-                       blocks_[k].data(), to);
+    const int to = kForward ? neighbour_count_[k] : game_.agent(k).num_actions();
+    std::vector<double>& buffer = (k % 2 == 0) ? buffer_a_ : buffer_b_;
+    double* dst = output;
+    if (k + 1 < n) {
+      buffer.resize(static_cast<size_t>(outer) * to * inner);
+      dst = buffer.data();
+    }
+    ContractAxis<kForward>(src, dst, outer, from, inner, to, blocks_[k].data(),
+                           kForward ? to : from);
     dims[k] = to;
-    buffer_a_.swap(buffer_b_);
+    src = dst;
   }
-  std::copy(buffer_a_.begin(), buffer_a_.end(), out.begin());
+}
+
+void TransitionKernel::PushForward(std::span<const double> action_weights, std::span<double> out) {
+  Contract<true>(action_weights.data(), out.data());
 }
 
 void TransitionKernel::PullBack(std::span<const double> successor_values, std::span<double> out) {
-  const int n = game_.num_agents();
-  // Axis i moves from neighbour slots L_i to actions A_i, one agent at a time.
-  std::vector<int>& dims = dims_;
-  std::copy(neighbour_count_.begin(), neighbour_count_.end(), dims.begin());
-  buffer_a_.assign(successor_values.begin(), successor_values.end());
-  for (int k = 0; k < n; ++k) {
-    int outer = 1, inner = 1;
-    for (int i = 0; i < k; ++i) outer *= dims[i];
-    for (int i = k + 1; i < n; ++i) inner *= dims[i];
-    const int from = dims[k];
-    const int to = game_.agent(k).num_actions();
-    buffer_b_.resize(static_cast<size_t>(outer) * to * inner);
-    ContractAxis<false>(buffer_a_.data(), buffer_b_.data(), outer, from, inner, to,
-                        blocks_[k].data(), from);
-    dims[k] = to;
-    buffer_a_.swap(buffer_b_);
-  }
-  std::copy(buffer_a_.begin(), buffer_a_.end(), out.begin());
+  Contract<false>(successor_values.data(), out.data());
 }
 
 }  // namespace hush

@@ -16,8 +16,10 @@ class TransitionKernel {
 
   // Prepares the kernel for `joint_state`; successors are the product of the
   // agents' neighbour sets, in mixed-radix order of the neighbour slots.
-  void Bind(int joint_state);
-  int num_successors() const { return static_cast<int>(successors_.size()); }
+  // Without with_successors only the contractions are ready (successors()
+  // is then stale), which is all a caller with cached successors needs.
+  void Bind(int joint_state, bool with_successors = true);
+  int num_successors() const { return total_; }
   std::span<const int> successors() const { return successors_; }
 
   // out[k] = sum_a weights[a] * T(s, a, successor k)   (weights has |A| entries)
@@ -26,6 +28,9 @@ class TransitionKernel {
   void PullBack(std::span<const double> successor_values, std::span<double> out);
 
  private:
+  template <bool kForward>
+  void Contract(const double* input, double* output);
+
   const MarkovGame& game_;
   std::vector<int> locals_;
   std::vector<int> neighbour_count_;
@@ -34,6 +39,7 @@ class TransitionKernel {
   std::vector<double> buffer_a_;
   std::vector<double> buffer_b_;
   std::vector<int> dims_;
+  int total_ = 0;
 };
 
 }  // namespace hush

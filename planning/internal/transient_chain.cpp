@@ -44,6 +44,7 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
     for (int next : kernel.successors()) {
       const int slot = analysis.transient_slot[next];
       position_.push_back(slot >= 0 ? index_of(j, slot) : -1);
+      successor_slot_.push_back(slot);
     }
     row_start_.push_back(static_cast<int>(position_.size()));
   }
@@ -63,7 +64,7 @@ void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
     std::vector<double> next;
     for (long long j = begin; j < end; ++j) {
       policy(analysis_.transient[j], row);
-      kernel.Bind(analysis_.transient[j]);
+      kernel.Bind(analysis_.transient[j], /*with_successors=*/false);
       next.resize(kernel.num_successors());
       kernel.PushForward(row, next);
       for (int k = 0; k < kernel.num_successors(); ++k) {

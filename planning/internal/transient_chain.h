@@ -8,6 +8,7 @@
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
+#include <span>
 #include <vector>
 
 #include "planning/internal/linear_solve.h"
@@ -27,6 +28,10 @@ class TransientChainSolver {
   // 1e-14: the rounding floor).
   void Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
              double tolerance = 1e-14);
+  // Transient slot of each successor of slot j (kernel order), -1 if absorbing.
+  std::span<const int> SuccessorSlots(long long j) const {
+    return {successor_slot_.data() + row_start_[j], successor_slot_.data() + row_start_[j + 1]};
+  }
   // Expected visits of the transient slots: (I - P)^T y = e_{s0}.
   std::vector<double> Visits();
 
@@ -39,6 +44,7 @@ class TransientChainSolver {
   std::vector<int> diagonal_;           // value index of (j, j)
   std::vector<int> row_start_;          // per slot: first entry in `position_`
   std::vector<int> position_;           // per (slot, kernel successor): value index or -1
+  std::vector<int> successor_slot_;     // per (slot, kernel successor): transient slot or -1
 };
 
 }  // namespace hush::internal
