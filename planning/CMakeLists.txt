@@ -13,7 +13,6 @@ add_library(hush_planning
   execution.cpp
   multistart.cpp
   constrained.cpp
-  internal/linear_solve.cpp
   internal/transient_chain.cpp
 )
 target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})

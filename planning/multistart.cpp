@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <thread>
 
 #include "planning/internal/parallel.h"
 #include "planning/occupancy.h"

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "planning/internal/linear_solve.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/transition_kernel.h"
 

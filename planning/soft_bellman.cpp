@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "planning/internal/linear_solve.h"
 #include "planning/internal/parallel.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/occupancy.h"

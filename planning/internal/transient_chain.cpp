@@ -1,6 +1,7 @@
 #include "planning/internal/transient_chain.h"
 
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

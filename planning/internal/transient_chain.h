@@ -7,11 +7,9 @@
 #pragma once
 
 #include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <span>
 #include <vector>
 
-#include "planning/internal/linear_solve.h"
 #include "planning/occupancy.h"
 
 namespace hush::internal {
