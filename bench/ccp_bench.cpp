@@ -1,11 +1,15 @@
 // Prints figures: CCP synthesis of pi_MD (initial guess + N iterations) with
 // the fast and the Ipopt subproblem solvers side by side, and imaginary-play
 // rollouts per second with pi_base.
-// Usage: ccp_bench [world.yaml] [iterations] [--no-ipopt]
+// Usage: ccp_bench [world.yaml] [iterations] [--no-ipopt] [--fast-only [repeats]]
+// --fast-only runs only the fast CCP, `repeats` times (for profilers), and
+// prints the median time.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "abstraction/grid_abstraction.h"
 #include "planning/baseline.h"
@@ -18,7 +22,19 @@ using namespace hush;
 int main(int argc, char** argv) {
   const std::string world_path = argc > 1 ? argv[1] : "worlds/paper_two_agent.yaml";
   const int iterations = argc > 2 ? std::atoi(argv[2]) : 100;
-  const bool with_ipopt = !(argc > 3 && std::strcmp(argv[3], "--no-ipopt") == 0);
+  bool with_ipopt = true;
+  int fast_only_repeats = 0;
+  for (int k = 3; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--no-ipopt") == 0) {
+      with_ipopt = false;
+    } else if (std::strcmp(argv[k], "--fast-only") == 0) {
+      fast_only_repeats = k + 1 < argc ? std::atoi(argv[++k]) : 1;
+      fast_only_repeats = std::max(1, fast_only_repeats);
+    } else {
+      std::fprintf(stderr, "ccp_bench: unknown argument '%s'\n", argv[k]);
+      return 2;
+    }
+  }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const WorldSpec world = LoadWorld(world_path);
   const GridProblem problem = BuildGridProblem(world);
@@ -31,6 +47,22 @@ int main(int argc, char** argv) {
 
   std::printf("world %s: %zu transient joint states, %d joint actions\n", world.name.c_str(),
               problem.analysis.transient.size(), problem.game.num_joint_actions());
+  if (fast_only_repeats > 0) {
+    std::vector<double> seconds;
+    double c_bar = 0.0;
+    for (int r = 0; r < fast_only_repeats; ++r) {
+      const MinDependencyResult run =
+          SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+      seconds.push_back(run.seconds);
+      c_bar = run.metrics.total_correlation_bound;
+    }
+    std::sort(seconds.begin(), seconds.end());
+    std::printf("fast : %d iterations + initial guess, %d runs: median %.4f s, min %.4f s, "
+                "C-bar %.4f\n",
+                iterations, fast_only_repeats, seconds[seconds.size() / 2], seconds.front(),
+                c_bar);
+    return 0;
+  }
   const MinDependencyResult fast =
       SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
   std::printf("fast : %d iterations + initial guess  %.3f s  (initial guess %.3f s)  C-bar %.4f  v %.4f\n",

@@ -8,10 +8,16 @@
 
 namespace hush::internal {
 
+// The number of hardware threads, read once (glibc reads /sys on every call).
+inline int HardwareThreads() {
+  static const int count = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return count;
+}
+
 // threads <= 0 means all hardware threads. body(begin, end) runs once per chunk.
 template <typename Body>
 void ParallelFor(long long count, int threads, long long min_per_thread, Body&& body) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads <= 0) threads = HardwareThreads();
   const long long useful = std::max(1LL, count / std::max(1LL, min_per_thread));
   threads = static_cast<int>(std::min<long long>(threads, useful));
   if (threads <= 1) {
