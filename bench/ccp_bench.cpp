@@ -1,7 +1,9 @@
 // Prints figures: CCP synthesis of pi_MD (initial guess + N iterations) with
 // the fast and the Ipopt subproblem solvers side by side, and imaginary-play
 // rollouts per second with pi_base.
-// Usage: ccp_bench [world.yaml] [iterations] [--no-ipopt] [--fast-only [repeats]]
+// Usage: ccp_bench [world.yaml] [iterations] [--no-ipopt] [--threads N]
+//                  [--fast-only [repeats]]
+// --threads sets the synthesis threads (default 0: all cores).
 // --fast-only runs only the fast CCP, `repeats` times (for profilers), and
 // prints the median time.
 #include <algorithm>
@@ -24,9 +26,12 @@ int main(int argc, char** argv) {
   const int iterations = argc > 2 ? std::atoi(argv[2]) : 100;
   bool with_ipopt = true;
   int fast_only_repeats = 0;
+  int threads = 0;
   for (int k = 3; k < argc; ++k) {
     if (std::strcmp(argv[k], "--no-ipopt") == 0) {
       with_ipopt = false;
+    } else if (std::strcmp(argv[k], "--threads") == 0 && k + 1 < argc) {
+      threads = std::atoi(argv[++k]);
     } else if (std::strcmp(argv[k], "--fast-only") == 0) {
       fast_only_repeats = k + 1 < argc ? std::atoi(argv[++k]) : 1;
       fast_only_repeats = std::max(1, fast_only_repeats);
@@ -44,6 +49,7 @@ int main(int argc, char** argv) {
   options.length_weight = world.synthesis.length_weight;
   options.correlation_weight = world.synthesis.correlation_weight;
   options.iterations = iterations;
+  options.soft.threads = threads;
 
   std::printf("world %s: %zu transient joint states, %d joint actions\n", world.name.c_str(),
               problem.analysis.transient.size(), problem.game.num_joint_actions());

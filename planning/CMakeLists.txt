@@ -14,6 +14,7 @@ add_library(hush_planning
   multistart.cpp
   constrained.cpp
   internal/transient_chain.cpp
+  internal/parallel.cpp
 )
 target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})
 # Eigen is PUBLIC: internal headers used by tests expose Eigen sparse types.

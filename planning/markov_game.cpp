@@ -91,6 +91,14 @@ MarkovGame::MarkovGame(std::vector<LocalMdp> agents, std::vector<int> initial_lo
   }
   num_joint_states_ = static_cast<int>(states);
   num_joint_actions_ = static_cast<int>(actions);
+  // Local action digits of every joint action, so hot loops need no division.
+  local_action_.resize(static_cast<size_t>(num_joint_actions_) * n);
+  for (int a = 0; a < num_joint_actions_; ++a) {
+    for (int i = 0; i < n; ++i) {
+      local_action_[static_cast<size_t>(a) * n + i] =
+          (a / action_stride_[i]) % agents_[i].num_actions();
+    }
+  }
   if (target_.size() != static_cast<size_t>(num_joint_states_) ||
       avoid_.size() != static_cast<size_t>(num_joint_states_)) {
     throw std::invalid_argument("MarkovGame: target and avoid need one entry per joint state");

@@ -93,7 +93,12 @@ class MarkovGame {
     return (joint_state / state_stride_[agent]) % agents_[agent].num_states();
   }
   int LocalAction(int joint_action, int agent) const {
-    return (joint_action / action_stride_[agent]) % agents_[agent].num_actions();
+    return local_action_[static_cast<size_t>(joint_action) * agents_.size() + agent];
+  }
+  // The local actions of `joint_action`, one per agent.
+  std::span<const int> LocalActions(int joint_action) const {
+    return {local_action_.data() + static_cast<size_t>(joint_action) * agents_.size(),
+            agents_.size()};
   }
   void DecodeState(int joint_state, std::span<int> locals) const;
   int EncodeState(std::span<const int> locals) const;
@@ -106,6 +111,7 @@ class MarkovGame {
   std::vector<AvoidCause> avoid_;
   std::vector<int> state_stride_;
   std::vector<int> action_stride_;
+  std::vector<int> local_action_;  // |A| x N: local action of agent i in joint action a
   int num_joint_states_ = 1;
   int num_joint_actions_ = 1;
   int initial_state_ = 0;

@@ -23,7 +23,7 @@ const char* ToString(SolveStatus status) {
 
 namespace {
 
-constexpr long long kStatesPerThread = 256;
+constexpr long long kStatesPerThread = 64;
 
 // Q(j, a) = c(j, a) + E_a with E_a = sum_{s' transient} T(s_j, a, s') V(s'),
 // then the soft maximum per state: backup[j] = w log sum_a exp(Q / w), policy =

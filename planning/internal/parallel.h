@@ -1,18 +1,24 @@
 // ParallelFor: splits [0, count) into contiguous chunks, one per thread. Work
 // items must be independent so that results do not depend on the thread count.
+// Chunks run on a persistent pool of hardware threads (spinning briefly between
+// jobs, so the many short sweeps of a CCP cost no thread start-up); a call made
+// while the pool is busy (from another thread, or nested) starts threads of its
+// own instead.
 #pragma once
 
 #include <algorithm>
+#include <functional>
 #include <thread>
 #include <vector>
 
 namespace hush::internal {
 
 // The number of hardware threads, read once (glibc reads /sys on every call).
-inline int HardwareThreads() {
-  static const int count = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return count;
-}
+int HardwareThreads();
+
+// Runs task(t) for t in [0, tasks) on the pool's workers and the calling
+// thread; returns false, having run nothing, when the pool is busy.
+bool RunOnPool(int tasks, const std::function<void(int)>& task);
 
 // threads <= 0 means all hardware threads. body(begin, end) runs once per chunk.
 template <typename Body>
@@ -24,14 +30,14 @@ void ParallelFor(long long count, int threads, long long min_per_thread, Body&& 
     body(0LL, count);
     return;
   }
-  std::vector<std::thread> pool;
   const long long chunk = (count + threads - 1) / threads;
-  for (int t = 0; t < threads; ++t) {
-    const long long begin = t * chunk;
-    const long long end = std::min(count, begin + chunk);
-    if (begin >= end) break;
-    pool.emplace_back([&body, begin, end] { body(begin, end); });
-  }
+  const int chunks = static_cast<int>((count + chunk - 1) / chunk);
+  auto run_chunk = [&body, chunk, count](int t) {
+    body(t * chunk, std::min(count, (t + 1) * chunk));
+  };
+  if (RunOnPool(chunks, run_chunk)) return;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < chunks; ++t) pool.emplace_back(run_chunk, t);
   for (auto& worker : pool) worker.join();
 }
 

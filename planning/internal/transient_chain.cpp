@@ -30,12 +30,26 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
   system_.setFromTriplets(pattern.begin(), pattern.end());
   system_.makeCompressed();
 
+  // The transpose has the same arrays, read column major.
+  transposed_ = system_.transpose();
+  transposed_.makeCompressed();
+  const bool same_arrays =
+      transposed_.nonZeros() == system_.nonZeros() &&
+      std::equal(system_.outerIndexPtr(), system_.outerIndexPtr() + n_ + 1,
+                 transposed_.outerIndexPtr()) &&
+      std::equal(system_.innerIndexPtr(), system_.innerIndexPtr() + system_.nonZeros(),
+                 transposed_.innerIndexPtr());
+  if (!same_arrays) {
+    std::fprintf(stderr, "hush: internal error: transposed chain pattern differs\n");
+    std::abort();
+  }
+
   // Value index of every (row j, column slot) entry, in kernel successor order.
   auto index_of = [&](long long row, long long col) {
     const int* inner = system_.innerIndexPtr();
-    const int begin = system_.outerIndexPtr()[col];
-    const int end = system_.outerIndexPtr()[col + 1];
-    return static_cast<int>(std::lower_bound(inner + begin, inner + end, row) - inner);
+    const int begin = system_.outerIndexPtr()[row];
+    const int end = system_.outerIndexPtr()[row + 1];
+    return static_cast<int>(std::lower_bound(inner + begin, inner + end, col) - inner);
   };
   diagonal_.resize(n_);
   row_start_.assign(1, 0);
@@ -55,15 +69,15 @@ TransientChainSolver::~TransientChainSolver() = default;
 
 void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
   double* values = system_.valuePtr();
-  std::fill(values, values + system_.nonZeros(), 0.0);
-  for (long long j = 0; j < n_; ++j) values[diagonal_[j]] = 1.0;
-  // Each (row, column) has its own value index, so rows never share an entry
-  // and the threads write without a lock.
+  const int* outer = system_.outerIndexPtr();
+  // Rows own contiguous value ranges, so the threads write without a lock.
   ParallelFor(n_, threads, 256, [&](long long begin, long long end) {
     TransitionKernel kernel(game_);
     std::vector<double> row(game_.num_joint_actions());
     std::vector<double> next;
     for (long long j = begin; j < end; ++j) {
+      std::fill(values + outer[j], values + outer[j + 1], 0.0);
+      values[diagonal_[j]] = 1.0;
       policy(analysis_.transient[j], row);
       kernel.Bind(analysis_.transient[j], /*with_successors=*/false);
       next.resize(kernel.num_successors());
@@ -79,13 +93,22 @@ void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
 void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
   if (z.size() != n_ || !z.allFinite()) z = Eigen::VectorXd::Zero(n_);
+  if (transpose) {
+    std::copy(system_.valuePtr(), system_.valuePtr() + system_.nonZeros(),
+              transposed_.valuePtr());
+    SolveWith(transposed_, b, z, tolerance);
+  } else {
+    SolveWith(system_, b, z, tolerance);
+  }
+}
+
+template <typename Matrix>
+void TransientChainSolver::SolveWith(const Matrix& matrix, const Eigen::VectorXd& b,
+                                     Eigen::VectorXd& z, double tolerance) {
   // BiCGSTAB with a Jacobi preconditioner, warm-started from z. Measured on
   // the shipped worlds it beats an LU even when the LU is reused across
   // policies (fill-in grows fast with the number of agents).
-  Eigen::SparseMatrix<double> transposed;
-  if (transpose) transposed = system_.transpose();
-  const Eigen::SparseMatrix<double>& matrix = transpose ? transposed : system_;
-  Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> solver;
+  Eigen::BiCGSTAB<Matrix, Eigen::DiagonalPreconditioner<double>> solver;
   solver.setTolerance(std::max(tolerance, 1e-14));
   solver.setMaxIterations(static_cast<int>(std::min<long long>(100000, 20 * n_ + 100)));
   solver.compute(matrix);
@@ -94,7 +117,7 @@ void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen
   if (solver.info() == Eigen::Success && z.allFinite()) return;
   // A nearly improper policy can stall the Krylov method: solve directly.
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(matrix);
+  lu.compute(Eigen::SparseMatrix<double>(matrix));
   if (lu.info() != Eigen::Success) {
     std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
     std::abort();

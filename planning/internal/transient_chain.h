@@ -35,10 +35,19 @@ class TransientChainSolver {
 
 
  private:
+  template <typename Matrix>
+  void SolveWith(const Matrix& matrix, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+                 double tolerance);
+
   const MarkovGame& game_;
   const ReachAvoidAnalysis& analysis_;
   long long n_ = 0;
-  Eigen::SparseMatrix<double> system_;  // I - P, column major, fixed pattern
+  // I - P, row major with a fixed pattern: each row's entries are contiguous,
+  // so threads fill rows without sharing cache lines.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> system_;
+  // (I - P)^T: the same arrays read column major; its values are copied from
+  // system_ before a transposed solve.
+  Eigen::SparseMatrix<double, Eigen::ColMajor> transposed_;
   std::vector<int> diagonal_;           // value index of (j, j)
   std::vector<int> row_start_;          // per slot: first entry in `position_`
   std::vector<int> position_;           // per (slot, kernel successor): value index or -1
