@@ -17,5 +17,8 @@ add_library(hush_planning
   internal/parallel.cpp
 )
 target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})
+# Lets min/max and selects in the numeric kernels vectorize; hush never reads
+# floating-point exception flags. (Not -ffast-math: results stay IEEE exact.)
+target_compile_options(hush_planning PRIVATE -fno-trapping-math)
 # Eigen is PUBLIC: internal headers used by tests expose Eigen sparse types.
 target_link_libraries(hush_planning PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT Threads::Threads)

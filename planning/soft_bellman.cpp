@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "planning/internal/fast_exp.h"
 #include "planning/internal/parallel.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/occupancy.h"
@@ -24,6 +25,30 @@ const char* ToString(SolveStatus status) {
 namespace {
 
 constexpr long long kStatesPerThread = 64;
+
+// The soft maximum of one state from c(a) and E_a (see SoftBackup). Cloned for
+// AVX2 (chosen at load time): the exp loop is the hot spot of the CCP.
+__attribute__((target_clones("avx2", "default"))) void SoftmaxRow(
+    const double* c, const double* expected, int actions, double weight, double* q,
+    double& backup, double& gain) {
+  double top = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < actions; ++a) {
+    q[a] = c[a] + expected[a];
+    top = std::max(top, q[a]);
+  }
+  const double inverse_weight = 1.0 / weight;
+  for (int a = 0; a < actions; ++a) q[a] = internal::ExpNonPositive((q[a] - top) * inverse_weight);
+  double sum = 0.0;
+  double weighted = 0.0;
+  for (int a = 0; a < actions; ++a) {
+    sum += q[a];
+    weighted += q[a] * expected[a];
+  }
+  const double inverse = 1.0 / sum;
+  for (int a = 0; a < actions; ++a) q[a] *= inverse;
+  backup = top + weight * std::log(sum);
+  gain = backup - weighted * inverse;
+}
 
 // Q(j, a) = c(j, a) + E_a with E_a = sum_{s' transient} T(s_j, a, s') V(s'),
 // then the soft maximum per state: backup[j] = w log sum_a exp(Q / w), policy =
@@ -49,23 +74,8 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
       }
       double* q = policy.data() + j * actions;
       kernel.PullBack(next_values, expected);
-      const double* c = reward.data() + j * actions;
-      double top = -std::numeric_limits<double>::infinity();
-      for (int a = 0; a < actions; ++a) {
-        q[a] = c[a] + expected[a];
-        top = std::max(top, q[a]);
-      }
-      double sum = 0.0;
-      double weighted = 0.0;
-      for (int a = 0; a < actions; ++a) {
-        q[a] = std::exp((q[a] - top) / weight);
-        sum += q[a];
-        weighted += q[a] * expected[a];
-      }
-      const double inverse = 1.0 / sum;
-      for (int a = 0; a < actions; ++a) q[a] *= inverse;
-      backup[j] = top + weight * std::log(sum);
-      gain[j] = backup[j] - weighted * inverse;
+      SoftmaxRow(reward.data() + j * actions, expected.data(), actions, weight, q, backup[j],
+                 gain[j]);
     }
   });
 }

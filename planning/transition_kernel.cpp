@@ -6,20 +6,36 @@ namespace hush {
 namespace {
 
 // out[o][j][i] = sum_l matrix(j, l) * in[o][l][i], where matrix(j, l) is
-// m[j * cols + l] or, transposed, m[l * cols + j].
+// m[j * cols + l] or, transposed, m[l * cols + j]. The sizes are small (a
+// grid agent has 5 actions and at most 5 neighbours), so the loops are
+// ordered for contiguous access and carry no zero tests.
 template <bool kTransposed>
-void ContractAxis(const double* in, double* out, int outer, int from, int inner, int to,
-                  const double* m, int cols) {
+void ContractAxis(const double* __restrict__ in, double* __restrict__ out, int outer, int from,
+                  int inner, int to, const double* __restrict__ m, int cols) {
+  if (inner == 1 && !kTransposed) {
+    // The last axis, matrix rows contiguous: one dot product per output.
+    for (int o = 0; o < outer; ++o) {
+      const double* src = in + static_cast<size_t>(o) * from;
+      double* dst = out + static_cast<size_t>(o) * to;
+      for (int j = 0; j < to; ++j) {
+        const double* row = m + j * cols;
+        double sum = 0.0;
+        for (int l = 0; l < from; ++l) sum += row[l] * src[l];
+        dst[j] = sum;
+      }
+    }
+    return;
+  }
   std::fill(out, out + static_cast<size_t>(outer) * to * inner, 0.0);
   if (inner == 1) {
-    // The last axis: one small matrix-vector product per outer index.
+    // The last axis, matrix columns contiguous: axpy with each input.
     for (int o = 0; o < outer; ++o) {
       const double* src = in + static_cast<size_t>(o) * from;
       double* dst = out + static_cast<size_t>(o) * to;
       for (int l = 0; l < from; ++l) {
         const double x = src[l];
-        if (x == 0.0) continue;
-        for (int j = 0; j < to; ++j) dst[j] += (kTransposed ? m[l * cols + j] : m[j * cols + l]) * x;
+        const double* column = m + l * cols;
+        for (int j = 0; j < to; ++j) dst[j] += column[j] * x;
       }
     }
     return;
@@ -31,7 +47,6 @@ void ContractAxis(const double* in, double* out, int outer, int from, int inner,
       const double* src_row = src + static_cast<size_t>(l) * inner;
       for (int j = 0; j < to; ++j) {
         const double w = kTransposed ? m[l * cols + j] : m[j * cols + l];
-        if (w == 0.0) continue;
         double* dst_row = dst + static_cast<size_t>(j) * inner;
         for (int i = 0; i < inner; ++i) dst_row[i] += w * src_row[i];
       }
