@@ -54,8 +54,10 @@ __attribute__((target_clones("avx2", "default"))) void SoftmaxRow(
 // then the soft maximum per state: backup[j] = w log sum_a exp(Q / w), policy =
 // softmax(Q / w), and the one-step gain of that policy, sum_a pi (c - w log pi)
 // = backup[j] - sum_a pi E_a (since w log pi = Q - backup): no logarithms.
+// The chain is filled with the new policy on the way (every backup's policy
+// is evaluated next: a Newton step or the final visits).
 void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                const internal::TransientChainSolver& chain,
+                internal::TransientChainSolver& chain,
                 std::span<const double> reward, double weight, const std::vector<double>& value,
                 std::vector<double>& backup, std::vector<double>& policy,
                 Eigen::VectorXd& gain, int threads) {
@@ -65,6 +67,7 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
     TransitionKernel kernel(game);
     std::vector<double> next_values;
     std::vector<double> expected(actions);
+    std::vector<double> pushed;
     for (long long j = begin; j < end; ++j) {
       kernel.Bind(analysis.transient[j], /*with_successors=*/false);
       const std::span<const int> slots = chain.SuccessorSlots(j);
@@ -76,6 +79,7 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
       kernel.PullBack(next_values, expected);
       SoftmaxRow(reward.data() + j * actions, expected.data(), actions, weight, q, backup[j],
                  gain[j]);
+      chain.SetRow(j, kernel, std::span<const double>(q, actions), pushed);
     }
   });
 }
@@ -154,8 +158,7 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
       break;
     }
     // Newton step: evaluate the softmax policy exactly,
-    // (I - P_pi) V = sum_a pi (c - w log pi).
-    chain_->SetPolicy(DenseRows(game, analysis, policy), options.threads);
+    // (I - P_pi) V = sum_a pi (c - w log pi); the backup has filled P_pi.
     for (long long j = 0; j < n; ++j) evaluated[j] = value[j];
     // Inexact Newton: the evaluation only needs to be well below the current
     // Bellman residual; the stopping rule above is on the residual itself.
@@ -176,8 +179,7 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
   solution.policy = std::move(policy);
   solution.value = value;
   if (solution.status == SolveStatus::kConverged || solution.status == SolveStatus::kIterationLimit) {
-    chain_->SetPolicy(DenseRows(game, analysis, solution.policy), options.threads);
-    solution.visits = chain_->Visits();
+    solution.visits = chain_->Visits();  // the chain holds the returned policy
     // Primal objective of the returned policy: sum_j y_j sum_a pi (c - w log pi).
     double objective = 0.0;
     for (long long j = 0; j < n; ++j) objective += solution.visits[j] * gain[j];

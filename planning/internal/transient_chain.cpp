@@ -68,26 +68,31 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
 TransientChainSolver::~TransientChainSolver() = default;
 
 void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
-  double* values = system_.valuePtr();
-  const int* outer = system_.outerIndexPtr();
-  // Rows own contiguous value ranges, so the threads write without a lock.
   ParallelFor(n_, threads, 256, [&](long long begin, long long end) {
     TransitionKernel kernel(game_);
     std::vector<double> row(game_.num_joint_actions());
     std::vector<double> next;
     for (long long j = begin; j < end; ++j) {
-      std::fill(values + outer[j], values + outer[j + 1], 0.0);
-      values[diagonal_[j]] = 1.0;
       policy(analysis_.transient[j], row);
       kernel.Bind(analysis_.transient[j], /*with_successors=*/false);
-      next.resize(kernel.num_successors());
-      kernel.PushForward(row, next);
-      for (int k = 0; k < kernel.num_successors(); ++k) {
-        const int index = position_[row_start_[j] + k];
-        if (index >= 0) values[index] -= next[k];
-      }
+      SetRow(j, kernel, row, next);
     }
   });
+}
+
+void TransientChainSolver::SetRow(long long j, TransitionKernel& kernel,
+                                  std::span<const double> policy_row, std::vector<double>& next) {
+  // Row j owns a contiguous value range: I - P_pi(s_j, .).
+  double* values = system_.valuePtr();
+  const int* outer = system_.outerIndexPtr();
+  std::fill(values + outer[j], values + outer[j + 1], 0.0);
+  values[diagonal_[j]] = 1.0;
+  next.resize(kernel.num_successors());
+  kernel.PushForward(policy_row, next);
+  const int* position = position_.data() + row_start_[j];
+  for (int k = 0; k < kernel.num_successors(); ++k) {
+    if (position[k] >= 0) values[position[k]] -= next[k];
+  }
 }
 
 void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
@@ -130,9 +135,11 @@ std::vector<double> TransientChainSolver::Visits() {
   if (n_ == 0 || !analysis_.IsTransient(game_.initial_state())) return visits;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_);
   rhs[analysis_.transient_slot[game_.initial_state()]] = 1.0;
-  Eigen::VectorXd y = rhs;
-  Solve(/*transpose=*/true, rhs, y, 1e-12);
-  for (long long j = 0; j < n_; ++j) visits[j] = y[j];
+  // Warm start from the last visits: a sequence of policies (Newton steps,
+  // CCP iterations) moves them little.
+  if (last_visits_.size() != n_) last_visits_ = rhs;
+  Solve(/*transpose=*/true, rhs, last_visits_, 1e-12);
+  for (long long j = 0; j < n_; ++j) visits[j] = last_visits_[j];
   return visits;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "planning/occupancy.h"
+#include "planning/transition_kernel.h"
 
 namespace hush::internal {
 
@@ -21,6 +22,10 @@ class TransientChainSolver {
 
   // Fills P_pi for `policy` (called from `threads` threads).
   void SetPolicy(const PolicyRowFn& policy, int threads);
+  // Fills row j of P_pi from pi(. | s_j); `kernel` is bound to s_j and `next`
+  // is scratch space. Rows are independent: threads may fill different rows.
+  void SetRow(long long j, TransitionKernel& kernel, std::span<const double> policy_row,
+              std::vector<double>& next);
   // Solves (I - P) z = b, or (I - P)^T z = b when transpose; z is the warm
   // start. Stops at relative residual |r| / |b| <= tolerance (never below
   // 1e-14: the rounding floor).
@@ -52,6 +57,7 @@ class TransientChainSolver {
   std::vector<int> row_start_;          // per slot: first entry in `position_`
   std::vector<int> position_;           // per (slot, kernel successor): value index or -1
   std::vector<int> successor_slot_;     // per (slot, kernel successor): transient slot or -1
+  Eigen::VectorXd last_visits_;         // warm start of the next Visits()
 };
 
 }  // namespace hush::internal
