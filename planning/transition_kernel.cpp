@@ -5,41 +5,11 @@
 namespace hush {
 namespace {
 
-// out[o][j][i] = sum_l matrix(j, l) * in[o][l][i], where matrix(j, l) is
-// m[j * cols + l] or, transposed, m[l * cols + j]. The sizes are small (a
-// grid agent has 5 actions and at most 5 neighbours), so the loops are
-// ordered for contiguous access and carry no zero tests.
-template <bool kTransposed>
-void ContractAxis(const double* __restrict__ in, double* __restrict__ out, int outer, int from,
-                  int inner, int to, const double* __restrict__ m, int cols) {
-  if (inner == 1 && !kTransposed) {
-    // The last axis, matrix rows contiguous: one dot product per output.
-    for (int o = 0; o < outer; ++o) {
-      const double* src = in + static_cast<size_t>(o) * from;
-      double* dst = out + static_cast<size_t>(o) * to;
-      for (int j = 0; j < to; ++j) {
-        const double* row = m + j * cols;
-        double sum = 0.0;
-        for (int l = 0; l < from; ++l) sum += row[l] * src[l];
-        dst[j] = sum;
-      }
-    }
-    return;
-  }
-  std::fill(out, out + static_cast<size_t>(outer) * to * inner, 0.0);
-  if (inner == 1) {
-    // The last axis, matrix columns contiguous: axpy with each input.
-    for (int o = 0; o < outer; ++o) {
-      const double* src = in + static_cast<size_t>(o) * from;
-      double* dst = out + static_cast<size_t>(o) * to;
-      for (int l = 0; l < from; ++l) {
-        const double x = src[l];
-        const double* column = m + l * cols;
-        for (int j = 0; j < to; ++j) dst[j] += column[j] * x;
-      }
-    }
-    return;
-  }
+// The general axis of ContractAxis (inner > 1); kInner > 0 fixes its length.
+template <bool kTransposed, int kInner>
+void ContractInner(const double* __restrict__ in, double* __restrict__ out, int outer, int from,
+                   int inner_length, int to, const double* __restrict__ m, int cols) {
+  const int inner = kInner > 0 ? kInner : inner_length;
   for (int o = 0; o < outer; ++o) {
     const double* src = in + static_cast<size_t>(o) * from * inner;
     double* dst = out + static_cast<size_t>(o) * to * inner;
@@ -51,6 +21,63 @@ void ContractAxis(const double* __restrict__ in, double* __restrict__ out, int o
         for (int i = 0; i < inner; ++i) dst_row[i] += w * src_row[i];
       }
     }
+  }
+}
+
+// The last axis (inner = 1). Not transposed, matrix rows are contiguous: one
+// dot product of length `from` per output. Transposed, matrix columns are:
+// an axpy of length `to` per input. kLength > 0 fixes that length.
+template <bool kTransposed, int kLength>
+void ContractLast(const double* __restrict__ in, double* __restrict__ out, int outer,
+                  int from_length, int to_length, const double* __restrict__ m, int cols) {
+  const int from = !kTransposed && kLength > 0 ? kLength : from_length;
+  const int to = kTransposed && kLength > 0 ? kLength : to_length;
+  for (int o = 0; o < outer; ++o) {
+    const double* src = in + static_cast<size_t>(o) * from;
+    double* dst = out + static_cast<size_t>(o) * to;
+    if constexpr (!kTransposed) {
+      for (int j = 0; j < to; ++j) {
+        const double* row = m + j * cols;
+        double sum = 0.0;
+        for (int l = 0; l < from; ++l) sum += row[l] * src[l];
+        dst[j] = sum;
+      }
+    } else {
+      for (int j = 0; j < to; ++j) dst[j] = 0.0;
+      for (int l = 0; l < from; ++l) {
+        const double x = src[l];
+        const double* column = m + l * cols;
+        for (int j = 0; j < to; ++j) dst[j] += column[j] * x;
+      }
+    }
+  }
+}
+
+// out[o][j][i] = sum_l matrix(j, l) * in[o][l][i], where matrix(j, l) is
+// m[j * cols + l] or, transposed, m[l * cols + j]. The sizes are small (a
+// grid agent has 5 actions and at most 5 neighbours), so the loops are
+// ordered for contiguous access, carry no zero tests, and short lengths are
+// compile-time constants.
+template <bool kTransposed>
+void ContractAxis(const double* __restrict__ in, double* __restrict__ out, int outer, int from,
+                  int inner, int to, const double* __restrict__ m, int cols) {
+  if (inner == 1) {
+    switch (kTransposed ? to : from) {
+      case 2: return ContractLast<kTransposed, 2>(in, out, outer, from, to, m, cols);
+      case 3: return ContractLast<kTransposed, 3>(in, out, outer, from, to, m, cols);
+      case 4: return ContractLast<kTransposed, 4>(in, out, outer, from, to, m, cols);
+      case 5: return ContractLast<kTransposed, 5>(in, out, outer, from, to, m, cols);
+      default: return ContractLast<kTransposed, 0>(in, out, outer, from, to, m, cols);
+    }
+  }
+  std::fill(out, out + static_cast<size_t>(outer) * to * inner, 0.0);
+  // Short inner axes get a compile-time length, so the innermost loop unrolls.
+  switch (inner) {
+    case 2: return ContractInner<kTransposed, 2>(in, out, outer, from, inner, to, m, cols);
+    case 3: return ContractInner<kTransposed, 3>(in, out, outer, from, inner, to, m, cols);
+    case 4: return ContractInner<kTransposed, 4>(in, out, outer, from, inner, to, m, cols);
+    case 5: return ContractInner<kTransposed, 5>(in, out, outer, from, inner, to, m, cols);
+    default: return ContractInner<kTransposed, 0>(in, out, outer, from, inner, to, m, cols);
   }
 }
 
