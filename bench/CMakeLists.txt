@@ -1,2 +1,4 @@
 add_executable(ccp_bench ccp_bench.cpp)
 target_link_libraries(ccp_bench PRIVATE hush_abstraction hush_planning)
+add_executable(solver_agreement solver_agreement.cpp)
+target_link_libraries(solver_agreement PRIVATE hush_app hush_abstraction hush_planning)

@@ -69,7 +69,7 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
     std::vector<double> expected(actions);
     std::vector<double> pushed;
     for (long long j = begin; j < end; ++j) {
-      kernel.Bind(analysis.transient[j], /*with_successors=*/false);
+      kernel.BindLocal(chain.Locals(j));
       const std::span<const int> slots = chain.SuccessorSlots(j);
       next_values.resize(slots.size());
       for (size_t k = 0; k < slots.size(); ++k) {

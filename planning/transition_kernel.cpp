@@ -91,8 +91,17 @@ TransitionKernel::TransitionKernel(const MarkovGame& game)
       dims_(game.num_agents()) {}
 
 void TransitionKernel::Bind(int joint_state, bool with_successors) {
-  const int n = game_.num_agents();
   game_.DecodeState(joint_state, locals_);
+  BindDecoded(with_successors);
+}
+
+void TransitionKernel::BindLocal(std::span<const int> locals) {
+  std::copy(locals.begin(), locals.end(), locals_.begin());
+  BindDecoded(/*with_successors=*/false);
+}
+
+void TransitionKernel::BindDecoded(bool with_successors) {
+  const int n = game_.num_agents();
   int total = 1;
   for (int i = 0; i < n; ++i) {
     neighbour_count_[i] = static_cast<int>(game_.agent(i).Neighbours(locals_[i]).size());

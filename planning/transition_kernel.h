@@ -19,6 +19,8 @@ class TransitionKernel {
   // Without with_successors only the contractions are ready (successors()
   // is then stale), which is all a caller with cached successors needs.
   void Bind(int joint_state, bool with_successors = true);
+  // Bind(joint_state, false) from the already decoded local states.
+  void BindLocal(std::span<const int> locals);
   int num_successors() const { return total_; }
   std::span<const int> successors() const { return successors_; }
 
@@ -28,6 +30,7 @@ class TransitionKernel {
   void PullBack(std::span<const double> successor_values, std::span<double> out);
 
  private:
+  void BindDecoded(bool with_successors);
   template <bool kForward>
   void Contract(const double* input, double* output);
 

@@ -26,21 +26,25 @@ inline double ExpNonPositive(double x) {
   const double k = shifted - kShift;
   // exp(x) = 2^k exp(r), |r| <= ln(2) / 2.
   const double r = (clamped - k * kLn2High) - k * kLn2Low;
-  // Taylor polynomial of degree 13: the remainder is below 1e-17.
-  double p = 1.0 / 6227020800.0;
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  // Taylor polynomial of degree 13 (the remainder is below 1e-17), evaluated
+  // by Estrin's scheme: a short dependency chain, so the loop is not latency
+  // bound.
+  const double r2 = r * r;
+  const double r4 = r2 * r2;
+  const double r8 = r4 * r4;
+  const double p01 = 1.0 + r;
+  const double p23 = 0.5 + r * (1.0 / 6.0);
+  const double p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
+  const double p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
+  const double p89 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
+  const double p1011 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
+  const double p1213 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+  const double p0123 = p01 + r2 * p23;
+  const double p4567 = p45 + r2 * p67;
+  const double p891011 = p89 + r2 * p1011;
+  const double low = p0123 + r4 * p4567;
+  const double high = p891011 + r4 * p1213;
+  const double p = low + r8 * high;
   // 2^k from the integer in the low bits: exponent field k + 1023 (k >= -1022).
   const double scale = std::bit_cast<double>((bits + 1023) << 52);
   return p * scale;

@@ -53,8 +53,11 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
   };
   diagonal_.resize(n_);
   row_start_.assign(1, 0);
+  locals_.resize(static_cast<size_t>(n_) * game.num_agents());
   for (long long j = 0; j < n_; ++j) {
     diagonal_[j] = index_of(j, j);
+    game.DecodeState(analysis.transient[j],
+                     std::span<int>(locals_.data() + j * game.num_agents(), game.num_agents()));
     kernel.Bind(analysis.transient[j]);
     for (int next : kernel.successors()) {
       const int slot = analysis.transient_slot[next];
@@ -74,7 +77,7 @@ void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
     std::vector<double> next;
     for (long long j = begin; j < end; ++j) {
       policy(analysis_.transient[j], row);
-      kernel.Bind(analysis_.transient[j], /*with_successors=*/false);
+      kernel.BindLocal(Locals(j));
       SetRow(j, kernel, row, next);
     }
   });

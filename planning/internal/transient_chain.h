@@ -35,6 +35,11 @@ class TransientChainSolver {
   std::span<const int> SuccessorSlots(long long j) const {
     return {successor_slot_.data() + row_start_[j], successor_slot_.data() + row_start_[j + 1]};
   }
+  // Local states of transient slot j (decoded once: hot loops bind by them).
+  std::span<const int> Locals(long long j) const {
+    const size_t agents = static_cast<size_t>(game_.num_agents());
+    return {locals_.data() + j * agents, agents};
+  }
   // Expected visits of the transient slots: (I - P)^T y = e_{s0}.
   std::vector<double> Visits();
 
@@ -57,6 +62,7 @@ class TransientChainSolver {
   std::vector<int> row_start_;          // per slot: first entry in `position_`
   std::vector<int> position_;           // per (slot, kernel successor): value index or -1
   std::vector<int> successor_slot_;     // per (slot, kernel successor): transient slot or -1
+  std::vector<int> locals_;             // per slot: the agents' local states
   Eigen::VectorXd last_visits_;         // warm start of the next Visits()
 };
 
