@@ -31,21 +31,26 @@ constexpr long long kStatesPerThread = 64;
 __attribute__((target_clones("avx2", "default"))) void SoftmaxRow(
     const double* c, const double* expected, int actions, double weight, double* q,
     double& backup, double& gain) {
-  double top = -std::numeric_limits<double>::infinity();
-  for (int a = 0; a < actions; ++a) {
-    q[a] = c[a] + expected[a];
-    top = std::max(top, q[a]);
+  for (int a = 0; a < actions; ++a) q[a] = c[a] + expected[a];
+  // The maximum in four interleaved lanes, so that it vectorizes.
+  constexpr double kLowest = -std::numeric_limits<double>::infinity();
+  double lane[4] = {kLowest, kLowest, kLowest, kLowest};
+  int a = 0;
+  for (; a + 4 <= actions; a += 4) {
+    for (int t = 0; t < 4; ++t) lane[t] = std::max(lane[t], q[a + t]);
   }
+  for (; a < actions; ++a) lane[0] = std::max(lane[0], q[a]);
+  const double top = std::max(std::max(lane[0], lane[1]), std::max(lane[2], lane[3]));
   const double inverse_weight = 1.0 / weight;
-  for (int a = 0; a < actions; ++a) q[a] = internal::ExpNonPositive((q[a] - top) * inverse_weight);
+  for (int b = 0; b < actions; ++b) q[b] = internal::ExpNonPositive((q[b] - top) * inverse_weight);
   double sum = 0.0;
   double weighted = 0.0;
-  for (int a = 0; a < actions; ++a) {
-    sum += q[a];
-    weighted += q[a] * expected[a];
+  for (int b = 0; b < actions; ++b) {
+    sum += q[b];
+    weighted += q[b] * expected[b];
   }
   const double inverse = 1.0 / sum;
-  for (int a = 0; a < actions; ++a) q[a] *= inverse;
+  for (int b = 0; b < actions; ++b) q[b] *= inverse;
   backup = top + weight * std::log(sum);
   gain = backup - weighted * inverse;
 }
