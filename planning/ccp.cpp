@@ -36,10 +36,11 @@ bool Usable(const ProgramSolution& s) {
 ProgramSolution SolveShifted(SoftBellmanSolver& solver, const TransientTables& tables,
                              std::span<const double> reward, double weight, double lambda,
                              const ProgramSolution* warm, int max_steps = -1) {
-  std::vector<double> shifted(reward.begin(), reward.end());
-  for (size_t k = 0; k < shifted.size(); ++k) shifted[k] -= lambda * tables.step_length[k];
   const std::vector<double>* warm_value =
       warm != nullptr && !warm->value.empty() ? &warm->value : nullptr;
+  if (lambda == 0.0) return solver.Solve(reward, weight, warm_value, max_steps);
+  std::vector<double> shifted(reward.begin(), reward.end());
+  for (size_t k = 0; k < shifted.size(); ++k) shifted[k] -= lambda * tables.step_length[k];
   ProgramSolution solution = solver.Solve(shifted, weight, warm_value, max_steps);
   // Report the objective of the original program: add back lambda * l.
   if (Usable(solution)) solution.objective += lambda * ExpectedLengthOf(solution, tables);

@@ -1,7 +1,10 @@
 #include "planning/occupancy.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "planning/internal/fast_math.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/transition_kernel.h"
 
@@ -68,6 +71,21 @@ std::vector<std::vector<double>> LocalOccupancies(const MarkovGame& game,
   return local;
 }
 
+namespace {
+
+// -sum_a p log p over one policy row (0 log 0 = 0; rows below DBL_MIN count
+// as DBL_MIN, an error below 1e-305). Cloned for AVX2, where the log loop
+// vectorizes: every CCP iteration evaluates it for every state.
+__attribute__((target_clones("avx2", "default"))) double RowEntropy(const double* p, int n) {
+  double h = 0.0;
+  for (int a = 0; a < n; ++a) {
+    h -= p[a] * internal::LogPositive(std::max(p[a], std::numeric_limits<double>::min()));
+  }
+  return h;
+}
+
+}  // namespace
+
 double JointPolicyEntropy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                           const PolicyRowFn& policy, const OccupancyMeasure& occupancy) {
   std::vector<double> row(game.num_joint_actions());
@@ -76,11 +94,7 @@ double JointPolicyEntropy(const MarkovGame& game, const ReachAvoidAnalysis& anal
     const double visits = occupancy.state_visits[s];
     if (visits == 0.0) continue;
     policy(s, row);
-    double h = 0.0;
-    for (double p : row) {
-      if (p > 0.0) h -= p * std::log(p);
-    }
-    entropy += visits * h;
+    entropy += visits * RowEntropy(row.data(), static_cast<int>(row.size()));
   }
   return entropy;
 }

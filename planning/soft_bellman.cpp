@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "planning/internal/fast_exp.h"
+#include "planning/internal/fast_math.h"
 #include "planning/internal/parallel.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/occupancy.h"
@@ -24,7 +24,10 @@ const char* ToString(SolveStatus status) {
 
 namespace {
 
-constexpr long long kStatesPerThread = 64;
+// A thread gets at least this many state-action pairs of a backup: below it,
+// handing work to the pool costs more than it saves (measured on the two-agent
+// paper world, 341 x 25 pairs, which runs faster on one thread).
+constexpr long long kPairsPerThread = 16384;
 
 // The soft maximum of one state from c(a) and E_a (see SoftBackup). Cloned for
 // AVX2 (chosen at load time): the exp loop is the hot spot of the CCP.
@@ -68,7 +71,8 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                 Eigen::VectorXd& gain, int threads) {
   const int actions = game.num_joint_actions();
   const long long n = static_cast<long long>(analysis.transient.size());
-  internal::ParallelFor(n, threads, kStatesPerThread, [&](long long begin, long long end) {
+  const long long states_per_thread = std::max(1LL, kPairsPerThread / actions);
+  internal::ParallelFor(n, threads, states_per_thread, [&](long long begin, long long end) {
     TransitionKernel kernel(game);
     std::vector<double> next_values;
     std::vector<double> expected(actions);

@@ -13,7 +13,7 @@ function(hush_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 endfunction()
 
-hush_test(fast_exp_test planning/internal/fast_exp_test.cpp)
+hush_test(fast_math_test planning/internal/fast_math_test.cpp)
 hush_test(parallel_test planning/internal/parallel_test.cpp)
 hush_test(gridworld_test planning/gridworld_test.cpp)
 hush_test(reach_avoid_test planning/reach_avoid_test.cpp)

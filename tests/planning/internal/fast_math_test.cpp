@@ -1,4 +1,4 @@
-#include "planning/internal/fast_exp.h"
+#include "planning/internal/fast_math.h"
 
 #include <gtest/gtest.h>
 
@@ -59,6 +59,40 @@ TEST(FastExp, VectorizedLoopMatchesScalarCalls) {
   for (size_t k = 0; k < xs.size(); ++k) {
     volatile double x = xs[k];
     EXPECT_EQ(ys[k], ExpNonPositive(x)) << "x = " << xs[k];
+  }
+}
+
+double LogUlpError(double x) {
+  const double exact = std::log(x);
+  if (exact == 0.0) return LogPositive(x) == 0.0 ? 0.0 : 1e300;
+  const double ulp = std::abs(std::nextafter(exact, 2.0 * exact) - exact);
+  return std::abs(LogPositive(x) - exact) / ulp;
+}
+
+TEST(FastLog, WithinFourUlpOfStdLogOnNormalNumbers) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> exponent(-1022.0, 1023.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    worst = std::max(worst, LogUlpError(std::exp2(exponent(rng))));
+    // Probabilities, and values near 1 where log is small.
+    worst = std::max(worst, LogUlpError(std::max(unit(rng), 1e-300)));
+    worst = std::max(worst, LogUlpError(1.0 + (unit(rng) - 0.5) * 1e-3));
+  }
+  EXPECT_LE(worst, 4.0);
+}
+
+TEST(FastLog, ExactPointsAndMantissaSplit) {
+  EXPECT_EQ(LogPositive(1.0), 0.0);
+  EXPECT_NEAR(LogPositive(2.0), std::log(2.0), 1e-16);
+  EXPECT_NEAR(LogPositive(std::numeric_limits<double>::min()), -708.39641853226410622, 1e-12);
+  EXPECT_NEAR(LogPositive(std::numeric_limits<double>::max()), 709.78271289338399678, 1e-12);
+  // Either side of sqrt(2), where the mantissa is halved.
+  const double root = std::sqrt(2.0);
+  for (double x : {std::nextafter(root, 0.0), root, std::nextafter(root, 2.0)}) {
+    EXPECT_LE(LogUlpError(x), 4.0) << "x = " << x;
+    EXPECT_LE(LogUlpError(x / 1024.0), 4.0) << "x = " << x / 1024.0;
   }
 }
 

@@ -1,6 +1,7 @@
-// exp for the softmax of soft value iteration, written so that loops over it
-// vectorize (std::exp is a library call per element). Arguments are
-// (Q - max Q) / w <= 0.
+// exp and log for the hot loops of synthesis (the softmax of soft value
+// iteration, the policy entropies of every CCP iteration), written without
+// branches so that loops over them vectorize (std::exp and std::log are a
+// library call per element).
 #pragma once
 
 #include <algorithm>
@@ -48,6 +49,42 @@ inline double ExpNonPositive(double x) {
   // 2^k from the integer in the low bits: exponent field k + 1023 (k >= -1022).
   const double scale = std::bit_cast<double>((bits + 1023) << 52);
   return p * scale;
+}
+
+// log(x) for normal x > 0 (x >= DBL_MIN), within a few ulp of std::log.
+// x = 2^e m with m in [sqrt(1/2), sqrt(2)); log m = 2 atanh(s), s = (m-1)/(m+1),
+// |s| <= 0.172, by its odd series to s^21 (the remainder is below 1e-17).
+inline double LogPositive(double x) {
+  constexpr double kLn2High = 6.93147180369123816490e-01;
+  constexpr double kLn2Low = 1.90821492927058770002e-10;
+  constexpr std::uint64_t kMantissa = (std::uint64_t{1} << 52) - 1;
+  constexpr std::uint64_t kOne = 0x3ff0000000000000;     // bits of 1.0
+  constexpr std::uint64_t kSqrt2 = 0x3ff6a09e667f3bcd;   // bits of sqrt(2)
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  std::uint64_t mantissa = (bits & kMantissa) | kOne;  // m in [1, 2)
+  // m >= sqrt(2): halve m (one less in its exponent field), add one to e.
+  const std::uint64_t above = mantissa >= kSqrt2 ? 1 : 0;
+  mantissa -= above << 52;
+  // e as a double: the exponent field placed in the mantissa of 2^52.
+  const std::uint64_t field = (bits >> 52) + above;
+  const double e = std::bit_cast<double>(0x4330000000000000 | field) - (0x1p52 + 1023.0);
+  const double m = std::bit_cast<double>(mantissa);
+  const double s = (m - 1.0) / (m + 1.0);
+  const double z = s * s;
+  // 1 + z/3 + z^2/5 + ... + z^10/21 by Estrin's scheme.
+  const double z2 = z * z;
+  const double z4 = z2 * z2;
+  const double z8 = z4 * z4;
+  const double q01 = 1.0 + z * (1.0 / 3.0);
+  const double q23 = 1.0 / 5.0 + z * (1.0 / 7.0);
+  const double q45 = 1.0 / 9.0 + z * (1.0 / 11.0);
+  const double q67 = 1.0 / 13.0 + z * (1.0 / 15.0);
+  const double q89 = 1.0 / 17.0 + z * (1.0 / 19.0);
+  const double q0123 = q01 + z2 * q23;
+  const double q4567 = q45 + z2 * q67;
+  const double q8910 = q89 + z2 * (1.0 / 21.0);
+  const double series = (q0123 + z4 * q4567) + z8 * q8910;
+  return e * kLn2High + (e * kLn2Low + 2.0 * s * series);
 }
 
 }  // namespace hush::internal
