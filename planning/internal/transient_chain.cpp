@@ -1,16 +1,32 @@
 #include "planning/internal/transient_chain.h"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "planning/internal/parallel.h"
 #include "planning/transition_kernel.h"
 
 namespace hush::internal {
+namespace {
+
+// sum_i a[i] * b[i] in four interleaved partial sums: a fixed order (the
+// result does not depend on the machine) that vectorizes and is not bound by
+// the latency of one long chain of additions.
+double Dot(const double* a, const double* b, long long n) {
+  double lane[4] = {0.0, 0.0, 0.0, 0.0};
+  long long i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int k = 0; k < 4; ++k) lane[k] += a[i + k] * b[i + k];
+  }
+  for (; i < n; ++i) lane[0] += a[i] * b[i];
+  return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+}
+
+}  // namespace
 
 TransientChainSolver::TransientChainSolver(const MarkovGame& game,
                                            const ReachAvoidAnalysis& analysis)
@@ -29,20 +45,6 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
   system_.resize(n_, n_);
   system_.setFromTriplets(pattern.begin(), pattern.end());
   system_.makeCompressed();
-
-  // The transpose has the same arrays, read column major.
-  transposed_ = system_.transpose();
-  transposed_.makeCompressed();
-  const bool same_arrays =
-      transposed_.nonZeros() == system_.nonZeros() &&
-      std::equal(system_.outerIndexPtr(), system_.outerIndexPtr() + n_ + 1,
-                 transposed_.outerIndexPtr()) &&
-      std::equal(system_.innerIndexPtr(), system_.innerIndexPtr() + system_.nonZeros(),
-                 transposed_.innerIndexPtr());
-  if (!same_arrays) {
-    std::fprintf(stderr, "hush: internal error: transposed chain pattern differs\n");
-    std::abort();
-  }
 
   // Value index of every (row j, column slot) entry, in kernel successor order.
   auto index_of = [&](long long row, long long col) {
@@ -101,36 +103,127 @@ void TransientChainSolver::SetRow(long long j, TransitionKernel& kernel,
 void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
   if (z.size() != n_ || !z.allFinite()) z = Eigen::VectorXd::Zero(n_);
-  if (transpose) {
-    std::copy(system_.valuePtr(), system_.valuePtr() + system_.nonZeros(),
-              transposed_.valuePtr());
-    SolveWith(transposed_, b, z, tolerance);
-  } else {
-    SolveWith(system_, b, z, tolerance);
-  }
-}
-
-template <typename Matrix>
-void TransientChainSolver::SolveWith(const Matrix& matrix, const Eigen::VectorXd& b,
-                                     Eigen::VectorXd& z, double tolerance) {
   // BiCGSTAB with a Jacobi preconditioner, warm-started from z. Measured on
   // the shipped worlds it beats an LU even when the LU is reused across
   // policies (fill-in grows fast with the number of agents).
-  Eigen::BiCGSTAB<Matrix, Eigen::DiagonalPreconditioner<double>> solver;
-  solver.setTolerance(std::max(tolerance, 1e-14));
-  solver.setMaxIterations(static_cast<int>(std::min<long long>(100000, 20 * n_ + 100)));
-  solver.compute(matrix);
-  const Eigen::VectorXd guess = z;
-  z = solver.solveWithGuess(b, guess);
-  if (solver.info() == Eigen::Success && z.allFinite()) return;
+  const double* values = system_.valuePtr();
+  inverse_diagonal_.resize(n_);
+  for (long long j = 0; j < n_; ++j) inverse_diagonal_[j] = 1.0 / values[diagonal_[j]];
+  const int max_iterations = static_cast<int>(std::min<long long>(100000, 20 * n_ + 100));
+  const bool converged = transpose ? Bicgstab<true>(b, z, std::max(tolerance, 1e-14), max_iterations)
+                                   : Bicgstab<false>(b, z, std::max(tolerance, 1e-14), max_iterations);
+  if (converged && z.allFinite()) return;
   // A nearly improper policy can stall the Krylov method: solve directly.
+  Eigen::SparseMatrix<double> matrix = system_;
+  if (transpose) matrix = Eigen::SparseMatrix<double>(system_.transpose());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(Eigen::SparseMatrix<double>(matrix));
+  lu.compute(matrix);
   if (lu.info() != Eigen::Success) {
     std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
     std::abort();
   }
   z = lu.solve(b);
+}
+
+template <bool kTransposed>
+void TransientChainSolver::Multiply(const double* x, double* y) const {
+  const int* outer = system_.outerIndexPtr();
+  const int* inner = system_.innerIndexPtr();
+  const double* values = system_.valuePtr();
+  if constexpr (!kTransposed) {
+    for (long long i = 0; i < n_; ++i) {
+      double sum = 0.0;
+      for (int k = outer[i]; k < outer[i + 1]; ++k) sum += values[k] * x[inner[k]];
+      y[i] = sum;
+    }
+  } else {
+    std::fill(y, y + n_, 0.0);
+    for (long long i = 0; i < n_; ++i) {
+      const double xi = x[i];
+      for (int k = outer[i]; k < outer[i + 1]; ++k) y[inner[k]] += values[k] * xi;
+    }
+  }
+}
+
+template <bool kTransposed>
+bool TransientChainSolver::Bicgstab(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution,
+                                    double tolerance, int max_iterations) {
+  // Preconditioned BiCGSTAB (van der Vorst 1992) with the vector updates
+  // fused into few passes; stops when the recursive residual satisfies
+  // |r| <= tolerance |b|.
+  const long long n = n_;
+  for (std::vector<double>* v : {&r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_}) v->assign(n, 0.0);
+  double* r = r_.data();
+  double* r0 = r0_.data();
+  double* p = p_.data();
+  double* v = v_.data();
+  double* s = s_.data();
+  double* t = t_.data();
+  double* y = y_.data();
+  double* z = z_.data();
+  const double* b = rhs.data();
+  double* x = solution.data();
+  const double* inverse_diagonal = inverse_diagonal_.data();
+  const double b_norm2 = Dot(b, b, n);
+  if (b_norm2 == 0.0) {
+    std::fill(x, x + n, 0.0);
+    return true;
+  }
+  const double threshold = std::max(tolerance * tolerance * b_norm2,
+                                    std::numeric_limits<double>::min());
+  const double eps2 = std::numeric_limits<double>::epsilon() * std::numeric_limits<double>::epsilon();
+  auto restart = [&] {
+    Multiply<kTransposed>(x, r);
+    for (long long i = 0; i < n; ++i) {
+      r[i] = b[i] - r[i];
+      r0[i] = r[i];
+      p[i] = 0.0;
+      v[i] = 0.0;
+    }
+    return Dot(r, r, n);
+  };
+  double r0_norm2 = restart();
+  if (r0_norm2 <= threshold) return true;
+  double rho = 1.0, alpha = 1.0, omega = 1.0;
+  int restarts = 0;
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    const double rho_old = rho;
+    rho = Dot(r0, r, n);
+    if (std::abs(rho) < eps2 * r0_norm2) {
+      // r0 has become (nearly) orthogonal to r: restart from the true residual.
+      if (++restarts > 8) return false;
+      r0_norm2 = restart();
+      if (r0_norm2 <= threshold) return true;
+      rho = r0_norm2;
+      alpha = omega = 1.0;
+      continue;
+    }
+    const double beta = (rho / rho_old) * (alpha / omega);
+    for (long long i = 0; i < n; ++i) {
+      p[i] = r[i] + beta * (p[i] - omega * v[i]);
+      y[i] = inverse_diagonal[i] * p[i];
+    }
+    Multiply<kTransposed>(y, v);
+    const double r0v = Dot(r0, v, n);
+    if (r0v == 0.0 || !std::isfinite(r0v)) return false;
+    alpha = rho / r0v;
+    for (long long i = 0; i < n; ++i) {
+      s[i] = r[i] - alpha * v[i];
+      z[i] = inverse_diagonal[i] * s[i];
+    }
+    Multiply<kTransposed>(z, t);
+    const double tt = Dot(t, t, n);
+    const double ts = Dot(t, s, n);
+    omega = tt > 0.0 ? ts / tt : 0.0;
+    for (long long i = 0; i < n; ++i) {
+      x[i] += alpha * y[i] + omega * z[i];
+      r[i] = s[i] - omega * t[i];
+    }
+    const double r_norm2 = Dot(r, r, n);
+    if (r_norm2 <= threshold) return true;
+    if (omega == 0.0 || !std::isfinite(r_norm2)) return false;
+  }
+  return false;
 }
 
 std::vector<double> TransientChainSolver::Visits() {

@@ -45,9 +45,14 @@ class TransientChainSolver {
 
 
  private:
-  template <typename Matrix>
-  void SolveWith(const Matrix& matrix, const Eigen::VectorXd& b, Eigen::VectorXd& z,
-                 double tolerance);
+  // y = (I - P) x, or (I - P)^T x when kTransposed.
+  template <bool kTransposed>
+  void Multiply(const double* x, double* y) const;
+  // Jacobi-preconditioned BiCGSTAB on (I - P) or its transpose, warm-started
+  // from `solution`; false on breakdown or at the iteration limit.
+  template <bool kTransposed>
+  bool Bicgstab(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution, double tolerance,
+                int max_iterations);
 
   const MarkovGame& game_;
   const ReachAvoidAnalysis& analysis_;
@@ -55,15 +60,15 @@ class TransientChainSolver {
   // I - P, row major with a fixed pattern: each row's entries are contiguous,
   // so threads fill rows without sharing cache lines.
   Eigen::SparseMatrix<double, Eigen::RowMajor> system_;
-  // (I - P)^T: the same arrays read column major; its values are copied from
-  // system_ before a transposed solve.
-  Eigen::SparseMatrix<double, Eigen::ColMajor> transposed_;
   std::vector<int> diagonal_;           // value index of (j, j)
   std::vector<int> row_start_;          // per slot: first entry in `position_`
   std::vector<int> position_;           // per (slot, kernel successor): value index or -1
   std::vector<int> successor_slot_;     // per (slot, kernel successor): transient slot or -1
   std::vector<int> locals_;             // per slot: the agents' local states
   Eigen::VectorXd last_visits_;         // warm start of the next Visits()
+  std::vector<double> inverse_diagonal_;  // Jacobi preconditioner of the current P
+  // BiCGSTAB work vectors.
+  std::vector<double> r_, r0_, p_, v_, s_, t_, y_, z_;
 };
 
 }  // namespace hush::internal
