@@ -67,26 +67,33 @@ TEST(MinDependency, ThreeAgentPaperWorld) {
   EXPECT_GE(Success(s, CommunicationModel::Never(), BelievedEnd::kResample, n), 0.80);
 }
 
-TEST(LengthCap, BindsInTheInitialGuessOnly) {
-  for (const char* name : {"paper_two_agent", "paper_three_agent"}) {
-    const WorldSpec world = LoadWorld(testing::WorldPath(name));
-    const GridProblem problem = BuildGridProblem(world);
-    const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
-    CcpOptions options = OptionsFor(world);
-    options.iterations = 3;
-    options.max_length = 100.0;  // the public reference code's cap on every subproblem
-    const MinDependencyResult r =
-        SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
-    ASSERT_TRUE(r.ok) << r.failure;
-    // Initial guess: max v - 0.1 l + 0.1 H is unbounded without l <= 20.
-    EXPECT_GT(r.trace[0].length_multiplier, 0.0) << name;
-    EXPECT_NEAR(r.trace[0].expected_length, 20.0, 1e-7) << name;
-    for (size_t k = 1; k < r.trace.size(); ++k) {
-      EXPECT_EQ(r.trace[k].length_multiplier, 0.0) << name;
-      EXPECT_LT(r.trace[k].expected_length, 100.0) << name;
-    }
+// The cap binds in the initial guess and in no CCP subproblem, on every
+// shipped world (the four-agent one takes about half a minute).
+class LengthCapOnWorld : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LengthCapOnWorld, BindsInTheInitialGuessOnly) {
+  const char* name = GetParam();
+  const WorldSpec world = LoadWorld(testing::WorldPath(name));
+  const GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  CcpOptions options = OptionsFor(world);
+  options.iterations = 3;
+  options.max_length = 100.0;  // the public reference code's cap on every subproblem
+  const MinDependencyResult r =
+      SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+  ASSERT_TRUE(r.ok) << r.failure;
+  // Initial guess: max v - 0.1 l + 0.1 H is unbounded without l <= 20.
+  EXPECT_GT(r.trace[0].length_multiplier, 0.0) << name;
+  EXPECT_NEAR(r.trace[0].expected_length, 20.0, 1e-7) << name;
+  for (size_t k = 1; k < r.trace.size(); ++k) {
+    EXPECT_EQ(r.trace[k].length_multiplier, 0.0) << name;
+    EXPECT_LT(r.trace[k].expected_length, 100.0) << name;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(ShippedWorlds, LengthCapOnWorld,
+                         ::testing::Values("paper_two_agent", "paper_three_agent", "long_valley",
+                                           "paper_three_agent_5x5", "four_agent_4x4"));
 
 // The fast and Ipopt paths on the same programs, on the two-agent worlds (the
 // three-agent ones take Ipopt minutes per subproblem).
