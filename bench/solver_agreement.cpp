@@ -4,8 +4,9 @@
 //  1. the very same subproblems (the initial guess, then those of the fast
 //     CCP's first ITERATIONS iterations): both objectives and their relative
 //     difference (target 1e-6);
-//  2. with --traces, each solver's own CCP: the C-bar traces (target 1e-4).
-// Usage: solver_agreement WORLD [ITERATIONS=10] [--traces]
+//  2. with --traces, each solver's own CCP: the C-bar traces (target 1e-4);
+//     --traces-only skips part 1.
+// Usage: solver_agreement WORLD [ITERATIONS=10] [--traces | --traces-only]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int iterations = argc > 2 ? std::atoi(argv[2]) : 10;
-  const bool traces = argc > 3 && std::strcmp(argv[3], "--traces") == 0;
+  const bool traces_only = argc > 3 && std::strcmp(argv[3], "--traces-only") == 0;
+  const bool traces = traces_only || (argc > 3 && std::strcmp(argv[3], "--traces") == 0);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const WorldSpec world = LoadWorld(argv[1]);
   const GridProblem problem = BuildGridProblem(world);
@@ -45,33 +47,35 @@ int main(int argc, char** argv) {
               problem.analysis.transient.size(), problem.game.num_joint_actions());
 
   // 1. The same subproblems.
-  std::printf("subproblem  fast objective      ipopt objective     rel. diff  ipopt s\n");
-  double worst = 0.0;
-  ProgramSolution current =
-      SolveInitialGuess(problem.game, problem.analysis, tables, fast_options);
-  for (int k = 0; k <= iterations; ++k) {
-    ProgramSolution fast;
-    ProgramSolution ipopt;
-    if (k == 0) {
-      fast = current;
-      ipopt = SolveInitialGuess(problem.game, problem.analysis, tables, ipopt_options);
-    } else {
-      const std::vector<double> reward = LinearizedReward(
-          problem.game, problem.analysis, tables, current.policy, current.visits, fast_options);
-      fast = SolveCappedProgram(problem.game, problem.analysis, tables, reward,
-                                fast_options.correlation_weight, fast_options.max_length,
-                                SubproblemSolver::kFast, &current, fast_options, nullptr);
-      ipopt = SolveCappedProgram(problem.game, problem.analysis, tables, reward,
-                                 ipopt_options.correlation_weight, ipopt_options.max_length,
-                                 SubproblemSolver::kIpopt, &current, ipopt_options, nullptr);
+  if (!traces_only) {
+    std::printf("subproblem  fast objective      ipopt objective     rel. diff  ipopt s\n");
+    double worst = 0.0;
+    ProgramSolution current =
+        SolveInitialGuess(problem.game, problem.analysis, tables, fast_options);
+    for (int k = 0; k <= iterations; ++k) {
+      ProgramSolution fast;
+      ProgramSolution ipopt;
+      if (k == 0) {
+        fast = current;
+        ipopt = SolveInitialGuess(problem.game, problem.analysis, tables, ipopt_options);
+      } else {
+        const std::vector<double> reward = LinearizedReward(
+            problem.game, problem.analysis, tables, current.policy, current.visits, fast_options);
+        fast = SolveCappedProgram(problem.game, problem.analysis, tables, reward,
+                                  fast_options.correlation_weight, fast_options.max_length,
+                                  SubproblemSolver::kFast, &current, fast_options, nullptr);
+        ipopt = SolveCappedProgram(problem.game, problem.analysis, tables, reward,
+                                   ipopt_options.correlation_weight, ipopt_options.max_length,
+                                   SubproblemSolver::kIpopt, &current, ipopt_options, nullptr);
+      }
+      const double difference = RelativeDifference(fast.objective, ipopt.objective);
+      worst = std::max(worst, difference);
+      std::printf("%10d  %.12f  %.12f  %.2e  %7.1f  %s/%s\n", k, fast.objective, ipopt.objective,
+                  difference, ipopt.seconds, ToString(fast.status), ToString(ipopt.status));
+      current = std::move(fast);
     }
-    const double difference = RelativeDifference(fast.objective, ipopt.objective);
-    worst = std::max(worst, difference);
-    std::printf("%10d  %.12f  %.12f  %.2e  %7.1f  %s/%s\n", k, fast.objective, ipopt.objective,
-                difference, ipopt.seconds, ToString(fast.status), ToString(ipopt.status));
-    current = std::move(fast);
+    std::printf("largest relative objective difference: %.2e (target 1e-6)\n", worst);
   }
-  std::printf("largest relative objective difference: %.2e (target 1e-6)\n", worst);
 
   // 2. Each solver's own CCP.
   if (traces) {
@@ -90,8 +94,8 @@ int main(int argc, char** argv) {
       largest = std::max(largest, std::abs(a - b));
       std::printf("%9zu  %10.6f  %11.6f  %.2e\n", k, a, b, std::abs(a - b));
     }
-    std::printf("largest C-bar difference: %.2e (target 1e-4); ipopt ok %d %s\n", largest,
-                ipopt.ok, ipopt.failure.c_str());
+    std::printf("largest C-bar difference: %.2e (target 1e-4); ipopt ok %d %s\n", largest, ipopt.ok,
+                ipopt.failure.c_str());
   }
   return 0;
 }
