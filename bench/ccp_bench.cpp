@@ -63,17 +63,18 @@ int main(int argc, char** argv) {
       c_bar = run.metrics.total_correlation_bound;
     }
     std::sort(seconds.begin(), seconds.end());
-    std::printf("fast : %d iterations + initial guess, %d runs: median %.4f s, min %.4f s, "
-                "C-bar %.4f\n",
-                iterations, fast_only_repeats, seconds[seconds.size() / 2], seconds.front(),
-                c_bar);
+    std::printf(
+        "fast : %d iterations + initial guess, %d runs: median %.4f s, min %.4f s, "
+        "C-bar %.4f\n",
+        iterations, fast_only_repeats, seconds[seconds.size() / 2], seconds.front(), c_bar);
     return 0;
   }
   const MinDependencyResult fast =
       SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
-  std::printf("fast : %d iterations + initial guess  %.3f s  (initial guess %.3f s)  C-bar %.4f  v %.4f\n",
-              iterations, fast.seconds, fast.trace[0].seconds, fast.metrics.total_correlation_bound,
-              fast.metrics.reach_avoid);
+  std::printf(
+      "fast : %d iterations + initial guess  %.3f s  (initial guess %.3f s)  C-bar %.4f  v %.4f\n",
+      iterations, fast.seconds, fast.trace[0].seconds, fast.metrics.total_correlation_bound,
+      fast.metrics.reach_avoid);
   if (with_ipopt) {
     options.solver = SubproblemSolver::kIpopt;
     const MinDependencyResult ipopt =
@@ -91,24 +92,24 @@ int main(int argc, char** argv) {
   {
     options.solver = SubproblemSolver::kFast;
     const auto started = std::chrono::steady_clock::now();
-    const MultiStartResult multi = SynthesizeMultiStart(problem.game, problem.analysis, tables,
-                                                        options, {}, &baseline,
-                                                        optimum.initial_value);
+    const MultiStartResult multi = SynthesizeMultiStart(
+        problem.game, problem.analysis, tables, options, {}, &baseline, optimum.initial_value);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    std::printf("multi-start: %zu starts in %.3f s (%.2f x one start, 2 threads), best %s: "
-                "C-bar %.4f v %.4f\n",
-                multi.starts.size(), seconds, seconds / fast.seconds,
-                multi.best >= 0 ? multi.starts[multi.best].name.c_str() : "none",
-                multi.best >= 0 ? multi.starts[multi.best].result.metrics.total_correlation_bound
-                                : 0.0,
-                multi.best >= 0 ? multi.starts[multi.best].result.metrics.reach_avoid : 0.0);
+    std::printf(
+        "multi-start: %zu starts in %.3f s (%.2f x one start, 2 threads), best %s: "
+        "C-bar %.4f v %.4f\n",
+        multi.starts.size(), seconds, seconds / fast.seconds,
+        multi.best >= 0 ? multi.starts[multi.best].name.c_str() : "none",
+        multi.best >= 0 ? multi.starts[multi.best].result.metrics.total_correlation_bound : 0.0,
+        multi.best >= 0 ? multi.starts[multi.best].result.metrics.reach_avoid : 0.0);
   }
   const PolicyExecutor executor(problem.game, problem.analysis, baseline);
   RolloutOptions rollouts;
   rollouts.episodes = 2000000;
-  for (const auto& [name, comm] : {std::pair{"full communication", CommunicationModel::Full()},
-                                   std::pair{"imaginary play (no comm)", CommunicationModel::Never()}}) {
+  for (const auto& [name, comm] :
+       {std::pair{"full communication", CommunicationModel::Full()},
+        std::pair{"imaginary play (no comm)", CommunicationModel::Never()}}) {
     const auto started = std::chrono::steady_clock::now();
     const SuccessEstimate e = executor.Estimate(comm, rollouts);
     const double seconds =

@@ -111,8 +111,7 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
     // Near the critical multiplier l grows without bound and Newton slows
     // down; a trial that has not converged after kTrialSteps counts as too
     // long. The answer is always a converged solution with l <= cap.
-    ProgramSolution attempt =
-        SolveShifted(soft, tables, reward, weight, trial, &best, kTrialSteps);
+    ProgramSolution attempt = SolveShifted(soft, tables, reward, weight, trial, &best, kTrialSteps);
     ++solves;
     const double g = gap(attempt);
     if (Usable(attempt) && std::abs(ExpectedLengthOf(attempt, tables) - cap) <= 1e-10 * cap) {
@@ -148,9 +147,8 @@ ProgramSolution SolveInitialGuess(const MarkovGame& game, const ReachAvoidAnalys
                 guess.length_weight * tables.step_length[k] +
                 guess.entropy_weight * tables.transition_entropy[k];
   }
-  return SolveCappedProgram(game, analysis, tables, reward, guess.entropy_weight,
-                            guess.max_length, options.solver, nullptr, options, multiplier,
-                            soft_solver);
+  return SolveCappedProgram(game, analysis, tables, reward, guess.entropy_weight, guess.max_length,
+                            options.solver, nullptr, options, multiplier, soft_solver);
 }
 
 std::vector<double> LinearizedReward(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -268,13 +266,12 @@ MinDependencyResult RunCcp(const MarkovGame& game, const ReachAvoidAnalysis& ana
   } else {
     for (int k = 1; k <= options.iterations; ++k) {
       const std::vector<double> reward = LinearizedReward(game, analysis, tables, local, options);
-      ProgramSolution next =
-          SolveCappedProgram(game, analysis, tables, reward, options.correlation_weight,
-                             options.max_length, options.solver, &current, options, &multiplier,
-                             &soft);
+      ProgramSolution next = SolveCappedProgram(
+          game, analysis, tables, reward, options.correlation_weight, options.max_length,
+          options.solver, &current, options, &multiplier, &soft);
       if (!record(k, next, multiplier)) {
-        result.failure = "CCP iteration " + std::to_string(k) + ": " + ToString(next.status) +
-                         " " + next.message;
+        result.failure = "CCP iteration " + std::to_string(k) + ": " + ToString(next.status) + " " +
+                         next.message;
         break;
       }
       current = std::move(next);
@@ -284,7 +281,8 @@ MinDependencyResult RunCcp(const MarkovGame& game, const ReachAvoidAnalysis& ana
   result.policy = current.policy;
   result.visits = current.visits;
   if (Usable(current)) result.metrics = EvaluateDense(game, analysis, result.policy, result.visits);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
 
@@ -299,11 +297,9 @@ MinDependencyResult NothingToSynthesize(const MarkovGame& game,
 
 }  // namespace
 
-MinDependencyResult SynthesizeMinDependency(const MarkovGame& game,
-                                            const ReachAvoidAnalysis& analysis,
-                                            const TransientTables& tables,
-                                            const CcpOptions& options,
-                                            const std::function<void(const CcpIterate&)>& progress) {
+MinDependencyResult SynthesizeMinDependency(
+    const MarkovGame& game, const ReachAvoidAnalysis& analysis, const TransientTables& tables,
+    const CcpOptions& options, const std::function<void(const CcpIterate&)>& progress) {
   const auto started = std::chrono::steady_clock::now();
   if (analysis.transient.empty()) return NothingToSynthesize(game, analysis);
   double multiplier = 0.0;

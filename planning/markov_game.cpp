@@ -8,8 +8,7 @@
 
 namespace hush {
 
-LocalMdp::LocalMdp(int num_states, int num_actions,
-                   const std::vector<std::vector<Successor>>& rows)
+LocalMdp::LocalMdp(int num_states, int num_actions, const std::vector<std::vector<Successor>>& rows)
     : num_states_(num_states), num_actions_(num_actions) {
   if (num_states <= 0 || num_actions <= 0 ||
       rows.size() != static_cast<size_t>(num_states) * num_actions) {
@@ -28,8 +27,8 @@ LocalMdp::LocalMdp(int num_states, int num_actions,
       successors_.push_back(next);
     }
     if (std::abs(sum - 1.0) > 1e-12) {
-      throw std::invalid_argument("LocalMdp: transition row " + std::to_string(row) +
-                                  " sums to " + std::to_string(sum));
+      throw std::invalid_argument("LocalMdp: transition row " + std::to_string(row) + " sums to " +
+                                  std::to_string(sum));
     }
     row_start_.push_back(static_cast<int>(successors_.size()));
   }
@@ -53,7 +52,8 @@ LocalMdp::LocalMdp(int num_states, int num_actions,
     for (int a = 0; a < num_actions; ++a) {
       double entropy = 0.0;
       for (const Successor& next : Successors(s, a)) {
-        const size_t k = std::lower_bound(around.begin(), around.end(), next.state) - around.begin();
+        const size_t k =
+            std::lower_bound(around.begin(), around.end(), next.state) - around.begin();
         block[a * width + k] += next.probability;
         entropy -= next.probability * std::log(next.probability);
       }

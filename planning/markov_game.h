@@ -42,8 +42,7 @@ class LocalMdp {
   }
   // T(s, a, neighbours[k]) as a dense num_actions x |neighbours| block, row major.
   std::span<const double> NeighbourBlock(int state) const {
-    return {block_.data() + block_start_[state],
-            block_.data() + block_start_[state + 1]};
+    return {block_.data() + block_start_[state], block_.data() + block_start_[state + 1]};
   }
   // Shannon entropy (nats) of T(s, a, .).
   double TransitionEntropy(int state, int action) const {

@@ -39,9 +39,8 @@ std::vector<std::vector<double>> LocalOccupancies(const MarkovGame& game,
   const int agents = game.num_agents();
   std::vector<std::vector<double>> local(agents);
   for (int i = 0; i < agents; ++i) {
-    local[i].assign(static_cast<size_t>(game.agent(i).num_states()) *
-                        (game.agent(i).num_actions() + 1),
-                    0.0);
+    local[i].assign(
+        static_cast<size_t>(game.agent(i).num_states()) * (game.agent(i).num_actions() + 1), 0.0);
   }
   std::vector<double> row(game.num_joint_actions());
   std::vector<int> locals(agents);
@@ -134,8 +133,8 @@ PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& a
     metrics.expected_length += occupancy.state_visits[s];
     if (game.IsTarget(s)) metrics.reach_avoid += occupancy.state_visits[s];
   }
-  metrics.total_correlation_bound = LocalPolicyEntropySum(local, game) -
-                                    JointPolicyEntropy(game, analysis, policy, occupancy);
+  metrics.total_correlation_bound =
+      LocalPolicyEntropySum(local, game) - JointPolicyEntropy(game, analysis, policy, occupancy);
   return metrics;
 }
 

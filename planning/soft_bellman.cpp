@@ -14,10 +14,14 @@ namespace hush {
 
 const char* ToString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kDiverged: return "diverged";
-    case SolveStatus::kIterationLimit: return "iteration_limit";
-    case SolveStatus::kSolverFailure: return "solver_failure";
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kDiverged:
+      return "diverged";
+    case SolveStatus::kIterationLimit:
+      return "iteration_limit";
+    case SolveStatus::kSolverFailure:
+      return "solver_failure";
   }
   return "unknown";
 }
@@ -31,9 +35,11 @@ constexpr long long kPairsPerThread = 16384;
 
 // The soft maximum of one state from c(a) and E_a (see SoftBackup). Cloned for
 // AVX2 (chosen at load time): the exp loop is the hot spot of the CCP.
-__attribute__((target_clones("avx2", "default"))) void SoftmaxRow(
-    const double* c, const double* expected, int actions, double weight, double* q,
-    double& backup, double& gain) {
+__attribute__((target_clones("avx2", "default"))) void SoftmaxRow(const double* c,
+                                                                  const double* expected,
+                                                                  int actions, double weight,
+                                                                  double* q, double& backup,
+                                                                  double& gain) {
   for (int a = 0; a < actions; ++a) q[a] = c[a] + expected[a];
   // The maximum in four interleaved lanes, so that it vectorizes.
   constexpr double kLowest = -std::numeric_limits<double>::infinity();
@@ -65,10 +71,9 @@ __attribute__((target_clones("avx2", "default"))) void SoftmaxRow(
 // The chain is filled with the new policy on the way (every backup's policy
 // is evaluated next: a Newton step or the final visits).
 void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                internal::TransientChainSolver& chain,
-                std::span<const double> reward, double weight, const std::vector<double>& value,
-                std::vector<double>& backup, std::vector<double>& policy,
-                Eigen::VectorXd& gain, int threads) {
+                internal::TransientChainSolver& chain, std::span<const double> reward,
+                double weight, const std::vector<double>& value, std::vector<double>& backup,
+                std::vector<double>& policy, Eigen::VectorXd& gain, int threads) {
   const int actions = game.num_joint_actions();
   const long long n = static_cast<long long>(analysis.transient.size());
   const long long states_per_thread = std::max(1LL, kPairsPerThread / actions);
@@ -187,7 +192,8 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
 
   solution.policy = std::move(policy);
   solution.value = value;
-  if (solution.status == SolveStatus::kConverged || solution.status == SolveStatus::kIterationLimit) {
+  if (solution.status == SolveStatus::kConverged ||
+      solution.status == SolveStatus::kIterationLimit) {
     solution.visits = chain_->Visits();  // the chain holds the returned policy
     // Primal objective of the returned policy: sum_j y_j sum_a pi (c - w log pi).
     double objective = 0.0;

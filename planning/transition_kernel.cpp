@@ -63,21 +63,31 @@ void ContractAxis(const double* __restrict__ in, double* __restrict__ out, int o
                   int inner, int to, const double* __restrict__ m, int cols) {
   if (inner == 1) {
     switch (kTransposed ? to : from) {
-      case 2: return ContractLast<kTransposed, 2>(in, out, outer, from, to, m, cols);
-      case 3: return ContractLast<kTransposed, 3>(in, out, outer, from, to, m, cols);
-      case 4: return ContractLast<kTransposed, 4>(in, out, outer, from, to, m, cols);
-      case 5: return ContractLast<kTransposed, 5>(in, out, outer, from, to, m, cols);
-      default: return ContractLast<kTransposed, 0>(in, out, outer, from, to, m, cols);
+      case 2:
+        return ContractLast<kTransposed, 2>(in, out, outer, from, to, m, cols);
+      case 3:
+        return ContractLast<kTransposed, 3>(in, out, outer, from, to, m, cols);
+      case 4:
+        return ContractLast<kTransposed, 4>(in, out, outer, from, to, m, cols);
+      case 5:
+        return ContractLast<kTransposed, 5>(in, out, outer, from, to, m, cols);
+      default:
+        return ContractLast<kTransposed, 0>(in, out, outer, from, to, m, cols);
     }
   }
   std::fill(out, out + static_cast<size_t>(outer) * to * inner, 0.0);
   // Short inner axes get a compile-time length, so the innermost loop unrolls.
   switch (inner) {
-    case 2: return ContractInner<kTransposed, 2>(in, out, outer, from, inner, to, m, cols);
-    case 3: return ContractInner<kTransposed, 3>(in, out, outer, from, inner, to, m, cols);
-    case 4: return ContractInner<kTransposed, 4>(in, out, outer, from, inner, to, m, cols);
-    case 5: return ContractInner<kTransposed, 5>(in, out, outer, from, inner, to, m, cols);
-    default: return ContractInner<kTransposed, 0>(in, out, outer, from, inner, to, m, cols);
+    case 2:
+      return ContractInner<kTransposed, 2>(in, out, outer, from, inner, to, m, cols);
+    case 3:
+      return ContractInner<kTransposed, 3>(in, out, outer, from, inner, to, m, cols);
+    case 4:
+      return ContractInner<kTransposed, 4>(in, out, outer, from, inner, to, m, cols);
+    case 5:
+      return ContractInner<kTransposed, 5>(in, out, outer, from, inner, to, m, cols);
+    default:
+      return ContractInner<kTransposed, 0>(in, out, outer, from, inner, to, m, cols);
   }
 }
 

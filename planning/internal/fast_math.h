@@ -58,8 +58,8 @@ inline double LogPositive(double x) {
   constexpr double kLn2High = 6.93147180369123816490e-01;
   constexpr double kLn2Low = 1.90821492927058770002e-10;
   constexpr std::uint64_t kMantissa = (std::uint64_t{1} << 52) - 1;
-  constexpr std::uint64_t kOne = 0x3ff0000000000000;     // bits of 1.0
-  constexpr std::uint64_t kSqrt2 = 0x3ff6a09e667f3bcd;   // bits of sqrt(2)
+  constexpr std::uint64_t kOne = 0x3ff0000000000000;    // bits of 1.0
+  constexpr std::uint64_t kSqrt2 = 0x3ff6a09e667f3bcd;  // bits of sqrt(2)
   const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
   std::uint64_t mantissa = (bits & kMantissa) | kOne;  // m in [1, 2)
   // m >= sqrt(2): halve m (one less in its exponent field), add one to e.

@@ -110,8 +110,9 @@ void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen
   inverse_diagonal_.resize(n_);
   for (long long j = 0; j < n_; ++j) inverse_diagonal_[j] = 1.0 / values[diagonal_[j]];
   const int max_iterations = static_cast<int>(std::min<long long>(100000, 20 * n_ + 100));
-  const bool converged = transpose ? Bicgstab<true>(b, z, std::max(tolerance, 1e-14), max_iterations)
-                                   : Bicgstab<false>(b, z, std::max(tolerance, 1e-14), max_iterations);
+  const bool converged = transpose
+                             ? Bicgstab<true>(b, z, std::max(tolerance, 1e-14), max_iterations)
+                             : Bicgstab<false>(b, z, std::max(tolerance, 1e-14), max_iterations);
   if (converged && z.allFinite()) return;
   // A nearly improper policy can stall the Krylov method: solve directly.
   Eigen::SparseMatrix<double> matrix = system_;
@@ -169,9 +170,10 @@ bool TransientChainSolver::Bicgstab(const Eigen::VectorXd& rhs, Eigen::VectorXd&
     std::fill(x, x + n, 0.0);
     return true;
   }
-  const double threshold = std::max(tolerance * tolerance * b_norm2,
-                                    std::numeric_limits<double>::min());
-  const double eps2 = std::numeric_limits<double>::epsilon() * std::numeric_limits<double>::epsilon();
+  const double threshold =
+      std::max(tolerance * tolerance * b_norm2, std::numeric_limits<double>::min());
+  const double eps2 =
+      std::numeric_limits<double>::epsilon() * std::numeric_limits<double>::epsilon();
   auto restart = [&] {
     Multiply<kTransposed>(x, r);
     for (long long i = 0; i < n; ++i) {

@@ -43,7 +43,6 @@ class TransientChainSolver {
   // Expected visits of the transient slots: (I - P)^T y = e_{s0}.
   std::vector<double> Visits();
 
-
  private:
   // y = (I - P) x, or (I - P)^T x when kTransposed.
   template <bool kTransposed>
@@ -60,12 +59,12 @@ class TransientChainSolver {
   // I - P, row major with a fixed pattern: each row's entries are contiguous,
   // so threads fill rows without sharing cache lines.
   Eigen::SparseMatrix<double, Eigen::RowMajor> system_;
-  std::vector<int> diagonal_;           // value index of (j, j)
-  std::vector<int> row_start_;          // per slot: first entry in `position_`
-  std::vector<int> position_;           // per (slot, kernel successor): value index or -1
-  std::vector<int> successor_slot_;     // per (slot, kernel successor): transient slot or -1
-  std::vector<int> locals_;             // per slot: the agents' local states
-  Eigen::VectorXd last_visits_;         // warm start of the next Visits()
+  std::vector<int> diagonal_;             // value index of (j, j)
+  std::vector<int> row_start_;            // per slot: first entry in `position_`
+  std::vector<int> position_;             // per (slot, kernel successor): value index or -1
+  std::vector<int> successor_slot_;       // per (slot, kernel successor): transient slot or -1
+  std::vector<int> locals_;               // per slot: the agents' local states
+  Eigen::VectorXd last_visits_;           // warm start of the next Visits()
   std::vector<double> inverse_diagonal_;  // Jacobi preconditioner of the current P
   // BiCGSTAB work vectors.
   std::vector<double> r_, r0_, p_, v_, s_, t_, y_, z_;

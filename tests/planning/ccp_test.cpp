@@ -137,12 +137,12 @@ TEST_P(SolversAgreeOnWorld, SameSubproblemSameObjective) {
   for (int k = 1; k <= 10; ++k) {
     const std::vector<double> reward = LinearizedReward(problem.game, problem.analysis, tables,
                                                         current.policy, current.visits, options);
-    ProgramSolution fast = SolveCappedProgram(
-        problem.game, problem.analysis, tables, reward, options.correlation_weight,
-        std::nullopt, SubproblemSolver::kFast, &current, options, nullptr);
+    ProgramSolution fast = SolveCappedProgram(problem.game, problem.analysis, tables, reward,
+                                              options.correlation_weight, std::nullopt,
+                                              SubproblemSolver::kFast, &current, options, nullptr);
     const ProgramSolution ipopt = SolveCappedProgram(
-        problem.game, problem.analysis, tables, reward, options.correlation_weight,
-        std::nullopt, SubproblemSolver::kIpopt, &current, reference, nullptr);
+        problem.game, problem.analysis, tables, reward, options.correlation_weight, std::nullopt,
+        SubproblemSolver::kIpopt, &current, reference, nullptr);
     ASSERT_EQ(fast.status, SolveStatus::kConverged);
     ASSERT_EQ(ipopt.status, SolveStatus::kConverged) << ipopt.message;
     EXPECT_NEAR(fast.objective, ipopt.objective, 1e-6 * std::abs(ipopt.objective))
@@ -163,9 +163,9 @@ TEST(SolversAgree, SubproblemOnRandomSmallGames) {
     const GridMap map = testing::RandomGridMap(rng, 3, 3, 10, free);
     if (free.size() < 4) continue;
     auto cell = [](int c) { return GridCell{c / 3, c % 3}; };
-    const MarkovGame game = MakeGridGame(
-        map, {{cell(free[0]), cell(free[1])}, {cell(free[2]), cell(free[3])}},
-        0.02 + 0.2 * (rng() % 100) / 100.0, CollisionRule::kSameCell);
+    const MarkovGame game =
+        MakeGridGame(map, {{cell(free[0]), cell(free[1])}, {cell(free[2]), cell(free[3])}},
+                     0.02 + 0.2 * (rng() % 100) / 100.0, CollisionRule::kSameCell);
     const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
     if (!analysis.IsTransient(game.initial_state())) continue;
     const TransientTables tables = BuildTransientTables(game, analysis);
