@@ -94,11 +94,6 @@ class MarkovGame {
   int LocalAction(int joint_action, int agent) const {
     return local_action_[static_cast<size_t>(joint_action) * agents_.size() + agent];
   }
-  // The local actions of `joint_action`, one per agent.
-  std::span<const int> LocalActions(int joint_action) const {
-    return {local_action_.data() + static_cast<size_t>(joint_action) * agents_.size(),
-            agents_.size()};
-  }
   void DecodeState(int joint_state, std::span<int> locals) const;
   int EncodeState(std::span<const int> locals) const;
   int EncodeAction(std::span<const int> locals) const;
