@@ -153,7 +153,9 @@ bool TransientChainSolver::Bicgstab(const Eigen::VectorXd& rhs, Eigen::VectorXd&
   // fused into few passes; stops when the recursive residual satisfies
   // |r| <= tolerance |b|.
   const long long n = n_;
-  for (std::vector<double>* v : {&r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_}) v->assign(n, 0.0);
+  // Sized only: restart() sets r, r0, p and v; y, s, z and t are written
+  // before they are read.
+  for (std::vector<double>* v : {&r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_}) v->resize(n);
   double* r = r_.data();
   double* r0 = r0_.data();
   double* p = p_.data();
