@@ -22,7 +22,7 @@ inline std::filesystem::path WorldPath(const std::string& name) {
   return SourceDir() / "worlds" / (name + ".yaml");
 }
 inline std::filesystem::path ReferencePolicy(const std::string& name) {
-  return SourceDir().parent_path() / "shared" / "reference-policies" / (name + "_baseline.csv");
+  return SourceDir() / "tests" / "data" / "reference-policies" / (name + "_baseline.csv");
 }
 inline GridProblem LoadProblem(const std::string& name) {
   return BuildGridProblem(LoadWorld(WorldPath(name)));
