@@ -31,6 +31,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(base)
 add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(abstraction)

@@ -21,4 +21,4 @@ target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})
 # floating-point exception flags. (Not -ffast-math: results stay IEEE exact.)
 target_compile_options(hush_planning PRIVATE -fno-trapping-math)
 # Eigen is PUBLIC: internal headers used by tests expose Eigen sparse types.
-target_link_libraries(hush_planning PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT Threads::Threads)
+target_link_libraries(hush_planning PUBLIC Eigen3::Eigen hush_base PRIVATE PkgConfig::IPOPT Threads::Threads)

@@ -27,3 +27,7 @@ hush_test(constrained_test planning/constrained_test.cpp)
 hush_test(world_spec_test sim/world_spec_test.cpp)
 hush_test(synthesize_test app/synthesize_test.cpp)
 hush_test(tradeoff_test app/tradeoff_test.cpp)
+
+add_executable(random_test base/random_test.cpp)
+target_link_libraries(random_test PRIVATE hush_base GTest::gtest_main)
+gtest_discover_tests(random_test)
