@@ -10,6 +10,8 @@ add_library(hush_planning
   ipopt_program.cpp
   baseline.cpp
   ccp.cpp
+  samplers.cpp
+  imaginary_play.cpp
   execution.cpp
   multistart.cpp
   constrained.cpp

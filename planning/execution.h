@@ -7,28 +7,18 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "planning/imaginary_play.h"
 #include "planning/markov_game.h"
 #include "planning/policy.h"
 #include "planning/reach_avoid.h"
+#include "planning/samplers.h"
 
 namespace hush {
-
-// What an agent does when its imagined joint state is absorbing (it believes
-// the team done or failed) while the real episode goes on:
-//  - uniform: a uniformly random joint action (the public reference code; use
-//    it to reproduce the paper);
-//  - stay: hold position (the last local action, `stay` on grids);
-//  - resample: re-imagine the teammates' last move (up to 64 draws) until the
-//    imagined state is in play or at the target; at the target it holds
-//    position; if no draw is in play it acts uniformly.
-enum class BelievedEnd { kUniform, kStay, kResample };
-const char* ToString(BelievedEnd behaviour);
-// Parses "uniform" / "stay" / "resample"; returns false otherwise.
-bool ParseBelievedEnd(const std::string& text, BelievedEnd& behaviour);
 
 // When the link is up. Availability is decided at the start of each step.
 struct CommunicationModel {
@@ -53,7 +43,7 @@ struct RolloutOptions {
   long long episodes = 10000;
   int max_steps = 200;  // steps before an episode counts as a timeout
   std::uint64_t seed = 1;
-  int threads = 0;      // 0: all hardware threads; results do not depend on it
+  int threads = 0;  // 0: all hardware threads; results do not depend on it
   BelievedEnd believed_end = BelievedEnd::kResample;
 };
 
@@ -66,7 +56,7 @@ struct SuccessEstimate {
   long long water = 0;
   long long timeouts = 0;
   double rate = 0.0;
-  double ci_low = 0.0;   // Wilson 95% interval
+  double ci_low = 0.0;  // Wilson 95% interval
   double ci_high = 0.0;
   double mean_steps = 0.0;
 };
@@ -74,7 +64,9 @@ struct SuccessEstimate {
 // Wilson score interval at 95% for k successes in n trials.
 void WilsonInterval(long long successes, long long trials, double& low, double& high);
 
-// Precomputed samplers (alias tables) for one policy on one game.
+// Monte Carlo execution of one policy on one game: the true joint state moves
+// by the local transitions, the link by the communication model, and the
+// agents decide by ImaginaryPlay.
 class PolicyExecutor {
  public:
   // The policy's rows are used on transient states; states without a row act
@@ -87,23 +79,13 @@ class PolicyExecutor {
                             std::uint64_t episode, int* steps = nullptr) const;
 
  private:
-  struct Alias {
-    std::vector<int> start;        // per joint state: first slot, -1 if none
-    std::vector<int> count;        // per joint state
-    std::vector<double> threshold;
-    std::vector<int> alias;
-    std::vector<int> value;
-  };
-  int SampleAction(int joint_state, std::uint64_t& rng) const;
-  int SampleLocal(int agent, int state, int action, std::uint64_t& rng) const;
+  // The outcome of an episode whose true joint state is absorbing.
+  std::optional<EpisodeOutcome> Ended(int joint_state) const;
 
   const MarkovGame& game_;
   const ReachAvoidAnalysis& analysis_;
-  Alias policy_;
-  // Local successor tables: per agent, per (s, a), cumulative probabilities.
-  std::vector<std::vector<int>> local_start_;
-  std::vector<std::vector<double>> local_cumulative_;
-  std::vector<std::vector<int>> local_next_;
+  JointPolicySampler policy_;
+  LocalTransitionSampler transitions_;
 };
 
 }  // namespace hush

@@ -119,16 +119,4 @@ void MarkovGame::DecodeState(int joint_state, std::span<int> locals) const {
   }
 }
 
-int MarkovGame::EncodeState(std::span<const int> locals) const {
-  int joint = 0;
-  for (int i = 0; i < num_agents(); ++i) joint += locals[i] * state_stride_[i];
-  return joint;
-}
-
-int MarkovGame::EncodeAction(std::span<const int> locals) const {
-  int joint = 0;
-  for (int i = 0; i < num_agents(); ++i) joint += locals[i] * action_stride_[i];
-  return joint;
-}
-
 }  // namespace hush

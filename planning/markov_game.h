@@ -95,8 +95,16 @@ class MarkovGame {
     return local_action_[static_cast<size_t>(joint_action) * agents_.size() + agent];
   }
   void DecodeState(int joint_state, std::span<int> locals) const;
-  int EncodeState(std::span<const int> locals) const;
-  int EncodeAction(std::span<const int> locals) const;
+  int EncodeState(std::span<const int> locals) const {
+    int joint = 0;
+    for (int i = 0; i < num_agents(); ++i) joint += locals[i] * state_stride_[i];
+    return joint;
+  }
+  int EncodeAction(std::span<const int> locals) const {
+    int joint = 0;
+    for (int i = 0; i < num_agents(); ++i) joint += locals[i] * action_stride_[i];
+    return joint;
+  }
 
  private:
   std::vector<LocalMdp> agents_;
