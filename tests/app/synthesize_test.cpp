@@ -142,6 +142,36 @@ TEST(Synthesize, SameSeedSameFiguresWhateverTheThreads) {
   }
 }
 
+// FNV-1a of a JSON subtree's canonical text.
+std::uint64_t Fnv1a(const nlohmann::json& figures) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const unsigned char c : figures.dump()) hash = (hash ^ c) * 0x100000001b3ULL;
+  return hash;
+}
+
+// Pins every Monte Carlo figure of a report for one seed, so that a refactor
+// cannot change them silently. A change that is meant to change the figures
+// (a new random-stream layout, a new decision rule) updates the constants and
+// says so in its commit message.
+TEST(Synthesize, SuccessFiguresForASeedArePinned) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("paper_two_agent");
+  options.out = dir.path() / "out";
+  options.episodes = 2000;
+  options.iterations = 3;
+  options.seed = 7;
+  options.baseline_file = testing::ReferencePolicy("paper_two_agent");
+  ASSERT_EQ(RunSynthesize(options), 0);
+  const nlohmann::json report = ReadJson(options.out / "report.json");
+  const nlohmann::json& baseline = report["policies"]["baseline"]["success"];
+  const nlohmann::json& md = report["policies"]["min_dependency"]["success"];
+  EXPECT_EQ(baseline["no_comm"]["episodes"], 2000);
+  EXPECT_EQ(Fnv1a(baseline), 0x97487fe6c1c36f4cULL) << std::hex << Fnv1a(baseline) << "\n"
+                                                    << baseline.dump();
+  EXPECT_EQ(Fnv1a(md), 0x83f8498702a647d6ULL) << std::hex << Fnv1a(md) << "\n" << md.dump();
+}
+
 TEST(Synthesize, ImportedReferenceBaselineIsReported) {
   testing::TempDir dir;
   SynthesizeOptions options;
@@ -153,7 +183,8 @@ TEST(Synthesize, ImportedReferenceBaselineIsReported) {
   ASSERT_EQ(RunSynthesize(options), 0);
   const nlohmann::json report = ReadJson(options.out / "report.json");
   EXPECT_EQ(report["policies"]["baseline"]["policy"]["kind"], "file");
-  EXPECT_NEAR(report["policies"]["baseline"]["total_correlation_bound"].get<double>(), 13.99, 0.005);
+  EXPECT_NEAR(report["policies"]["baseline"]["total_correlation_bound"].get<double>(), 13.99,
+              0.005);
 }
 
 TEST(Synthesize, BadWorldExitsTwoAndLeavesNoOutput) {
