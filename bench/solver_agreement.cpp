@@ -24,6 +24,7 @@
 #include "abstraction/grid_abstraction.h"
 #include "app/common.h"
 #include "planning/ccp.h"
+#include "planning/occupancy.h"
 #include "planning/soft_bellman.h"
 
 using namespace hush;

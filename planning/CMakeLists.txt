@@ -13,6 +13,7 @@ add_library(hush_planning
   samplers.cpp
   imaginary_play.cpp
   execution.cpp
+  evaluation.cpp
   multistart.cpp
   constrained.cpp
   internal/transient_chain.cpp

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 
+#include "planning/occupancy.h"
 #include "planning/transition_kernel.h"
 
 namespace hush {

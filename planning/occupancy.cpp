@@ -27,6 +27,11 @@ std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnal
   return chain.Visits();
 }
 
+std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                    std::span<const double> policy, int threads) {
+  return TransientVisits(game, analysis, DenseRows(game, analysis, policy), threads);
+}
+
 OccupancyMeasure ComputeOccupancy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                   const PolicyRowFn& policy) {
   return OccupancyFromVisits(game, analysis, policy, TransientVisits(game, analysis, policy));

@@ -50,6 +50,9 @@ PolicyRowFn DenseRows(const MarkovGame& game, const ReachAvoidAnalysis& analysis
 // (I - P_pi^T) y = e_{s0}); the row function is called from `threads` threads.
 std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                     const PolicyRowFn& policy, int threads = 0);
+// The same for a dense policy over transient slots (layout j * |A| + a).
+std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                    std::span<const double> policy, int threads = 0);
 
 struct PolicyMetrics {
   double reach_avoid = 0.0;              // v_full: P(reach T before the avoid set)

@@ -100,11 +100,6 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
 
 }  // namespace
 
-std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                                    std::span<const double> policy, int threads) {
-  return TransientVisits(game, analysis, DenseRows(game, analysis, policy), threads);
-}
-
 SoftBellmanSolver::SoftBellmanSolver(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                      const SoftBellmanOptions& options)
     : game_(game),

@@ -72,8 +72,4 @@ ProgramSolution SolveSoftBellman(const MarkovGame& game, const ReachAvoidAnalysi
                                  const std::vector<double>* warm_value,
                                  const SoftBellmanOptions& options = {});
 
-// Expected visits y_j of transient slots under a dense policy (layout as above).
-std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                                    std::span<const double> policy, int threads = 0);
-
 }  // namespace hush
