@@ -1,3 +1,3 @@
-add_library(hush_abstraction grid_abstraction.cpp)
+add_library(hush_abstraction grid_abstraction.cpp world_settings.cpp)
 target_include_directories(hush_abstraction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hush_abstraction PUBLIC hush_planning hush_sim)

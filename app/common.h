@@ -1,22 +1,10 @@
-// Pieces the hush commands share: options from a world file, the staged
-// output directory, text output.
+// Pieces the hush commands share: the staged output directory, text output.
 #pragma once
 
 #include <filesystem>
 #include <string>
 
-#include "planning/ccp.h"
-#include "planning/execution.h"
-#include "sim/world_spec.h"
-
 namespace hush {
-
-// CCP options from the world's synthesis section.
-CcpOptions CcpOptionsFromWorld(const WorldSpec& world, int threads);
-
-// Rollout options from the world's evaluation section.
-RolloutOptions RolloutOptionsFromWorld(const WorldSpec& world, int threads,
-                                       BelievedEnd believed_end);
 
 // An output directory written atomically: files go into a private staging
 // directory beside `out`, which replaces `out` on Commit(); without Commit()

@@ -7,13 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "abstraction/grid_abstraction.h"
+#include "abstraction/world_settings.h"
 #include "app/common.h"
 #include "app/prism_export.h"
 #include "planning/baseline.h"
 #include "planning/bounds.h"
 #include "planning/ccp.h"
-#include "planning/execution.h"
 #include "planning/constrained.h"
+#include "planning/execution.h"
 #include "planning/multistart.h"
 #include "planning/occupancy.h"
 #include "planning/policy.h"
@@ -25,9 +26,12 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 Json EstimateJson(const SuccessEstimate& e) {
-  return Json{{"rate", e.rate},         {"ci95", {e.ci_low, e.ci_high}},
-              {"episodes", e.episodes}, {"collisions", e.collisions},
-              {"water", e.water},       {"timeouts", e.timeouts},
+  return Json{{"rate", e.rate},
+              {"ci95", {e.ci_low, e.ci_high}},
+              {"episodes", e.episodes},
+              {"collisions", e.collisions},
+              {"water", e.water},
+              {"timeouts", e.timeouts},
               {"mean_steps", e.mean_steps}};
 }
 
@@ -52,22 +56,24 @@ Evaluated EvaluateForReport(const GridProblem& problem, const Policy& policy,
   json["total_correlation_bound"] = m.total_correlation_bound;
   const double p = world.evaluation.loss_probability;
   Json bounds;
-  bounds["theorem1_any_availability"] = ImaginaryPlayBound(m.total_correlation_bound, m.reach_avoid);
+  bounds["theorem1_any_availability"] =
+      ImaginaryPlayBound(m.total_correlation_bound, m.reach_avoid);
   bounds["theorem2_geometric_loss"] = {
       {"p", p},
-      {"value", GeometricLossBound(m.total_correlation_bound, m.reach_avoid, m.expected_length, p)}};
+      {"value",
+       GeometricLossBound(m.total_correlation_bound, m.reach_avoid, m.expected_length, p)}};
   Json theorem3 = Json::array();
   for (double q : world.evaluation.q) {
-    theorem3.push_back(
-        {{"q", q},
-         {"value", IntermittentBound(m.total_correlation_bound, m.reach_avoid, m.expected_length, q)}});
+    theorem3.push_back({{"q", q},
+                        {"value", IntermittentBound(m.total_correlation_bound, m.reach_avoid,
+                                                    m.expected_length, q)}});
   }
   bounds["theorem3_intermittent"] = theorem3;
   json["bounds"] = bounds;
 
   // Monte Carlo: Algorithm 2 over the q list, no communication, full.
   PolicyExecutor executor(game, problem.analysis, policy);
-  Json grid{{"q", Json::array()}, {"rate", Json::array()}, {"ci95", Json::array()},
+  Json grid{{"q", Json::array()},          {"rate", Json::array()},  {"ci95", Json::array()},
             {"collisions", Json::array()}, {"water", Json::array()}, {"timeouts", Json::array()}};
   for (double q : world.evaluation.q) {
     const SuccessEstimate e = executor.Estimate(CommunicationModel::Bernoulli(q), rollouts);
@@ -110,7 +116,6 @@ Json TraceJson(const std::vector<CcpIterate>& trace) {
   return rows;
 }
 
-
 }  // namespace
 
 int RunSynthesize(const SynthesizeOptions& options) {
@@ -143,9 +148,9 @@ int RunSynthesize(const SynthesizeOptions& options) {
   std::optional<Policy> imported;
   if (options.baseline_file) imported = ReadPolicyCsv(*options.baseline_file, game);
 
-  spdlog::info("world {}: {} agents, {} joint states ({} transient), {} joint actions",
-               world.name, game.num_agents(), game.num_joint_states(),
-               problem.analysis.transient.size(), game.num_joint_actions());
+  spdlog::info("world {}: {} agents, {} joint states ({} transient), {} joint actions", world.name,
+               game.num_agents(), game.num_joint_states(), problem.analysis.transient.size(),
+               game.num_joint_actions());
   const TransientTables tables = BuildTransientTables(game, problem.analysis);
   ValueIterationOptions vi_options;
   vi_options.threads = options.threads;
@@ -172,8 +177,9 @@ int RunSynthesize(const SynthesizeOptions& options) {
                      {"solver", "ipopt"},
                      {"tolerance", lp_options.tolerance},
                      {"lp_objective", lp.solution.objective},
-                     {"note", "interior-point solution; how it mixes near-optimal actions depends "
-                              "on solver tolerances"}};
+                     {"note",
+                      "interior-point solution; how it mixes near-optimal actions depends "
+                      "on solver tolerances"}};
   } else {
     baseline = GreedyBaseline(game, problem.analysis, tables, optimum);
     baseline_info = {{"kind", "greedy"},
@@ -285,23 +291,19 @@ int RunSynthesize(const SynthesizeOptions& options) {
     const long long transient = static_cast<long long>(problem.analysis.transient.size());
     Json report;
     report["hush_version"] = "0.1.0";
-    report["world"] = {{"name", world.name},
-                       {"file", world.source.string()},
-                       {"rows", world.grid.rows},
-                       {"cols", world.grid.cols},
-                       {"slip", world.grid.slip},
-                       {"collision", world.grid.collision}};
-    report["game"] = {
-        {"agents", game.num_agents()},
-        {"joint_states", game.num_joint_states()},
-        {"joint_actions", game.num_joint_actions()},
-        {"transient_states", transient},
-        {"absorbing_states", problem.analysis.absorbing.size()},
-        {"variables", transient * game.num_joint_actions() + transient},
-        {"constraints", 2 * transient},
-        {"full_formulation_variables",
-         static_cast<long long>(game.num_joint_states()) * game.num_joint_actions()},
-        {"max_reach_avoid", optimum.initial_value}};
+    report["world"] = {{"name", world.name},      {"file", world.source.string()},
+                       {"rows", world.grid.rows}, {"cols", world.grid.cols},
+                       {"slip", world.grid.slip}, {"collision", world.grid.collision}};
+    report["game"] = {{"agents", game.num_agents()},
+                      {"joint_states", game.num_joint_states()},
+                      {"joint_actions", game.num_joint_actions()},
+                      {"transient_states", transient},
+                      {"absorbing_states", problem.analysis.absorbing.size()},
+                      {"variables", transient * game.num_joint_actions() + transient},
+                      {"constraints", 2 * transient},
+                      {"full_formulation_variables",
+                       static_cast<long long>(game.num_joint_states()) * game.num_joint_actions()},
+                      {"max_reach_avoid", optimum.initial_value}};
     report["evaluation"] = {{"episodes", rollouts.episodes},
                             {"max_steps", rollouts.max_steps},
                             {"seed", rollouts.seed},

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "abstraction/grid_abstraction.h"
+#include "abstraction/world_settings.h"
 #include "app/common.h"
 #include "planning/baseline.h"
 #include "planning/execution.h"
@@ -38,9 +39,8 @@ int RunTradeoff(const TradeoffOptions& options) {
       "beta,start,reach_avoid_full,success_no_comm,ci95_low,ci95_high,expected_length,"
       "total_correlation_bound,objective";
   std::string csv = std::string(header) + "\n";
-  std::string dat = "# hush tradeoff: " + world.name + " (" +
-                    std::to_string(rollouts.episodes) + " episodes per point, believed end " +
-                    ToString(believed_end) + ")\n";
+  std::string dat = "# hush tradeoff: " + world.name + " (" + std::to_string(rollouts.episodes) +
+                    " episodes per point, believed end " + ToString(believed_end) + ")\n";
   dat += "beta v_full success_no_comm ci_low ci_high expected_length cbar objective\n";
   for (size_t k = 0; k < options.betas.size(); ++k) {
     const double beta = options.betas[k];

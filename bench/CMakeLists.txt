@@ -1,6 +1,6 @@
 add_executable(ccp_bench ccp_bench.cpp)
 target_link_libraries(ccp_bench PRIVATE hush_abstraction hush_planning)
 add_executable(solver_agreement solver_agreement.cpp)
-target_link_libraries(solver_agreement PRIVATE hush_app hush_abstraction hush_planning)
+target_link_libraries(solver_agreement PRIVATE hush_abstraction hush_planning)
 add_executable(rollout_bench rollout_bench.cpp)
 target_link_libraries(rollout_bench PRIVATE hush_abstraction hush_planning)

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "abstraction/grid_abstraction.h"
-#include "app/common.h"
+#include "abstraction/world_settings.h"
 #include "planning/ccp.h"
 #include "planning/occupancy.h"
 #include "planning/soft_bellman.h"

@@ -1,35 +1,59 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Fast unit tests run under the sanitizers too; `slow` ones (paper
-# reproduction, Ipopt CCP, end-to-end) only in the normal build.
+# hush_test(NAME SOURCES file... LIBS library... [CLI] [GROUP label filter]...)
+# One test program, linked with the libraries it tests only (planning tests
+# also link hush_abstraction: tests/fixture.h loads the shipped worlds through
+# it). CLI: the program runs the `hush` binary, which is built first. Each
+# GROUP registers the tests matching a gtest filter under a ctest label, so the
+# quick run (`ctest -LE "scale|ipopt"`) can leave them out; the other tests of
+# the program carry the label `quick`.
 function(hush_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hush_app GTest::gtest_main)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "CLI" "" "SOURCES;LIBS;GROUP")
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE HUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             HUSH_BINARY="$<TARGET_FILE:hush>")
-  add_dependencies(${name} hush)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
+  target_compile_definitions(${name} PRIVATE HUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(ARG_CLI)
+    target_compile_definitions(${name} PRIVATE HUSH_BINARY="$<TARGET_FILE:hush>")
+    add_dependencies(${name} hush)
+  endif()
+  set(grouped "")
+  while(ARG_GROUP)
+    list(POP_FRONT ARG_GROUP label filter)
+    gtest_discover_tests(${name} TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 1800 LABELS ${label})
+    list(APPEND grouped ${filter})
+  endwhile()
+  set(rest "*")
+  if(grouped)
+    list(JOIN grouped ":" excluded)
+    set(rest "-${excluded}")
+  endif()
+  gtest_discover_tests(${name} TEST_FILTER "${rest}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 1200 LABELS quick)
 endfunction()
 
-hush_test(fast_math_test planning/internal/fast_math_test.cpp)
-hush_test(parallel_test planning/internal/parallel_test.cpp)
-hush_test(gridworld_test planning/gridworld_test.cpp)
-hush_test(reach_avoid_test planning/reach_avoid_test.cpp)
-hush_test(occupancy_test planning/occupancy_test.cpp)
-hush_test(baseline_test planning/baseline_test.cpp)
-hush_test(bounds_test planning/bounds_test.cpp)
-hush_test(execution_test planning/execution_test.cpp)
-hush_test(ccp_test planning/ccp_test.cpp)
-hush_test(multistart_test planning/multistart_test.cpp)
-hush_test(constrained_test planning/constrained_test.cpp)
-hush_test(world_spec_test sim/world_spec_test.cpp)
-hush_test(synthesize_test app/synthesize_test.cpp)
-hush_test(tradeoff_test app/tradeoff_test.cpp)
+set(planning hush_abstraction)  # hush_planning, and the fixture's world loading
 
-add_executable(random_test base/random_test.cpp)
-target_link_libraries(random_test PRIVATE hush_base GTest::gtest_main)
-gtest_discover_tests(random_test)
-hush_test(imaginary_play_test planning/imaginary_play_test.cpp)
-hush_test(evaluation_test planning/evaluation_test.cpp)
+hush_test(random_test SOURCES base/random_test.cpp LIBS hush_base)
+
+hush_test(fast_math_test SOURCES planning/internal/fast_math_test.cpp LIBS ${planning})
+hush_test(parallel_test SOURCES planning/internal/parallel_test.cpp LIBS ${planning})
+hush_test(gridworld_test SOURCES planning/gridworld_test.cpp LIBS ${planning})
+hush_test(reach_avoid_test SOURCES planning/reach_avoid_test.cpp LIBS ${planning})
+hush_test(occupancy_test SOURCES planning/occupancy_test.cpp LIBS ${planning})
+hush_test(baseline_test SOURCES planning/baseline_test.cpp LIBS ${planning})
+hush_test(bounds_test SOURCES planning/bounds_test.cpp LIBS ${planning})
+hush_test(imaginary_play_test SOURCES planning/imaginary_play_test.cpp LIBS ${planning})
+hush_test(execution_test SOURCES planning/execution_test.cpp LIBS ${planning})
+hush_test(evaluation_test SOURCES planning/evaluation_test.cpp LIBS ${planning})
+hush_test(ccp_test SOURCES planning/ccp_test.cpp LIBS ${planning}
+          GROUP scale "ScaleWorlds/*" ipopt "TwoAgentWorlds/SolversAgreeOnWorld.*")
+hush_test(multistart_test SOURCES planning/multistart_test.cpp LIBS ${planning})
+hush_test(constrained_test SOURCES planning/constrained_test.cpp LIBS ${planning})
+
+hush_test(world_spec_test SOURCES sim/world_spec_test.cpp LIBS hush_abstraction)
+
+hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI)
+hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)

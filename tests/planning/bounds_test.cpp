@@ -30,7 +30,8 @@ TEST(Bounds, TightAtZeroCorrelationOrZeroDropout) {
   EXPECT_DOUBLE_EQ(GeometricLossBound(5.0, 0.9, 12.0, 0.0), 0.9);
   // Theorem 3 at q: v - sqrt(1 - exp(-q C)) against v (1 - q)^(l / v).
   const double v = 0.96, c = 2.44, l = 10.8, q = 0.3;
-  const double expected = std::max(v - std::sqrt(1.0 - std::exp(-q * c)), v * std::pow(1 - q, l / v));
+  const double expected =
+      std::max(v - std::sqrt(1.0 - std::exp(-q * c)), v * std::pow(1 - q, l / v));
   EXPECT_DOUBLE_EQ(IntermittentBound(c, v, l, q), expected);
   // Larger correlation never raises a bound.
   EXPECT_GE(ImaginaryPlayBound(1.0, 0.9), ImaginaryPlayBound(2.0, 0.9));

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "app/common.h"
+#include "abstraction/world_settings.h"
 #include "planning/baseline.h"
 #include "planning/execution.h"
 #include "tests/fixture.h"
@@ -92,8 +92,10 @@ TEST_P(LengthCapOnWorld, BindsInTheInitialGuessOnly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedWorlds, LengthCapOnWorld,
-                         ::testing::Values("paper_two_agent", "paper_three_agent", "long_valley",
-                                           "paper_three_agent_5x5", "four_agent_4x4"));
+                         ::testing::Values("paper_two_agent", "paper_three_agent", "long_valley"));
+// The scale worlds (ctest label `scale`: minutes on 2 cores).
+INSTANTIATE_TEST_SUITE_P(ScaleWorlds, LengthCapOnWorld,
+                         ::testing::Values("paper_three_agent_5x5", "four_agent_4x4"));
 
 // The fast and Ipopt paths on the same programs, on the two-agent worlds (the
 // three-agent ones take Ipopt minutes per subproblem).

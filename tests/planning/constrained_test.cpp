@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/common.h"
+#include "abstraction/world_settings.h"
 #include "planning/baseline.h"
 #include "tests/fixture.h"
 
@@ -39,8 +39,8 @@ TEST(MinReach, MetOnEveryShippedSmallWorld) {
     ConstrainedOptions constraint;
     constraint.min_reach = 0.95 * s.optimum.initial_value;  // the baseline reaches the optimum
     const ConstrainedResult r =
-        SynthesizeWithMinReach(s.problem.game, s.problem.analysis, s.tables, s.options,
-                               FewStarts(), &s.baseline, s.optimum.initial_value, constraint);
+        SynthesizeWithMinReach(s.problem.game, s.problem.analysis, s.tables, s.options, FewStarts(),
+                               &s.baseline, s.optimum.initial_value, constraint);
     ASSERT_TRUE(r.met) << name << ": " << r.message;
     ASSERT_GE(r.run.best, 0);
     EXPECT_GE(r.run.starts[r.run.best].result.metrics.reach_avoid, constraint.min_reach) << name;
@@ -49,9 +49,9 @@ TEST(MinReach, MetOnEveryShippedSmallWorld) {
 
 TEST(MinReach, NoMoreCorrelatedThanThePenaltyFormAtEqualReach) {
   const WorldSetup s = Load("paper_two_agent");
-  const MultiStartResult penalty = SynthesizeMultiStart(
-      s.problem.game, s.problem.analysis, s.tables, s.options, FewStarts(), &s.baseline,
-      s.optimum.initial_value);
+  const MultiStartResult penalty =
+      SynthesizeMultiStart(s.problem.game, s.problem.analysis, s.tables, s.options, FewStarts(),
+                           &s.baseline, s.optimum.initial_value);
   const PolicyMetrics& p = penalty.starts[penalty.best].result.metrics;
   ConstrainedOptions constraint;
   constraint.min_reach = p.reach_avoid - 1e-9;

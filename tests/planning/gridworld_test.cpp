@@ -78,10 +78,10 @@ TEST(GridGame, ClassifiesTargetCollisionAndWater) {
 
 TEST(GridGame, AdjacentRuleAddsNeighbourCollisions) {
   GridMap map{1, 3, {Terrain::kFree, Terrain::kFree, Terrain::kFree}};
-  const MarkovGame same = MakeGridGame(map, {{{0, 0}, {0, 2}}, {{0, 2}, {0, 0}}}, 0.1,
-                                       CollisionRule::kSameCell);
-  const MarkovGame adjacent = MakeGridGame(map, {{{0, 0}, {0, 2}}, {{0, 2}, {0, 0}}}, 0.1,
-                                           CollisionRule::kAdjacent);
+  const MarkovGame same =
+      MakeGridGame(map, {{{0, 0}, {0, 2}}, {{0, 2}, {0, 0}}}, 0.1, CollisionRule::kSameCell);
+  const MarkovGame adjacent =
+      MakeGridGame(map, {{{0, 0}, {0, 2}}, {{0, 2}, {0, 0}}}, 0.1, CollisionRule::kAdjacent);
   const int neighbours[2] = {0, 1};
   EXPECT_FALSE(same.IsAvoid(same.EncodeState(neighbours)));
   EXPECT_TRUE(adjacent.IsAvoid(adjacent.EncodeState(neighbours)));

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <random>
 
-#include "app/common.h"
+#include "abstraction/world_settings.h"
 #include "planning/baseline.h"
 #include "tests/fixture.h"
 
@@ -28,9 +28,8 @@ TEST(MultiStart, EscapesTheFailFastOptimum) {
   ASSERT_TRUE(single.ok);
   EXPECT_LT(single.metrics.reach_avoid, 0.05);
 
-  const MultiStartResult multi = SynthesizeMultiStart(problem.game, problem.analysis, tables,
-                                                      options, {}, &baseline,
-                                                      optimum.initial_value);
+  const MultiStartResult multi = SynthesizeMultiStart(
+      problem.game, problem.analysis, tables, options, {}, &baseline, optimum.initial_value);
   ASSERT_GE(multi.best, 0);
   ASSERT_EQ(multi.starts.size(), 5u);
   const StartOutcome& best = multi.starts[multi.best];
@@ -71,8 +70,9 @@ TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
     std::vector<int> free;
     const GridMap map = testing::RandomGridMap(rng, 4, 4, 8, free);
     if (free.size() < 2) continue;
-    const MarkovGame game = MakeGridGame(map, {{{free[0] / 4, free[0] % 4}, {free[1] / 4, free[1] % 4}}},
-                                         0.1, CollisionRule::kSameCell);
+    const MarkovGame game =
+        MakeGridGame(map, {{{free[0] / 4, free[0] % 4}, {free[1] / 4, free[1] % 4}}}, 0.1,
+                     CollisionRule::kSameCell);
     const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
     if (!analysis.IsTransient(game.initial_state())) continue;
     const TransientTables tables = BuildTransientTables(game, analysis);

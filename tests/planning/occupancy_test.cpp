@@ -14,8 +14,8 @@ namespace {
 // that both move forward; target: both at 2. They advance in lockstep, so the
 // joint path is (0,0) (1,1) (2,2) whatever the policy.
 MarkovGame LockstepGame() {
-  std::vector<std::vector<Successor>> rows = {{{1, 1.0}}, {{1, 1.0}}, {{2, 1.0}}, {{2, 1.0}},
-                                              {{2, 1.0}}, {{2, 1.0}}};
+  std::vector<std::vector<Successor>> rows = {{{1, 1.0}}, {{1, 1.0}}, {{2, 1.0}},
+                                              {{2, 1.0}}, {{2, 1.0}}, {{2, 1.0}}};
   LocalMdp chain(3, 2, rows);
   std::vector<std::uint8_t> target(9, 0);
   target[2 * 3 + 2] = 1;
@@ -61,7 +61,8 @@ TEST(TotalCorrelation, EndStateCountsTerminationInformation) {
   LocalMdp coin(2, 1, rows);
   std::vector<std::uint8_t> target(4, 0);
   target[3] = 1;
-  const MarkovGame game({coin, coin}, {0, 0}, target, std::vector<AvoidCause>(4, AvoidCause::kNone));
+  const MarkovGame game({coin, coin}, {0, 0}, target,
+                        std::vector<AvoidCause>(4, AvoidCause::kNone));
   const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
   const Policy only = UniformPolicy(game, analysis.transient);
   const PolicyMetrics m = EvaluatePolicy(game, analysis, only);
@@ -79,8 +80,8 @@ TEST(ReferencePolicies, ReproducePaperCorrelationAndReach) {
     double reach;
     double correlation;
   };
-  for (const Case& c : {Case{"paper_two_agent", 0.998637, 13.99},
-                        Case{"paper_three_agent", 0.991317, 26.20}}) {
+  for (const Case& c :
+       {Case{"paper_two_agent", 0.998637, 13.99}, Case{"paper_three_agent", 0.991317, 26.20}}) {
     const GridProblem problem = testing::LoadProblem(c.world);
     const Policy policy = ReadPolicyCsv(testing::ReferencePolicy(c.world), problem.game);
     const PolicyMetrics m = EvaluatePolicy(problem.game, problem.analysis, policy);

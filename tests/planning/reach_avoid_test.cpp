@@ -26,7 +26,8 @@ TEST(ReachAvoid, WaterCutsTheCorridor) {
 TEST(ReachAvoid, MountainPocket) {
   // row 0: S . .
   // row 1: M G M    -> G reachable from (0,1) only
-  GridMap map{2, 3,
+  GridMap map{2,
+              3,
               {Terrain::kFree, Terrain::kFree, Terrain::kFree, Terrain::kMountain, Terrain::kFree,
                Terrain::kMountain}};
   const MarkovGame game = MakeGridGame(map, {{{0, 0}, {1, 1}}}, 0.05, CollisionRule::kSameCell);
