@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(box2d REQUIRED)
 
 add_subdirectory(base)
 add_subdirectory(planning)

@@ -1,3 +1,11 @@
-add_library(hush_sim world_spec.cpp)
+add_library(hush_sim
+  world_spec.cpp
+  geometry.cpp
+  physics_world.cpp
+  waypoint_controller.cpp
+  line_of_sight.cpp
+  episode_record.cpp
+  epoch.cpp)
 target_include_directories(hush_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hush_sim PUBLIC hush_base PRIVATE yaml-cpp)
+# Box2D stays PRIVATE: no public sim header exposes its types.
+target_link_libraries(hush_sim PUBLIC hush_base PRIVATE yaml-cpp box2d::box2d)

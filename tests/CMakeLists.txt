@@ -31,3 +31,17 @@ hush_test(tradeoff_test app/tradeoff_test.cpp)
 add_executable(random_test base/random_test.cpp)
 target_link_libraries(random_test PRIVATE hush_base GTest::gtest_main)
 gtest_discover_tests(random_test)
+
+# Unit tests of one library alone: `hush_unit_test(name LIB sources...)` links
+# only LIB and GTest (no hush_app), so a module is tested without the others.
+function(hush_unit_test name lib)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ${lib} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+hush_unit_test(geometry_test hush_sim sim/geometry_test.cpp)
+hush_unit_test(physics_world_test hush_sim sim/physics_world_test.cpp)
+hush_unit_test(waypoint_controller_test hush_sim sim/waypoint_controller_test.cpp)
+hush_unit_test(line_of_sight_test hush_sim sim/line_of_sight_test.cpp)
+hush_unit_test(episode_record_test hush_sim sim/episode_record_test.cpp)

@@ -1,0 +1,53 @@
+// EpisodeRecord: what a renderer reads back from a continuous episode. Plain
+// data: robot poses at recorded physics steps (float pairs, compact), one
+// entry per decision epoch with each robot's believed teammate positions and
+// the link state of every pair, and the physics events.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/geometry.h"
+#include "sim/physics_world.h"
+
+namespace hush {
+
+// Index of the unordered robot pair {i, j}, i != j, among the n (n - 1) / 2
+// pairs ordered (0,1), (0,2), ..., (0,n-1), (1,2), ...
+int PairIndex(int i, int j, int robot_count);
+int PairCount(int robot_count);
+
+// One decision epoch, filled by the closed loop.
+struct EpochEntry {
+  int epoch = 0;          // 0-based decision epoch
+  std::int64_t step = 0;  // physics step at which the epoch began
+  // believed[i * n + j]: where robot i believes robot j is (m); for i == j,
+  // robot i's own observed position.
+  std::vector<Vec2> believed;
+  std::vector<std::uint8_t> links;  // links[PairIndex(i, j, n)]: 1 when up
+};
+
+struct EpisodeRecord {
+  int robot_count = 0;
+  double step_duration = 0.0;  // s per physics step
+  int frame_every = 1;         // a frame every k-th physics step
+  // Frame f shows the world after frame_steps[f] physics steps; robot i's
+  // centre is (poses[2 (f n + i)], poses[2 (f n + i) + 1]) in m.
+  std::vector<std::int64_t> frame_steps;
+  std::vector<float> poses;
+  std::vector<EpochEntry> epochs;
+  std::vector<PhysicsEvent> events;
+
+  int frame_count() const { return static_cast<int>(frame_steps.size()); }
+  Vec2 Pose(int frame, int robot) const;
+};
+
+// A record of `world` with its current poses as frame 0; frames then every
+// `frame_every` (>= 1, else std::invalid_argument) physics steps.
+EpisodeRecord StartRecord(const PhysicsWorld& world, int frame_every = 1);
+
+// Call after each PhysicsWorld::Step(): appends a frame when the step count
+// is a multiple of frame_every, and the events found since the last call.
+void RecordStep(const PhysicsWorld& world, EpisodeRecord& record);
+
+}  // namespace hush
