@@ -1,12 +1,13 @@
 #include "sim/episode_record.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace hush {
 namespace {
 
 void AppendFrame(const PhysicsWorld& world, EpisodeRecord& record) {
-  record.frame_steps.push_back(world.step_count());
+  ++record.frame_count;
   for (int i = 0; i < world.robot_count(); ++i) {
     const Vec2 position = world.Position(RobotId{i});
     record.poses.push_back(static_cast<float>(position.x));
@@ -29,19 +30,24 @@ Vec2 EpisodeRecord::Pose(int frame, int robot) const {
   return {poses.at(k), poses.at(k + 1)};
 }
 
-EpisodeRecord StartRecord(const PhysicsWorld& world, int frame_every) {
+EpisodeRecord StartRecord(const PhysicsWorld& world, int frame_every, std::int64_t max_steps) {
   if (frame_every < 1) throw std::invalid_argument("StartRecord: frame_every must be >= 1");
   EpisodeRecord record;
+  const std::int64_t frames = 1 + std::max<std::int64_t>(max_steps, 0) / frame_every;
+  record.poses.reserve(static_cast<std::size_t>(frames * 2 * world.robot_count()));
   record.robot_count = world.robot_count();
   record.step_duration = world.step_duration();
   record.frame_every = frame_every;
+  record.first_step = world.step_count();
   AppendFrame(world, record);
   record.events = world.events();
   return record;
 }
 
 void RecordStep(const PhysicsWorld& world, EpisodeRecord& record) {
-  if (world.step_count() % record.frame_every == 0) AppendFrame(world, record);
+  if ((world.step_count() - record.first_step) % record.frame_every == 0) {
+    AppendFrame(world, record);
+  }
   const std::vector<PhysicsEvent>& events = world.events();
   record.events.insert(record.events.end(), events.begin() + record.events.size(), events.end());
 }

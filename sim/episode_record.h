@@ -29,25 +29,29 @@ struct EpochEntry {
 
 struct EpisodeRecord {
   int robot_count = 0;
-  double step_duration = 0.0;  // s per physics step
-  int frame_every = 1;         // a frame every k-th physics step
-  // Frame f shows the world after frame_steps[f] physics steps; robot i's
+  double step_duration = 0.0;   // s per physics step
+  int frame_every = 1;          // a frame every k-th physics step
+  std::int64_t first_step = 0;  // physics step of frame 0
+  int frame_count = 0;
+  // Frame f shows the world after FrameStep(f) physics steps; robot i's
   // centre is (poses[2 (f n + i)], poses[2 (f n + i) + 1]) in m.
-  std::vector<std::int64_t> frame_steps;
   std::vector<float> poses;
   std::vector<EpochEntry> epochs;
   std::vector<PhysicsEvent> events;
 
-  int frame_count() const { return static_cast<int>(frame_steps.size()); }
+  std::int64_t FrameStep(int frame) const { return first_step + std::int64_t{frame} * frame_every; }
   Vec2 Pose(int frame, int robot) const;
 };
 
 // A record of `world` with its current poses as frame 0; frames then every
-// `frame_every` (>= 1, else std::invalid_argument) physics steps.
-EpisodeRecord StartRecord(const PhysicsWorld& world, int frame_every = 1);
+// `frame_every` (>= 1, else std::invalid_argument) physics steps. Passing the
+// most steps the episode may take reserves the pose storage once (memory is
+// only touched as frames arrive; within it, growing never copies).
+EpisodeRecord StartRecord(const PhysicsWorld& world, int frame_every = 1,
+                          std::int64_t max_steps = 0);
 
-// Call after each PhysicsWorld::Step(): appends a frame when the step count
-// is a multiple of frame_every, and the events found since the last call.
+// Call after each PhysicsWorld::Step(): appends a frame every frame_every
+// steps after first_step, and the events found since the last call.
 void RecordStep(const PhysicsWorld& world, EpisodeRecord& record);
 
 }  // namespace hush

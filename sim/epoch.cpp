@@ -25,9 +25,10 @@ int RunEpoch(PhysicsWorld& world, std::span<WaypointController> controllers,
   const int steps =
       std::max(1, static_cast<int>(std::lround(options.duration * world.spec().rate)));
   const double dt = world.step_duration();
+  const int robots = world.robot_count();
   for (int step = 0; step < steps; ++step) {
     // Command every robot from its state, then advance the world together.
-    for (int i = 0; i < world.robot_count(); ++i) {
+    for (int i = 0; i < robots; ++i) {
       const RobotId robot{i};
       world.SetVelocity(robot,
                         controllers[i].Command(world.Position(robot), world.Velocity(robot), dt));

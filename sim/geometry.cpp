@@ -68,9 +68,6 @@ double TurnSine(Vec2 a, Vec2 b, Vec2 c) {
 
 }  // namespace
 
-double Length(Vec2 a) { return std::hypot(a.x, a.y); }
-double Distance(Vec2 a, Vec2 b) { return Length(a - b); }
-
 std::optional<std::string> ValidatePolygon(const Polygon& polygon) {
   const std::vector<Vec2>& v = polygon.vertices;
   const int n = static_cast<int>(v.size());

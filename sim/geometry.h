@@ -5,6 +5,7 @@
 // to classify grid cells by coverage. No Box2D types appear here.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <variant>
@@ -26,8 +27,8 @@ struct Vec2 {
 constexpr double Dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 // z component of the 3D cross product: > 0 when b is counter-clockwise of a.
 constexpr double Cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-double Length(Vec2 a);
-double Distance(Vec2 a, Vec2 b);
+inline double Length(Vec2 a) { return std::sqrt(Dot(a, a)); }
+inline double Distance(Vec2 a, Vec2 b) { return Length(a - b); }
 
 // A simple polygon: vertices in order, either orientation, the closing edge
 // implicit (last -> first). Concave polygons are allowed; holes are not.

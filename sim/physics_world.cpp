@@ -175,7 +175,10 @@ struct PhysicsWorld::Impl : public b2ContactListener {
   // centre was inside at the last check.
   std::vector<int> water_overlaps;
   std::vector<std::uint8_t> in_water;
+  int water_contacts = 0;               // sum of water_overlaps
+  int robots_in_water = 0;              // entries of in_water that are set
   std::vector<std::uint8_t> too_close;  // per robot pair (i * n + j, i < j)
+  std::vector<double> close_distance2;  // per pair: (r_i + r_j + min_separation)^2, m^2
 };
 
 PhysicsWorld::Impl::Impl(const PhysicsSpec& physics_spec)
@@ -186,6 +189,13 @@ PhysicsWorld::Impl::Impl(const PhysicsSpec& physics_spec)
   water_overlaps.assign(pairs, 0);
   in_water.assign(pairs, 0);
   too_close.assign(spec.robots.size() * spec.robots.size(), 0);
+  close_distance2.assign(too_close.size(), 0.0);
+  for (int i = 0; i < robot_count; ++i) {
+    for (int j = i + 1; j < robot_count; ++j) {
+      const double reach = spec.robots[i].radius + spec.robots[j].radius + spec.min_separation;
+      close_distance2[PairIndex(i, j)] = reach * reach;
+    }
+  }
   world.SetContactListener(this);
   b2BodyDef ground_def;
   b2Body* ground = world.CreateBody(&ground_def);
@@ -262,6 +272,7 @@ void PhysicsWorld::Impl::BeginContact(b2Contact* contact) {
   if (KindOf(a) != FixtureKind::kRobot) return;
   if (KindOf(b) == FixtureKind::kWater) {
     ++water_overlaps[IndexOf(a) * spec.terrain.size() + IndexOf(b)];
+    ++water_contacts;
     return;
   }
   if (KindOf(b) != FixtureKind::kRobot) return;
@@ -279,6 +290,7 @@ void PhysicsWorld::Impl::EndContact(b2Contact* contact) {
   if (KindOf(b) == FixtureKind::kRobot) std::swap(a, b);
   if (KindOf(a) == FixtureKind::kRobot && KindOf(b) == FixtureKind::kWater) {
     --water_overlaps[IndexOf(a) * spec.terrain.size() + IndexOf(b)];
+    --water_contacts;
   }
 }
 
@@ -287,11 +299,10 @@ void PhysicsWorld::Impl::CheckSeparations() {
   for (int i = 0; i < robot_count; ++i) {
     const b2Vec2 ci = robots[i]->GetPosition();
     for (int j = i + 1; j < robot_count; ++j) {
-      // Compare squared centre distances: no square root on the common path.
+      // Squared centre distances against the precomputed threshold: no root.
       const b2Vec2 cj = robots[j]->GetPosition();
-      const double reach = spec.robots[i].radius + spec.robots[j].radius + spec.min_separation;
       const double dx = ci.x - cj.x, dy = ci.y - cj.y;
-      const bool close = dx * dx + dy * dy < reach * reach;
+      const bool close = dx * dx + dy * dy < close_distance2[PairIndex(i, j)];
       std::uint8_t& was_close = too_close[PairIndex(i, j)];
       if (close && !was_close) {
         events.push_back({EventKind::kSeparation, static_cast<double>(steps) * dt, steps,
@@ -303,6 +314,8 @@ void PhysicsWorld::Impl::CheckSeparations() {
 }
 
 void PhysicsWorld::Impl::CheckWater() {
+  // Centres are tested only while some disc overlaps some water sensor.
+  if (water_contacts == 0 && robots_in_water == 0) return;
   const std::size_t shapes = spec.terrain.size();
   for (int t : water) {
     for (int i = 0; i < robot_count; ++i) {
@@ -314,6 +327,7 @@ void PhysicsWorld::Impl::CheckWater() {
         events.push_back({EventKind::kWaterEntry, static_cast<double>(steps) * dt, steps,
                           RobotId{i}, RobotId{}, t, centre, Vec2{}});
       }
+      robots_in_water += static_cast<int>(inside) - static_cast<int>(in_water[k]);
       in_water[k] = inside;
     }
   }

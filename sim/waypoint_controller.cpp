@@ -28,6 +28,23 @@ void CheckProbability(double value, const char* name) {
 
 }  // namespace
 
+double BrakingDistance(double speed, double a, double dt) {
+  // m steps of speed, speed - u, ..., the last in (0, u].
+  const double u = a * dt, m = std::ceil(speed / u);
+  return dt * (m * speed - u * m * (m - 1.0) / 2.0);
+}
+
+double BrakingSpeed(double distance, double a, double dt) {
+  // Solve u k (k + 1) / 2 <= d / dt < u (k + 1) (k + 2) / 2 for the whole k,
+  // guarding the square root's rounding, then the linear piece for V.
+  const double u = a * dt, reach = distance / dt;
+  double k = std::floor(0.5 * (std::sqrt(1.0 + 8.0 * reach / u) - 1.0));
+  k = std::max(k, 0.0);
+  while (u * (k + 1.0) * (k + 2.0) / 2.0 <= reach) k += 1.0;
+  while (k > 0.0 && u * k * (k + 1.0) / 2.0 > reach) k -= 1.0;
+  return (reach + u * k * (k + 1.0) / 2.0) / (k + 1.0);
+}
+
 void CheckMotionLimits(const MotionLimits& limits) {
   CheckPositive(limits.max_speed, "max_speed");
   CheckPositive(limits.max_acceleration, "max_acceleration");
@@ -71,19 +88,24 @@ Vec2 WaypointController::Command(Vec2 position, Vec2 velocity, double dt) {
   const Vec2 error = target_ - position;
   const double distance = Length(error);
 
-  // Speed on the discrete braking curve toward the target.
+  // Cruise at v_max until near its braking distance, then follow V(d). The
+  // bound v^2 / (2 a) + (v + a dt) dt >= BrakingDistance(v) spares the
+  // exact distance on the common path.
   Vec2 desired;
   if (distance > 0.0) {
-    const double half_step = 0.5 * a * dt;
-    const double braking = -half_step + std::sqrt(half_step * half_step + 2.0 * a * distance);
-    const double speed = std::min({limits_.max_speed, braking, distance / dt});
+    const double v_max = limits_.max_speed;
+    const double cruise = 0.5 * v_max * v_max / a + (v_max + a * dt) * dt;
+    const double speed =
+        distance >= cruise ? v_max : std::min(v_max, BrakingSpeed(distance, a, dt));
     desired = (speed / distance) * error;
   }
 
   // Acceleration-limited change from the current velocity.
   Vec2 change = desired - velocity;
-  const double change_length = Length(change);
-  if (change_length > a * dt) change = (a * dt / change_length) * change;
+  const double max_change = a * dt;
+  if (Dot(change, change) > max_change * max_change) {
+    change = (max_change / Length(change)) * change;
+  }
   Vec2 command = velocity + change;
 
   // Disturbances: command noise, then the occasional push.

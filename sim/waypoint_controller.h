@@ -6,14 +6,15 @@
 //
 // Control law (velocity control; the command is applied with
 // SetLinearVelocity, so collisions still stop the robot and the next command
-// starts from the velocity Box2D actually left it with):
+// starts from the velocity Box2D actually left it with). With u = a_max dt:
 //   e = target - position, d = |e|,
-//   speed = min(v_max, -a dt / 2 + sqrt((a dt / 2)^2 + 2 a d), d / dt),
-//   desired = speed * e / d,
-//   command = velocity + clamp(desired - velocity, |.| <= a dt).
-// The middle term is the discrete braking curve: from speed v, braking by
-// a dt per step covers v (v + a dt) / (2 a), so the robot stops at the target
-// without overshoot; the last term lands it there on the final step.
+//   desired = min(v_max, V(d)) * e / d,
+//   command = velocity + clamp(desired - velocity, |.| <= u).
+// V(d) is the discrete braking speed: the largest speed from which braking
+// by at most u per step stops exactly at the target, i.e. the V with
+//   d / dt = (k + 1) V - u k (k + 1) / 2,   k u < V <= (k + 1) u
+// (k full braking steps, then a last step of at most u that lands on the
+// target). Following it, the robot stops on the target without overshoot.
 //
 // Minimum epoch for a move of d metres from rest to rest (continuous-time
 // trapezoid or triangle, plus three physics steps for the discrete ramps):
@@ -22,13 +23,10 @@
 //   plus 3 dt.
 // With disturbances off, any epoch of at least T_min(d) (RunEpoch rounds it
 // to the nearest whole step) brings the robot to rest within 1 mm of a
-// target d away in free space. The discrete ramps cost at most 2.2 steps
+// target d away in free space. The discrete ramps cost at most 2 steps
 // over a sweep of v_max 0.3..2.5 m/s, a_max 0.3..1000 m/s^2, d 0.01..6 m and
 // 30..240 Hz; the tests cover 1 m moves in the four axis directions and holding.
 #pragma once
-
-#include <optional>
-#include <string>
 
 #include "base/random.h"
 #include "sim/geometry.h"
@@ -58,6 +56,11 @@ struct DisturbanceOptions {
 // positive, or disturbances are negative, non-finite or probabilities outside [0, 1].
 void CheckMotionLimits(const MotionLimits& limits);
 void CheckDisturbances(const DisturbanceOptions& disturbances);
+
+// The distance (m) that braking from `speed` (m/s) by a dt per step covers
+// until rest, and its inverse V(d) of the control law (m/s); a in m/s^2.
+double BrakingDistance(double speed, double a, double dt);
+double BrakingSpeed(double distance, double a, double dt);
 
 class WaypointController {
  public:

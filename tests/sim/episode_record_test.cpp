@@ -52,13 +52,20 @@ TEST(EpisodeRecord, FramesEveryKthStepWithThePoses) {
   ASSERT_EQ(steps, 60);
   EXPECT_EQ(record.robot_count, 2);
   EXPECT_DOUBLE_EQ(record.step_duration, 1.0 / 60);
-  ASSERT_EQ(record.frame_count(), 1 + 60 / 4);
-  EXPECT_EQ(record.poses.size(), 2u * 2u * record.frame_steps.size());
-  for (int f = 0; f < record.frame_count(); ++f) EXPECT_EQ(record.frame_steps[f], 4 * f);
+  ASSERT_EQ(record.frame_count, 1 + 60 / 4);
+  EXPECT_EQ(record.poses.size(), 2u * 2u * record.frame_count);
+  EXPECT_EQ(record.FrameStep(record.frame_count - 1), 60);
   EXPECT_FLOAT_EQ(record.Pose(0, 1).y, 6.0f);
   const Vec2 last = world.Position(RobotId{1});
-  EXPECT_FLOAT_EQ(record.Pose(record.frame_count() - 1, 1).x, static_cast<float>(last.x));
+  EXPECT_FLOAT_EQ(record.Pose(record.frame_count - 1, 1).x, static_cast<float>(last.x));
   EXPECT_TRUE(record.events.empty());
+
+  // A record started mid-episode counts frames from its first step.
+  EpisodeRecord later = StartRecord(world, 7);
+  EXPECT_EQ(later.first_step, 60);
+  RunEpoch(world, controllers, {.duration = 1.0}, &later);
+  EXPECT_EQ(later.frame_count, 1 + 60 / 7);
+  EXPECT_EQ(later.FrameStep(later.frame_count - 1), 60 + 7 * (60 / 7));
 }
 
 TEST(EpisodeRecord, CollectsEveryEventOnce) {

@@ -59,7 +59,7 @@ TEST_P(ReachesNeighbours, WithinTheMinimumEpoch) {
     const Vec2 end = AfterOneEpoch(spec, offset, epoch, &record);
     EXPECT_LT(Distance(end, kStart + offset), 0.001) << "offset " << offset.x << ", " << offset.y;
     // At rest at the end: the last two frames coincide to 1 mm / step.
-    const int last = record.frame_count() - 1;
+    const int last = record.frame_count - 1;
     EXPECT_LT(Distance(record.Pose(last, 0), record.Pose(last - 1, 0)), 0.001);
   }
 }
@@ -84,7 +84,7 @@ TEST_P(ReachesNeighbours, SpeedAndAccelerationStayWithinTheLimits) {
   RunEpoch(world, controllers, {.duration = 6.0}, &record);
   const double dt = 1.0 / rate;
   Vec2 previous_velocity;
-  for (int f = 1; f < record.frame_count(); ++f) {
+  for (int f = 1; f < record.frame_count; ++f) {
     const Vec2 velocity = (1.0 / dt) * (record.Pose(f, 0) - record.Pose(f - 1, 0));
     EXPECT_LE(Length(velocity), limits.max_speed * (1 + 1e-4) + 1e-4) << "frame " << f;
     EXPECT_LE(Length(velocity - previous_velocity),
@@ -100,12 +100,22 @@ INSTANTIATE_TEST_SUITE_P(Limits, ReachesNeighbours,
                                            LimitCase{{1.5, 3.0}, 30.0},  // coarse steps
                                            LimitCase{{0.5, 0.5}, 120.0}));
 
+TEST(WaypointController, BrakingSpeedInvertsBrakingDistance) {
+  const double a = 2.0, dt = 1.0 / 60, u = a * dt;
+  for (double speed = 0.001; speed < 5.0; speed *= 1.05) {
+    EXPECT_NEAR(BrakingSpeed(BrakingDistance(speed, a, dt), a, dt), speed, 1e-9 * (1 + speed));
+  }
+  // Braking from 3 u: steps of 3u, 2u, u.
+  EXPECT_NEAR(BrakingDistance(3 * u, a, dt), 6 * u * dt, 1e-15);
+  EXPECT_EQ(BrakingSpeed(0.0, a, dt), 0.0);
+}
+
 TEST(WaypointController, MinimumEpochSufficesAcrossLimitsAndDistances) {
   // Pure kinematics (x += v dt, as Box2D moves a free disc), epochs rounded to
-  // whole steps as RunEpoch does.
+  // whole steps as RunEpoch does; the robot never overshoots the target.
   for (double rate : {30.0, 60.0, 240.0}) {
     for (double v : {0.3, 1.0, 2.5}) {
-      for (double a : {0.3, 2.0, 40.0}) {
+      for (double a : {0.3, 2.0, 40.0, 1000.0}) {
         for (double d = 0.01; d < 6.0; d *= 1.1) {
           if (v / rate >= 0.25) continue;
           const double dt = 1.0 / rate;
@@ -113,10 +123,13 @@ TEST(WaypointController, MinimumEpochSufficesAcrossLimitsAndDistances) {
           controller.SetTarget({d, 0});
           const long steps = std::lround(WaypointController::MinimumEpoch(d, {v, a}, dt) * rate);
           Vec2 position, velocity;
+          double farthest = 0.0;
           for (long step = 0; step < steps; ++step) {
             velocity = controller.Command(position, velocity, dt);
             position = position + dt * velocity;
+            farthest = std::max(farthest, position.x);
           }
+          EXPECT_LE(farthest, d + 1e-9) << "overshoot " << v << " " << a << " " << d << " " << rate;
           EXPECT_LT(Distance(position, {d, 0}), 0.001) << v << " " << a << " " << d << " " << rate;
           EXPECT_LT(Length(velocity), 0.001) << v << " " << a << " " << d << " " << rate;
         }
@@ -197,7 +210,7 @@ TEST(WaypointController, DisturbancesMoveTheRobotOffItsTarget) {
   EpisodeRecord record = StartRecord(world);
   RunEpoch(world, controllers, {.duration = 1.0}, &record);
   double max_offset = 0.0;
-  for (int f = 0; f < record.frame_count(); ++f) {
+  for (int f = 0; f < record.frame_count; ++f) {
     max_offset = std::max(max_offset, std::abs(record.Pose(f, 0).y - kStart.y));
   }
   EXPECT_GT(max_offset, 0.01);
