@@ -2,6 +2,7 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -35,10 +36,8 @@ std::optional<b2PolygonShape> ToB2Polygon(const Polygon& piece) {
   Polygon kept;
   for (Vec2 vertex : piece.vertices) {
     const b2Vec2 point = ToB2(vertex);
-    bool distinct = true;
-    for (int k = 0; k < count; ++k)
-      distinct = distinct && b2Distance(point, points[k]) >= kWeldDistance;
-    if (!distinct) continue;
+    auto near = [point](b2Vec2 other) { return b2Distance(point, other) < kWeldDistance; };
+    if (std::any_of(points, points + count, near)) continue;
     points[count++] = point;
     kept.vertices.push_back(FromB2(point));
   }
@@ -61,13 +60,30 @@ std::vector<std::unique_ptr<b2Shape>> ToB2Shapes(const Shape& shape) {
   const Polygon polygon = std::holds_alternative<Box>(shape) ? ToPolygon(std::get<Box>(shape))
                                                              : std::get<Polygon>(shape);
   for (const Polygon& piece : ConvexDecomposition(polygon, b2_maxPolygonVertices)) {
-    if (auto convex = ToB2Polygon(piece))
+    if (auto convex = ToB2Polygon(piece)) {
       shapes.push_back(std::make_unique<b2PolygonShape>(*convex));
+    }
   }
   return shapes;
 }
 
 void Fail(const std::string& message) { throw std::invalid_argument("PhysicsSpec: " + message); }
+
+// Box2D computes in float and works best near the origin: coordinates are
+// limited to 100 km.
+constexpr double kMaxCoordinate = 1e5;  // m
+
+double MaxAbsCoordinate(const Shape& shape) {
+  auto extent = [](Vec2 v) { return std::max(std::abs(v.x), std::abs(v.y)); };
+  if (const auto* circle = std::get_if<Circle>(&shape)) {
+    return extent(circle->center) + circle->radius;
+  }
+  const Polygon polygon = std::holds_alternative<Box>(shape) ? ToPolygon(std::get<Box>(shape))
+                                                             : std::get<Polygon>(shape);
+  double most = 0.0;
+  for (Vec2 v : polygon.vertices) most = std::max(most, extent(v));
+  return most;
+}
 
 std::string RobotName(const PhysicsSpec& spec, std::size_t i) {
   return "robot " + std::to_string(i) + " ('" + spec.robots[i].name + "')";
@@ -115,6 +131,9 @@ void CheckRobot(const PhysicsSpec& spec, std::size_t i) {
 
 void CheckSpec(const PhysicsSpec& spec) {
   if (auto problem = ValidateBox(spec.bounds)) Fail("bounds: " + *problem);
+  if (!(MaxAbsCoordinate(spec.bounds) <= kMaxCoordinate)) {
+    Fail("bounds: coordinates must lie within 100 km of the origin");
+  }
   if (!std::isfinite(spec.rate) || !(spec.rate > 0.0)) Fail("rate must be > 0 Hz");
   if (spec.velocity_iterations < 1 || spec.position_iterations < 1) {
     Fail("velocity_iterations and position_iterations must be >= 1");
@@ -130,6 +149,9 @@ void CheckSpec(const PhysicsSpec& spec) {
   for (std::size_t t = 0; t < spec.terrain.size(); ++t) {
     if (auto problem = ValidateShape(spec.terrain[t].shape)) {
       Fail("terrain " + std::to_string(t) + ": " + *problem);
+    }
+    if (!(MaxAbsCoordinate(spec.terrain[t].shape) <= kMaxCoordinate)) {
+      Fail("terrain " + std::to_string(t) + ": coordinates must lie within 100 km of the origin");
     }
   }
   for (std::size_t i = 0; i < spec.robots.size(); ++i) CheckRobot(spec, i);
@@ -230,7 +252,11 @@ void PhysicsWorld::Impl::AddTerrain(b2Body* ground) {
   for (std::size_t t = 0; t < spec.terrain.size(); ++t) {
     const bool is_water = spec.terrain[t].kind == TerrainKind::kWater;
     if (is_water) water.push_back(static_cast<int>(t));
-    for (const std::unique_ptr<b2Shape>& shape : ToB2Shapes(spec.terrain[t].shape)) {
+    const std::vector<std::unique_ptr<b2Shape>> shapes = ToB2Shapes(spec.terrain[t].shape);
+    if (shapes.empty()) {
+      Fail("terrain " + std::to_string(t) + ": too small for Box2D (pieces under 1 cm or 1 mm^2)");
+    }
+    for (const std::unique_ptr<b2Shape>& shape : shapes) {
       b2FixtureDef fixture;
       fixture.shape = shape.get();
       fixture.friction = 0.0f;

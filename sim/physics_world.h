@@ -84,10 +84,12 @@ struct PhysicsEvent {
 class PhysicsWorld {
  public:
   // Builds the Box2D world. Throws std::invalid_argument with what and which
-  // item when the spec is invalid: bounds, shapes (see ValidateShape), robots
-  // (radius, density, limits, start outside the bounds or inside a mountain,
-  // water or another robot, duplicate names, a step longer than the radius at
-  // full speed), rate, iterations, min_separation, disturbances.
+  // item when the spec is invalid: bounds, shapes (see ValidateShape;
+  // coordinates beyond 100 km; shapes too small for Box2D, whose convex
+  // pieces are welded at 1 cm and dropped below 1 mm^2), robots (radius,
+  // density, limits, start outside the bounds or inside a mountain, water or
+  // another robot, duplicate names, a step longer than the radius at full
+  // speed), rate, iterations, min_separation, disturbances.
   explicit PhysicsWorld(const PhysicsSpec& spec);
   ~PhysicsWorld();
   PhysicsWorld(PhysicsWorld&&) noexcept;

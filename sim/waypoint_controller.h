@@ -40,6 +40,9 @@ struct MotionLimits {
 
 // Random disturbances, all off by default. Each robot draws them from its
 // own RandomStream, so an episode is repeatable bit for bit for a seed.
+// Noise and pushes act after the limits, so they may exceed v_max and a_max;
+// keep a step's travel below the robot's radius (PhysicsWorld's water test
+// relies on it for the limits alone).
 struct DisturbanceOptions {
   double velocity_noise = 0.0;    // m/s, std dev of Gaussian noise added to each axis of
                                   // the command, drawn every physics step

@@ -314,6 +314,15 @@ TEST(PhysicsWorld, InvalidSpecsThrowWithTheReason) {
                        "starts overlapping robot 0"));
   EXPECT_TRUE(
       contains(message(with([](PhysicsSpec& s) { s.robots[1].name = "a"; })), "duplicate name"));
+  EXPECT_TRUE(contains(message(with([](PhysicsSpec& s) { s.bounds.max.x = 1e9; })), "100 km"));
+  EXPECT_TRUE(contains(message(with([](PhysicsSpec& s) {
+                         s.terrain = {{TerrainKind::kMountain, Circle{{2e5, 0}, 1}}};
+                       })),
+                       "terrain 0: coordinates"));
+  EXPECT_TRUE(contains(message(with([](PhysicsSpec& s) {
+                         s.terrain = {{TerrainKind::kWater, Box{{8, 8}, {8.005, 8.005}}}};
+                       })),
+                       "terrain 0: too small"));
 }
 
 TEST(PhysicsWorld, WaterNextToTheStartIsAllowed) {
