@@ -1,5 +1,6 @@
 // hush: the command line. Exit codes: 0 success, 1 a solver failure (reported
-// in the output), 2 bad input (world file, policy file, arguments).
+// in the output), 2 bad input (world file, policy file, arguments, --out),
+// 128 + N interrupted by signal N (the unfinished output removed).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -7,21 +8,32 @@
 #include <cstdio>
 #include <exception>
 
+#include "app/output_directory.h"
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
 #include "sim/world_spec.h"
 
 int main(int argc, char** argv) {
+  // Before any thread exists: every thread inherits the blocked signals.
+  hush::InstallInterruptCleanup();
   spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
   spdlog::set_pattern("[%H:%M:%S] %v");
 
+  const char* kOutHelp =
+      "output directory: created, or replaced as a whole if hush wrote it; a directory with "
+      "files hush did not write is refused (see --force)";
+  const char* kForceHelp =
+      "write into an --out directory holding files hush did not write: they are kept as they "
+      "are and hush's files are added beside them; never deletes or overwrites a file hush did "
+      "not write";
   CLI::App app{"hush: multi-robot navigation that plans not to talk"};
   app.require_subcommand(1);
   hush::SynthesizeOptions synth;
   CLI::App* synthesize = app.add_subcommand(
       "synthesize", "synthesize pi_base and pi_MD on a world's grid game and evaluate them");
   synthesize->add_option("world", synth.world, "world file (YAML)")->required();
-  synthesize->add_option("--out", synth.out, "output directory (replaced)")->required();
+  synthesize->add_option("--out", synth.out, kOutHelp)->required();
+  synthesize->add_flag("--force", synth.force, kForceHelp);
   synthesize->add_option("--seed", synth.seed, "Monte Carlo seed (overrides the world)");
   synthesize->add_option("--solver", synth.solver, "CCP subproblem solver: fast | ipopt")
       ->check(CLI::IsMember({"fast", "ipopt"}));
@@ -55,7 +67,8 @@ int main(int argc, char** argv) {
   CLI::App* tradeoff = app.add_subcommand(
       "tradeoff", "sweep the correlation weight beta: v_full, no-comm success, length, C-bar");
   tradeoff->add_option("world", trade.world, "world file (YAML)")->required();
-  tradeoff->add_option("--out", trade.out, "output directory (replaced)")->required();
+  tradeoff->add_option("--out", trade.out, kOutHelp)->required();
+  tradeoff->add_flag("--force", trade.force, kForceHelp);
   tradeoff->add_option("--betas", trade.betas, "correlation weights to sweep")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
@@ -78,6 +91,9 @@ int main(int argc, char** argv) {
   try {
     if (*synthesize) return hush::RunSynthesize(synth);
     if (*tradeoff) return hush::RunTradeoff(trade);
+  } catch (const hush::OutputError& e) {
+    std::fprintf(stderr, "hush: error: %s\n", e.what());
+    return 2;
   } catch (const hush::WorldError& e) {
     std::fprintf(stderr, "hush: error: %s\n", e.what());
     return 2;

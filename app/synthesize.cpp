@@ -8,6 +8,7 @@
 
 #include "abstraction/grid_abstraction.h"
 #include "app/common.h"
+#include "app/output_directory.h"
 #include "app/prism_export.h"
 #include "planning/baseline.h"
 #include "planning/bounds.h"
@@ -115,6 +116,7 @@ Json TraceJson(const std::vector<CcpIterate>& trace) {
 
 int RunSynthesize(const SynthesizeOptions& options) {
   const auto started = std::chrono::steady_clock::now();
+  OutputDirectory output(options.out, {"synthesize", options.force});
   // Everything that can be wrong with the input is checked before any output.
   WorldSpec world = LoadWorld(options.world);
   if (options.seed) world.evaluation.seed = *options.seed;
@@ -247,9 +249,8 @@ int RunSynthesize(const SynthesizeOptions& options) {
 
   const RolloutOptions rollouts = RolloutOptionsFromWorld(world, options.threads, believed_end);
 
-  // Stage every file in a private directory; it replaces `out` at the end.
-  StagedDirectory staged(options.out);
-  const std::filesystem::path& staging = staged.path();
+  // Stage every file in a private directory; Commit() puts it at `out`.
+  const std::filesystem::path& staging = output.path();
   {
     Evaluated base = EvaluateForReport(problem, baseline, world, rollouts, "baseline");
     base.json["policy"] = baseline_info;
@@ -313,7 +314,7 @@ int RunSynthesize(const SynthesizeOptions& options) {
     report["warnings"] = multi.warnings;
     report["seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    WriteText(staging / "report.json", report.dump(2) + "\n");
+    output.Write("report.json", report.dump(2) + "\n");
 
     // Policies, PRISM chains, and a short summary.
     WritePolicyCsv(baseline, staging / "policy_baseline.csv");
@@ -346,9 +347,9 @@ int RunSynthesize(const SynthesizeOptions& options) {
     summary += "\nBelieved-end behaviour: " + std::string(ToString(believed_end)) + "; " +
                std::to_string(rollouts.episodes) + " episodes per figure, seed " +
                std::to_string(rollouts.seed) + ".\n";
-    WriteText(staging / "summary.md", summary);
+    output.Write("summary.md", summary);
 
-    staged.Commit();
+    output.Commit();
   }
   spdlog::info("wrote {}", options.out.string());
   return md.ok ? 0 : 1;

@@ -11,6 +11,7 @@ namespace hush {
 struct SynthesizeOptions {
   std::filesystem::path world;
   std::filesystem::path out;
+  bool force = false;                          // --force: write beside foreign files in out
   std::optional<unsigned long long> seed;      // overrides evaluation.seed
   std::optional<std::string> solver;           // fast | ipopt
   std::optional<std::string> baseline;         // greedy | lp
@@ -26,7 +27,8 @@ struct SynthesizeOptions {
 };
 
 // Runs the command; returns the process exit code (0, or 1 on a solver failure
-// reported in the output). Throws WorldError / std::runtime_error on bad input.
+// reported in the output). Throws WorldError / std::runtime_error on bad input,
+// OutputError on a bad `out` (before any computation) or a failed write.
 int RunSynthesize(const SynthesizeOptions& options);
 
 }  // namespace hush

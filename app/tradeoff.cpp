@@ -7,6 +7,7 @@
 
 #include "abstraction/grid_abstraction.h"
 #include "app/common.h"
+#include "app/output_directory.h"
 #include "planning/baseline.h"
 #include "planning/execution.h"
 #include "planning/multistart.h"
@@ -14,6 +15,7 @@
 namespace hush {
 
 int RunTradeoff(const TradeoffOptions& options) {
+  OutputDirectory output(options.out, {"tradeoff", options.force});
   WorldSpec world = LoadWorld(options.world);
   if (options.episodes) world.evaluation.episodes = *options.episodes;
   if (options.iterations) world.synthesis.iterations = *options.iterations;
@@ -38,9 +40,8 @@ int RunTradeoff(const TradeoffOptions& options) {
       "beta,start,reach_avoid_full,success_no_comm,ci95_low,ci95_high,expected_length,"
       "total_correlation_bound,objective";
   std::string csv = std::string(header) + "\n";
-  std::string dat = "# hush tradeoff: " + world.name + " (" +
-                    std::to_string(rollouts.episodes) + " episodes per point, believed end " +
-                    ToString(believed_end) + ")\n";
+  std::string dat = "# hush tradeoff: " + world.name + " (" + std::to_string(rollouts.episodes) +
+                    " episodes per point, believed end " + ToString(believed_end) + ")\n";
   dat += "beta v_full success_no_comm ci_low ci_high expected_length cbar objective\n";
   for (size_t k = 0; k < options.betas.size(); ++k) {
     const double beta = options.betas[k];
@@ -79,10 +80,9 @@ int RunTradeoff(const TradeoffOptions& options) {
                  m.total_correlation_bound, best.name);
     for (const std::string& w : run.warnings) spdlog::warn("beta {:.4g}: {}", beta, w);
   }
-  StagedDirectory staged(options.out);
-  WriteText(staged.path() / "tradeoff.csv", csv);
-  WriteText(staged.path() / "tradeoff.dat", dat);
-  staged.Commit();
+  output.Write("tradeoff.csv", csv);
+  output.Write("tradeoff.dat", dat);
+  output.Commit();
   spdlog::info("wrote {}", options.out.string());
   return 0;
 }

@@ -13,6 +13,7 @@ namespace hush {
 struct TradeoffOptions {
   std::filesystem::path world;
   std::filesystem::path out;
+  bool force = false;  // --force: write beside foreign files in out
   std::vector<double> betas = {0.05, 0.1, 0.2, 0.4, 0.8, 1.6};
   std::optional<long long> episodes;  // overrides evaluation.episodes
   std::optional<int> iterations;      // overrides synthesis.iterations
@@ -21,7 +22,8 @@ struct TradeoffOptions {
   int threads = 0;
 };
 
-// Returns the exit code (0); throws WorldError / std::invalid_argument on bad input.
+// Returns the exit code (0); throws WorldError / std::invalid_argument on bad input,
+// OutputError on a bad `out` (before any computation) or a failed write.
 int RunTradeoff(const TradeoffOptions& options);
 
 }  // namespace hush
