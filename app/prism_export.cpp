@@ -9,6 +9,18 @@
 #include "planning/transition_kernel.h"
 
 namespace hush {
+namespace {
+
+// Closes `file`; throws if it or any earlier write failed (a full disk sets
+// the error flag even when the final flush works).
+void CloseChecked(std::FILE* file, const std::filesystem::path& path) {
+  const bool write_failed = std::ferror(file) != 0;
+  if (std::fclose(file) != 0 || write_failed) {
+    throw std::runtime_error("cannot write " + path.string());
+  }
+}
+
+}  // namespace
 
 void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                      const Policy& policy, const std::filesystem::path& tra,
@@ -41,7 +53,7 @@ void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   for (int s = 0; s < states; ++s) {
     for (const auto& [t, p] : chain[s]) std::fprintf(out, "%d %d %.17g\n", s, t, p);
   }
-  if (std::fclose(out) != 0) throw std::runtime_error("cannot write " + tra.string());
+  CloseChecked(out, tra);
 
   out = std::fopen(lab.c_str(), "w");
   if (!out) throw std::runtime_error("cannot write " + lab.string());
@@ -53,7 +65,7 @@ void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
     if (game.IsAvoid(s)) labels += " 3";
     if (!labels.empty()) std::fprintf(out, "%d:%s\n", s, labels.c_str());
   }
-  if (std::fclose(out) != 0) throw std::runtime_error("cannot write " + lab.string());
+  CloseChecked(out, lab);
 }
 
 }  // namespace hush

@@ -46,7 +46,12 @@ void WritePolicyCsv(const Policy& policy, const std::filesystem::path& path) {
       if (e.probability > 0.0) std::fprintf(file, "%d,%d,%.17g\n", s, e.action, e.probability);
     }
   }
-  if (std::fclose(file) != 0) throw std::runtime_error("cannot write " + path.string());
+  // A failed earlier write (a full disk) sets the error flag even when the
+  // final flush works.
+  const bool write_failed = std::ferror(file) != 0;
+  if (std::fclose(file) != 0 || write_failed) {
+    throw std::runtime_error("cannot write " + path.string());
+  }
 }
 
 namespace {
