@@ -7,7 +7,7 @@
 
 #include "abstraction/grid_abstraction.h"
 #include "abstraction/world_settings.h"
-#include "app/common.h"
+#include "app/output_directory.h"
 #include "planning/baseline.h"
 #include "planning/execution.h"
 #include "planning/multistart.h"
@@ -15,6 +15,7 @@
 namespace hush {
 
 int RunTradeoff(const TradeoffOptions& options) {
+  OutputDirectory output(options.out, {"tradeoff", options.force});
   WorldSpec world = LoadWorld(options.world);
   if (options.episodes) world.evaluation.episodes = *options.episodes;
   if (options.iterations) world.synthesis.iterations = *options.iterations;
@@ -79,10 +80,9 @@ int RunTradeoff(const TradeoffOptions& options) {
                  m.total_correlation_bound, best.name);
     for (const std::string& w : run.warnings) spdlog::warn("beta {:.4g}: {}", beta, w);
   }
-  StagedDirectory staged(options.out);
-  WriteText(staged.path() / "tradeoff.csv", csv);
-  WriteText(staged.path() / "tradeoff.dat", dat);
-  staged.Commit();
+  output.Write("tradeoff.csv", csv);
+  output.Write("tradeoff.dat", dat);
+  output.Commit();
   spdlog::info("wrote {}", options.out.string());
   return 0;
 }

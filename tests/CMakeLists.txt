@@ -62,3 +62,4 @@ hush_test(episode_record_test SOURCES sim/episode_record_test.cpp LIBS hush_sim)
 
 hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI)
 hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)
+hush_test(output_directory_test SOURCES app/output_directory_test.cpp LIBS hush_app CLI)
