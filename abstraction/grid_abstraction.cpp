@@ -1,7 +1,12 @@
 #include "abstraction/grid_abstraction.h"
 
+#include <cmath>
+#include <cstdio>
 #include <deque>
+#include <limits>
 #include <string>
+
+#include "planning/memory_estimate.h"
 
 namespace hush {
 namespace {
@@ -11,7 +16,9 @@ GridMap MapOf(const GridSpec& grid) {
   map.rows = grid.rows;
   map.cols = grid.cols;
   for (char c : grid.terrain) {
-    map.terrain.push_back(c == 'M' ? Terrain::kMountain : c == 'W' ? Terrain::kWater : Terrain::kFree);
+    map.terrain.push_back(c == 'M'   ? Terrain::kMountain
+                          : c == 'W' ? Terrain::kWater
+                                     : Terrain::kFree);
   }
   return map;
 }
@@ -41,9 +48,80 @@ bool Connected(const GridMap& map, GridCell from, GridCell to) {
 
 const char* TerrainName(Terrain t) { return t == Terrain::kMountain ? "a mountain" : "water"; }
 
+// The grid game's dimensions from the map: joint states, a bound on the
+// transient ones (agents on distinct free cells), and the mean joint
+// successors (each agent's mean count of valid moves, stay included).
+GameDimensions DimensionsOf(const GridSpec& grid) {
+  const double agents = static_cast<double>(grid.agents.size());
+  const double cells = static_cast<double>(grid.rows) * grid.cols;
+  double free = 0.0;
+  double moves = 0.0;
+  const int dr[4] = {0, -1, 0, 1}, dc[4] = {1, 0, -1, 0};
+  for (int r = 0; r < grid.rows; ++r) {
+    for (int c = 0; c < grid.cols; ++c) {
+      if (grid.terrain[r * grid.cols + c] != '.') continue;
+      free += 1.0;
+      moves += 1.0;
+      for (int k = 0; k < 4; ++k) {
+        const int nr = r + dr[k], nc = c + dc[k];
+        const bool inside = nr >= 0 && nr < grid.rows && nc >= 0 && nc < grid.cols;
+        if (inside && grid.terrain[nr * grid.cols + nc] != 'M') moves += 1.0;
+      }
+    }
+  }
+  GameDimensions game;
+  game.joint_states = std::pow(cells, agents);
+  game.transient_states = 1.0;
+  for (int k = 0; k < static_cast<int>(grid.agents.size()); ++k) {
+    game.transient_states *= std::max(0.0, free - k);
+  }
+  game.joint_actions = std::pow(static_cast<double>(kNumGridActions), agents);
+  game.successors = free > 0.0 ? std::pow(moves / free, agents) : 1.0;
+  return game;
+}
+
+std::string Gigabytes(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g GB", bytes / 1e9);
+  return text;
+}
+
+// Refuses a game whose synthesis would not fit in memory or in int indices.
+void CheckGameSize(const WorldSpec& world, const GridProblemOptions& options) {
+  const GameDimensions game = DimensionsOf(world.grid);
+  const double pairs = game.transient_states * game.joint_actions;
+  char size[160];
+  std::snprintf(size, sizeof size,
+                "%zu agents: up to %.0f transient joint states x %.0f joint actions",
+                world.grid.agents.size(), game.transient_states, game.joint_actions);
+  constexpr double kLargestIndex = std::numeric_limits<int>::max();
+  if (pairs > kLargestIndex || game.transient_states * (game.successors + 1.0) > kLargestIndex) {
+    throw WorldError(world.source, world.grid.line,
+                     std::string("the grid game is too large for 32-bit indices (") + size + ")");
+  }
+  const double needed = EstimateSynthesisBytes(world);
+  const bool default_limit = !(options.memory_limit > 0.0);
+  const double limit = default_limit ? DefaultMemoryLimit() : options.memory_limit;
+  if (needed > limit) {
+    throw WorldError(world.source, world.grid.line,
+                     "the synthesis on this grid game would need about " + Gigabytes(needed) +
+                         " of memory (" + size + "); the limit is " + Gigabytes(limit) +
+                         (default_limit ? " (3/4 of this machine's memory)" : ""));
+  }
+}
+
 }  // namespace
 
-GridProblem BuildGridProblem(const WorldSpec& world) {
+double EstimateSynthesisBytes(const WorldSpec& world) {
+  SynthesisFootprint synthesis;
+  synthesis.ccp_runs = world.synthesis.multistart ? 3 + world.synthesis.starts : 1;
+  synthesis.capped = world.synthesis.max_length.has_value();
+  synthesis.ipopt = world.synthesis.solver == "ipopt";
+  synthesis.lp_baseline = world.synthesis.baseline == "lp";
+  return EstimatePeakBytes(DimensionsOf(world.grid), synthesis);
+}
+
+GridProblem BuildGridProblem(const WorldSpec& world, const GridProblemOptions& options) {
   const GridSpec& grid = world.grid;
   const auto& file = world.source;
   GridMap map = MapOf(grid);
@@ -61,8 +139,9 @@ GridProblem BuildGridProblem(const WorldSpec& world) {
       throw WorldError(file, spec.goal_line, who + " has its goal in " + TerrainName(goal));
     }
     if (!Connected(map, agent.start, agent.goal)) {
-      throw WorldError(file, spec.goal_line,
-                       who + "'s goal is unreachable from its start (mountains and water block it)");
+      throw WorldError(
+          file, spec.goal_line,
+          who + "'s goal is unreachable from its start (mountains and water block it)");
     }
     for (size_t j = 0; j < i; ++j) {
       if (map.index(agents[j].start) == map.index(agent.start)) {
@@ -76,7 +155,10 @@ GridProblem BuildGridProblem(const WorldSpec& world) {
     }
     agents.push_back(agent);
   }
-  if (agents.size() > 8) throw WorldError(file, grid.line, "at most 8 agents are supported");
+  if (agents.size() > static_cast<size_t>(limits::kAgents)) {
+    throw WorldError(file, grid.line,
+                     "at most " + std::to_string(limits::kAgents) + " agents are supported");
+  }
   double joint_states = 1.0;
   for (size_t i = 0; i < agents.size(); ++i) joint_states *= map.rows * map.cols;
   if (joint_states > 5e7) {
@@ -84,6 +166,7 @@ GridProblem BuildGridProblem(const WorldSpec& world) {
                      "the joint state space has " + std::to_string(joint_states) +
                          " states; at most 5e7 are supported");
   }
+  CheckGameSize(world, options);
   const CollisionRule rule =
       grid.collision == "adjacent" ? CollisionRule::kAdjacent : CollisionRule::kSameCell;
   MarkovGame game = MakeGridGame(map, agents, grid.slip, rule);
@@ -95,8 +178,7 @@ GridProblem BuildGridProblem(const WorldSpec& world) {
     throw WorldError(file, grid.layout_line,
                      "no joint policy can bring all agents to their goals without a collision");
   }
-  return GridProblem{std::move(map), std::move(agents), rule, std::move(game),
-                     std::move(analysis)};
+  return GridProblem{std::move(map), std::move(agents), rule, std::move(game), std::move(analysis)};
 }
 
 }  // namespace hush

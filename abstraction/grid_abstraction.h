@@ -21,7 +21,20 @@ struct GridProblem {
   ReachAvoidAnalysis analysis;
 };
 
-// Throws WorldError naming the world file and line of what is inconsistent.
-GridProblem BuildGridProblem(const WorldSpec& world);
+struct GridProblemOptions {
+  // Bytes the synthesis may use: a world whose estimate (EstimateSynthesisBytes)
+  // is larger is refused before its game is built. 0: DefaultMemoryLimit().
+  double memory_limit = 0.0;
+};
+
+// The peak memory of the synthesis on the world's grid game, in bytes
+// (EstimatePeakBytes of planning/memory_estimate.h, with the transient joint
+// states bounded by the ways to place the agents on distinct free cells and
+// the multi-start settings of the world, all cores assumed).
+double EstimateSynthesisBytes(const WorldSpec& world);
+
+// Throws WorldError naming the world file and line of what is inconsistent,
+// and of a game too large for the memory limit or for 32-bit indices.
+GridProblem BuildGridProblem(const WorldSpec& world, const GridProblemOptions& options = {});
 
 }  // namespace hush

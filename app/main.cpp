@@ -6,10 +6,44 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <limits>
 
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
+#include "sim/setting_text.h"
 #include "sim/world_spec.h"
+
+namespace {
+
+// Flag values are read by the world file's rules (sim/setting_text.h) and
+// limits (hush::limits), so both refuse the same values.
+CLI::Validator IntegerIn(std::uint64_t min, std::uint64_t max) {
+  return CLI::Validator(
+      [min, max](std::string& text) {
+        std::string error;
+        const auto value = hush::ParseInteger(text, min, max, error);
+        if (value) text = std::to_string(*value);  // "1e3" -> "1000" for the conversion
+        return value ? std::string() : error;
+      },
+      "INT in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+}
+CLI::Validator RealIn(double min, double max) {
+  return CLI::Validator(
+      [min, max](std::string& text) {
+        std::string error;
+        return hush::ParseReal(text, min, max, error) ? std::string() : error;
+      },
+      "NUMBER in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+}
+// A path that goes into the report as text.
+const CLI::Validator kUtf8Path(
+    [](std::string& text) {
+      return hush::FindInvalidUtf8(text) == std::string::npos ? std::string()
+                                                              : "the path is not UTF-8";
+    },
+    "");
+
+}  // namespace
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
@@ -20,54 +54,60 @@ int main(int argc, char** argv) {
   hush::SynthesizeOptions synth;
   CLI::App* synthesize = app.add_subcommand(
       "synthesize", "synthesize pi_base and pi_MD on a world's grid game and evaluate them");
-  synthesize->add_option("world", synth.world, "world file (YAML)")->required();
+  synthesize->add_option("world", synth.world, "world file (YAML)")->required()->check(kUtf8Path);
   synthesize->add_option("--out", synth.out, "output directory (replaced)")->required();
-  synthesize->add_option("--seed", synth.seed, "Monte Carlo seed (overrides the world)");
+  synthesize->add_option("--seed", synth.seed, "Monte Carlo seed (overrides the world)")
+      ->transform(IntegerIn(0, std::numeric_limits<std::uint64_t>::max()));
   synthesize->add_option("--solver", synth.solver, "CCP subproblem solver: fast | ipopt")
       ->check(CLI::IsMember({"fast", "ipopt"}));
   synthesize->add_option("--baseline", synth.baseline, "baseline: greedy | lp")
       ->check(CLI::IsMember({"greedy", "lp"}));
-  synthesize->add_option("--baseline-file", synth.baseline_file,
-                         "import the baseline policy from a CSV (state,action,probability)");
+  synthesize
+      ->add_option("--baseline-file", synth.baseline_file,
+                   "import the baseline policy from a CSV (state,action,probability)")
+      ->check(kUtf8Path);
   synthesize->add_option("--episodes", synth.episodes, "Monte Carlo episodes per figure")
-      ->check(CLI::PositiveNumber);
+      ->transform(IntegerIn(1, hush::limits::kEpisodes));
   synthesize->add_option("--iterations", synth.iterations, "CCP iterations")
-      ->check(CLI::NonNegativeNumber);
-  synthesize->add_option("--believed-end", synth.believed_end,
-                         "action when the imagined state is absorbing: uniform | stay | resample")
+      ->transform(IntegerIn(0, hush::limits::kIterations));
+  synthesize
+      ->add_option("--believed-end", synth.believed_end,
+                   "action when the imagined state is absorbing: uniform | stay | resample")
       ->check(CLI::IsMember({"uniform", "stay", "resample"}));
-  synthesize->add_option("--starts", synth.starts, "random CCP starts besides entropy, reach, baseline")
-      ->check(CLI::NonNegativeNumber);
+  synthesize
+      ->add_option("--starts", synth.starts, "random CCP starts besides entropy, reach, baseline")
+      ->transform(IntegerIn(0, hush::limits::kStarts));
   synthesize->add_flag("--single-start", synth.single_start,
                        "run the CCP from the paper's entropy initial guess only");
   auto* min_reach = synthesize->add_option(
       "--min-reach", synth.min_reach,
       "least correlated pi_MD with v_full at least this (search on the reach weight)");
-  min_reach->check(CLI::Range(0.0, 1.0));
-  synthesize->add_option("--min-reach-fraction", synth.min_reach_fraction,
-                         "as --min-reach, as a fraction of the maximum reach-avoid probability")
-      ->check(CLI::Range(0.0, 1.0))
+  min_reach->check(RealIn(0.0, 1.0));
+  synthesize
+      ->add_option("--min-reach-fraction", synth.min_reach_fraction,
+                   "as --min-reach, as a fraction of the maximum reach-avoid probability")
+      ->check(RealIn(0.0, 1.0))
       ->excludes(min_reach);
   synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->transform(IntegerIn(0, hush::limits::kThreads));
 
   hush::TradeoffOptions trade;
   CLI::App* tradeoff = app.add_subcommand(
       "tradeoff", "sweep the correlation weight beta: v_full, no-comm success, length, C-bar");
-  tradeoff->add_option("world", trade.world, "world file (YAML)")->required();
+  tradeoff->add_option("world", trade.world, "world file (YAML)")->required()->check(kUtf8Path);
   tradeoff->add_option("--out", trade.out, "output directory (replaced)")->required();
   tradeoff->add_option("--betas", trade.betas, "correlation weights to sweep")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(RealIn(hush::limits::kMinWeight, hush::limits::kMaxWeight));
   tradeoff->add_option("--episodes", trade.episodes, "Monte Carlo episodes per point")
-      ->check(CLI::PositiveNumber);
+      ->transform(IntegerIn(1, hush::limits::kEpisodes));
   tradeoff->add_option("--iterations", trade.iterations, "CCP iterations")
-      ->check(CLI::NonNegativeNumber);
+      ->transform(IntegerIn(0, hush::limits::kIterations));
   tradeoff->add_option("--starts", trade.starts, "random CCP starts per point")
-      ->check(CLI::NonNegativeNumber);
+      ->transform(IntegerIn(0, hush::limits::kStarts));
   tradeoff->add_flag("--single-start", trade.single_start, "the paper's entropy start only");
   tradeoff->add_option("--threads", trade.threads, "threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->transform(IntegerIn(0, hush::limits::kThreads));
 
   try {
     app.parse(argc, argv);

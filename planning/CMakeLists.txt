@@ -1,5 +1,6 @@
 add_library(hush_planning
   markov_game.cpp
+  memory_estimate.cpp
   gridworld.cpp
   reach_avoid.cpp
   transition_kernel.cpp

@@ -37,12 +37,17 @@ struct YamlNode {
   bool plain = false;           // kScalar: unquoted, untagged (numbers and booleans must be)
   std::vector<YamlNode> items;  // kSequence: the items; kMap: key, value, key, value, ...
 
-  // The value of the first entry with this key, or nullptr.
-  const YamlNode* Find(std::string_view key) const {
+  // The first key node equal to `key` in a mapping, or nullptr.
+  const YamlNode* FindKey(std::string_view key) const {
     for (size_t k = 0; k + 1 < items.size(); k += 2) {
-      if (items[k].scalar == key) return &items[k + 1];
+      if (items[k].scalar == key) return &items[k];
     }
     return nullptr;
+  }
+  // The value of that entry, or nullptr.
+  const YamlNode* Find(std::string_view key) const {
+    const YamlNode* found = FindKey(key);
+    return found ? found + 1 : nullptr;
   }
 };
 
@@ -382,9 +387,9 @@ class Parser {
     }
   }
 
-  void ParseGrid(const YamlNode& grid, WorldSpec& world) const {
+  void ParseGrid(const YamlNode& key, const YamlNode& grid, WorldSpec& world) const {
     ExpectMap(grid, "grid", {"layout", "slip", "collision", "agents"});
-    world.grid.line = grid.line;
+    world.grid.line = key.line;
     const YamlNode* layout = grid.Find("layout");
     if (!layout) Fail(grid, "grid: missing `layout`");
     ParseLayout(*layout, world.grid);
@@ -526,9 +531,9 @@ class Parser {
     if (auto* v = root.Find("name")) world.name = Text(*v, "name", false);
     if (world.name.empty()) world.name = file_.stem().string();
     if (auto* v = root.Find("description")) world.description = Text(*v, "description", true);
-    const YamlNode* grid = root.Find("grid");
+    const YamlNode* grid = root.FindKey("grid");
     if (!grid) FailAt(1, "missing `grid:` section");
-    ParseGrid(*grid, world);
+    ParseGrid(grid[0], grid[1], world);
     if (auto* s = root.Find("synthesis")) ParseSynthesis(*s, world.synthesis);
     if (auto* e = root.Find("evaluation")) ParseEvaluation(*e, world.evaluation);
     return world;
