@@ -12,6 +12,7 @@ endif()
 option(HUSH_WERROR "Treat warnings as errors" OFF)
 option(HUSH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HUSH_BUILD_BENCH "Build the benchmark programs in bench/" ON)
+option(HUSH_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HUSH_WERROR)
@@ -20,6 +21,21 @@ endif()
 if(HUSH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(HUSH_FUZZ)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -fsanitize=fuzzer)
+  check_cxx_source_compiles([[
+    #include <cstddef>
+    #include <cstdint>
+    extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }
+  ]] HUSH_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(HUSH_HAVE_LIBFUZZER)
+    add_compile_options(-fsanitize=fuzzer-no-link)  # coverage of the libraries fuzzed
+  else()
+    message(WARNING "HUSH_FUZZ: ${CMAKE_CXX_COMPILER} has no -fsanitize=fuzzer (use CXX=clang++)")
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -112,8 +112,9 @@ void CheckGameSize(const WorldSpec& world, const GridProblemOptions& options) {
 
 }  // namespace
 
-double EstimateSynthesisBytes(const WorldSpec& world) {
+double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
   SynthesisFootprint synthesis;
+  synthesis.threads = threads;
   synthesis.ccp_runs = world.synthesis.multistart ? 3 + world.synthesis.starts : 1;
   synthesis.capped = world.synthesis.max_length.has_value();
   synthesis.ipopt = world.synthesis.solver == "ipopt";

@@ -30,8 +30,9 @@ struct GridProblemOptions {
 // The peak memory of the synthesis on the world's grid game, in bytes
 // (EstimatePeakBytes of planning/memory_estimate.h, with the transient joint
 // states bounded by the ways to place the agents on distinct free cells and
-// the multi-start settings of the world, all cores assumed).
-double EstimateSynthesisBytes(const WorldSpec& world);
+// the multi-start settings of the world; starts run on `threads` threads,
+// 0: all hardware threads, as the commands' default).
+double EstimateSynthesisBytes(const WorldSpec& world, int threads = 0);
 
 // Throws WorldError naming the world file and line of what is inconsistent,
 // and of a game too large for the memory limit or for 32-bit indices.

@@ -1,0 +1,98 @@
+#include "abstraction/grid_abstraction.h"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <string>
+
+#include "planning/memory_estimate.h"
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+// Five robots on the open 4x4 grid: 3125 joint actions and up to 16 * 15 *
+// 14 * 13 * 12 = 524,160 transient joint states.
+constexpr const char* kFiveOn4x4 = R"(grid:
+  layout: |
+    S1 .  S5 S2
+    .  G1 G2 .
+    .  G4 G3 G5
+    S4 .  .  S3
+)";
+
+// The estimate in a refusal ("would need about 253 GB of memory"), in bytes.
+double NeededBytes(const std::string& message) {
+  std::smatch match;
+  if (!std::regex_search(message, match, std::regex("would need about ([0-9.e+]+) GB"))) return 0;
+  return std::stod(match[1]) * 1e9;
+}
+
+TEST(GridAbstraction, GameTooLargeForMemoryIsRefusedWithTheEstimate) {
+  const WorldSpec world = ParseWorld(kFiveOn4x4, "five.yaml");
+  GridProblemOptions options;
+  options.memory_limit = 8e9;
+  try {
+    BuildGridProblem(world, options);
+    ADD_FAILURE() << "five robots on 4x4 were accepted under an 8 GB limit";
+  } catch (const WorldError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("five.yaml:1: the synthesis on this grid game would need about", 0), 0u)
+        << message;
+    EXPECT_NE(message.find("5 agents: up to 524160 transient joint states x 3125 joint actions"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("the limit is 8 GB"), std::string::npos) << message;
+    // At least the three transient tables of |S_transient| x |A| doubles.
+    EXPECT_GE(NeededBytes(message), 3.0 * 524160.0 * 3125.0 * 8.0) << message;
+    EXPECT_NEAR(NeededBytes(message), EstimateSynthesisBytes(world), 0.01 * NeededBytes(message));
+  }
+}
+
+TEST(GridAbstraction, GameTooLargeForIntIndicesIsRefused) {
+  // Eight agents on a free 3x3 grid: 9^8 joint states (below the joint-state
+  // limit), but 9! / 1! * 5^8 transient state-action pairs exceed 2^31.
+  const WorldSpec world = ParseWorld(
+      "grid:\n  layout: |\n    S1G2 S2G3 S3G4\n    S4G5 S5G6 S6G7\n    S7G8 S8G1 .\n", "w.yaml");
+  try {
+    BuildGridProblem(world);
+    ADD_FAILURE() << "eight agents on 3x3 were accepted";
+  } catch (const WorldError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "w.yaml:1: the grid game is too large for 32-bit indices (8 agents: up to 362880 "
+              "transient joint states x 390625 joint actions)");
+  }
+}
+
+TEST(GridAbstraction, ShippedWorldsFitAndTheirTransientStatesAreBounded) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::SourceDir() / "worlds")) {
+    const WorldSpec world = LoadWorld(entry.path());
+    const GridProblem problem = BuildGridProblem(world);
+    // The estimate counts at least the tables of the actual transient states.
+    const double tables = 3.0 * 8.0 * static_cast<double>(problem.analysis.transient.size()) *
+                          problem.game.num_joint_actions();
+    EXPECT_GE(EstimateSynthesisBytes(world), tables) << entry.path();
+    EXPECT_LE(EstimateSynthesisBytes(world), DefaultMemoryLimit()) << entry.path();
+  }
+}
+
+TEST(GridAbstraction, EstimateIsAboveTheMeasuredPeakAndNotFarAbove) {
+  // Measured maximum resident sets (bench/RESULTS.md), all on two threads:
+  // the bench on paper_three_agent_5x5, multi-start included, 111 MB; on
+  // four_agent_4x4 one CCP 2.16 GB, `hush synthesize` with five starts 3.28 GB.
+  const double three_agents =
+      EstimateSynthesisBytes(LoadWorld(testing::WorldPath("paper_three_agent_5x5")), 2);
+  EXPECT_GE(three_agents, 111e6);
+  EXPECT_LE(three_agents, 2.0 * 111e6);
+  WorldSpec world = LoadWorld(testing::WorldPath("four_agent_4x4"));
+  const double all_starts = EstimateSynthesisBytes(world, 2);
+  EXPECT_GE(all_starts, 3.28e9);
+  EXPECT_LE(all_starts, 2.0 * 3.28e9);
+  world.synthesis.multistart = false;
+  const double one_start = EstimateSynthesisBytes(world, 2);
+  EXPECT_GE(one_start, 2.16e9);
+  EXPECT_LE(one_start, 2.0 * 2.16e9);
+}
+
+}  // namespace
+}  // namespace hush
