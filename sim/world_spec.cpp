@@ -76,11 +76,13 @@ class TreeBuilder : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     YamlNode node = Start(mark, "", anchor, YamlNode::Kind::kNull);
-    // yaml-cpp marks an empty value at the next token: use the line of the
-    // `key:` or `-` that introduced it.
-    size_t k = std::min(node.offset, text_.size());
+    // yaml-cpp marks an empty value at the next token: go back over the
+    // white space to the line of the `key:` or `-` that introduced it.
+    const size_t next = std::min(node.offset, text_.size());
+    size_t k = next;
     while (k > 0 && std::isspace(static_cast<unsigned char>(text_[k - 1]))) --k;
-    node.line = LineOf(text_, k > 0 ? k - 1 : 0);
+    node.line = std::max(
+        1, node.line - static_cast<int>(std::count(text_.begin() + k, text_.begin() + next, '\n')));
     Add(std::move(node));
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
@@ -198,6 +200,7 @@ class Parser {
   }
 
   const std::string& Scalar(const YamlNode& node, const std::string& what) const {
+    if (node.kind == YamlNode::Kind::kNull) Fail(node, what + " has no value");
     if (node.kind != YamlNode::Kind::kScalar) Fail(node, what + " must be a single value");
     return node.scalar;
   }
@@ -358,7 +361,6 @@ class Parser {
       Fail(node.items[limits::kAgents],
            "grid.agents: at most " + std::to_string(limits::kAgents) + " agents are supported");
     }
-    grid.agents.clear();
     int index = 0;
     for (const YamlNode& item : node.items) {
       ++index;
@@ -393,7 +395,14 @@ class Parser {
     const YamlNode* layout = grid.Find("layout");
     if (!layout) Fail(grid, "grid: missing `layout`");
     ParseLayout(*layout, world.grid);
-    if (const YamlNode* agents = grid.Find("agents")) ParseAgents(*agents, world.grid);
+    if (const YamlNode* agents = grid.Find("agents")) {
+      if (!world.grid.agents.empty()) {
+        Fail(*grid.FindKey("agents"),
+             "grid.agents and the S/G markers of grid.layout both place "
+             "the agents; keep one of them");
+      }
+      ParseAgents(*agents, world.grid);
+    }
     if (world.grid.agents.empty()) {
       Fail(*layout,
            "grid has no agent (mark starts S1, S2, ... and goals G1, ... in the "
@@ -430,15 +439,15 @@ class Parser {
       out.starts = Integer(*v, "synthesis.starts", 0, limits::kStarts);
     if (const YamlNode* g = s.Find("initial_guess")) {
       ExpectMap(*g, "synthesis.initial_guess", {"length_weight", "entropy_weight", "max_length"});
+      const std::string what = "synthesis.initial_guess.";
       if (auto* v = g->Find("length_weight")) {
-        out.initial_length_weight = Weight(*v, "initial_guess.length_weight");
+        out.initial_length_weight = Weight(*v, what + "length_weight");
       }
       if (auto* v = g->Find("entropy_weight")) {
-        out.initial_entropy_weight = Weight(*v, "initial_guess.entropy_weight");
+        out.initial_entropy_weight = Weight(*v, what + "entropy_weight");
       }
-      if (auto* v = g->Find("max_length")) {
-        out.initial_max_length = LengthCap(*v, "initial_guess.max_length");
-      }
+      if (auto* v = g->Find("max_length"))
+        out.initial_max_length = LengthCap(*v, what + "max_length");
     }
   }
 

@@ -64,7 +64,8 @@ TEST(WorldFileErrors, IntegersOutOfRangeOrNotIntegers) {
   EXPECT_EQ(ErrorOf(evaluation + "  seed: 18446744073709551616\n"),
             "5: evaluation.seed must be an integer between 0 and 18446744073709551615, "
             "not `18446744073709551616`");
-  EXPECT_EQ(ErrorOf(World("  agents:\n    - {start: [0, 0], goal: [0, 1e10]}\n")),
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . . .\n  agents:\n"
+                    "    - {start: [0, 0], goal: [0, 1e10]}\n"),
             "5: grid.agents[1].goal column must be an integer between 0 and 2147483647, "
             "not `1e10`");
 }
@@ -102,7 +103,7 @@ TEST(WorldFileErrors, RealsOutOfRangeNanAndInfinity) {
   EXPECT_EQ(ErrorOf(synthesis + "  max_length: 0.5\n"),
             "5: synthesis.max_length must be a number between 1 and 1000000000, not `0.5`");
   EXPECT_EQ(ErrorOf(synthesis + "  initial_guess: {entropy_weight: -1}\n"),
-            "5: initial_guess.entropy_weight must be a number between 1e-06 and 1000000, "
+            "5: synthesis.initial_guess.entropy_weight must be a number between 1e-06 and 1000000, "
             "not `-1`");
   std::string many = "evaluation:\n  q: [0";
   for (int k = 0; k < 1000; ++k) many += ", 0";
@@ -116,9 +117,13 @@ TEST(WorldFileErrors, DuplicateKeysNameBothLines) {
             "4: duplicate key `grid` in the world (first on line 1)");
   EXPECT_EQ(ErrorOf(World("synthesis:\n  initial_guess: {max_length: 5, max_length: 6}\n")),
             "5: duplicate key `max_length` in synthesis.initial_guess (first on line 5)");
-  EXPECT_EQ(ErrorOf(World("  agents:\n    - start: [0, 0]\n      goal: [0, 2]\n"
-                          "      start: [0, 1]\n")),
+  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . . .\n  agents:\n    - start: [0, 0]\n"
+                    "      goal: [0, 2]\n      start: [0, 1]\n"),
             "7: duplicate key `start` in grid.agents[1] (first on line 5)");
+  // Agents placed twice, by the layout's markers and by grid.agents.
+  EXPECT_EQ(ErrorOf(World("  agents:\n    - {start: [0, 2], goal: [0, 0]}\n")),
+            "4: grid.agents and the S/G markers of grid.layout both place the agents; keep one "
+            "of them");
 }
 
 TEST(WorldFileErrors, LayoutMarkersAndLinesAfterBlankLines) {
@@ -183,6 +188,11 @@ TEST(WorldFileErrors, DocumentsThatAreNotOneMapping) {
             "4: a world file holds one YAML document; a second one starts here");
   EXPECT_EQ(ErrorOf("grid: [1, 2\nname: a\n").substr(0, 21), "2: YAML syntax error:");
   EXPECT_EQ(ErrorOf("grid:\nsynthesis: {}\n"), "1: grid must be a mapping");
+  // Empty values are on the line of their key or dash, not of the next token.
+  EXPECT_EQ(ErrorOf(World("evaluation:\n  q:\n    -\n\n    - 0.5\n")),
+            "6: evaluation.q entry has no value");
+  EXPECT_EQ(ErrorOf(World("synthesis:\n  iterations:\n\n  starts: 1\n")),
+            "5: synthesis.iterations has no value");
 }
 
 TEST(WorldFileErrors, AliasesAnchorsTagsAndOddKeys) {
