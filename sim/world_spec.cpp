@@ -260,17 +260,19 @@ class Parser {
   std::string OneOf(const YamlNode& node, const std::string& what,
                     const std::set<std::string>& values) const {
     const std::string& v = Scalar(node, what);
-    if (!values.count(v))
+    if (!values.count(v)) {
       Fail(node, what + " must be one of " + ListOf(values) + ", not " + Quoted(v));
+    }
     return v;
   }
 
-  // One layout token: terrain, or markers S<k> / G<k> (e.g. S2G1) recorded
-  // for agent k at (row, col).
+  // The S<k> and G<k> markers of a layout, by agent k.
   struct Markers {
     std::map<int, std::pair<int, int>> starts, goals;  // agent -> (row, col)
     std::map<int, int> start_lines, goal_lines;
   };
+  // The terrain of one layout token (`.`, `M`, `W`), or `.` for a cell of
+  // markers (e.g. S2G1), which are recorded for their agents at (row, col).
   char LayoutCell(const std::string& token, int line, int row, int col, Markers& markers) const {
     if (token == "M" || token == "W" || token == ".") return token[0];
     size_t k = 0;
@@ -351,7 +353,7 @@ class Parser {
     }
   }
 
-  // grid.agents: [{start: [row, col], goal: [row, col]}, ...] replaces the
+  // grid.agents: [{start: [row, col], goal: [row, col]}, ...] instead of the
   // layout's S/G markers (useful when a start and a goal share a cell).
   void ParseAgents(const YamlNode& node, GridSpec& grid) const {
     if (node.kind != YamlNode::Kind::kSequence || node.items.empty()) {
