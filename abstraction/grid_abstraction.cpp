@@ -86,9 +86,17 @@ std::string Gigabytes(double bytes) {
   return text;
 }
 
-// Refuses a game whose synthesis would not fit in memory or in int indices.
+// Refuses a game with more than 5e7 joint states, or whose synthesis would
+// not fit in memory or in int indices.
 void CheckGameSize(const WorldSpec& world, const GridProblemOptions& options) {
   const GameDimensions game = DimensionsOf(world.grid);
+  if (game.joint_states > 5e7) {
+    char states[64];
+    std::snprintf(states, sizeof states, "%.4g", game.joint_states);
+    throw WorldError(
+        world.source, world.grid.line,
+        std::string("the joint state space has ") + states + " states; at most 5e7 are supported");
+  }
   const double pairs = game.transient_states * game.joint_actions;
   char size[160];
   std::snprintf(size, sizeof size,
@@ -159,13 +167,6 @@ GridProblem BuildGridProblem(const WorldSpec& world, const GridProblemOptions& o
   if (agents.size() > static_cast<size_t>(limits::kAgents)) {
     throw WorldError(file, grid.line,
                      "at most " + std::to_string(limits::kAgents) + " agents are supported");
-  }
-  double joint_states = 1.0;
-  for (size_t i = 0; i < agents.size(); ++i) joint_states *= map.rows * map.cols;
-  if (joint_states > 5e7) {
-    throw WorldError(file, grid.line,
-                     "the joint state space has " + std::to_string(joint_states) +
-                         " states; at most 5e7 are supported");
   }
   CheckGameSize(world, options);
   const CollisionRule rule =

@@ -64,6 +64,23 @@ TEST(GridAbstraction, GameTooLargeForIntIndicesIsRefused) {
   }
 }
 
+TEST(GridAbstraction, TooManyJointStatesAreRefused) {
+  // Three agents on 20 x 20: 400^3 = 6.4e7 joint states.
+  std::string layout = "grid:\n  layout: |\n";
+  for (int row = 0; row < 20; ++row) {
+    std::string cells = row == 0 ? "S1 S2 S3 G1 G2 G3" : ". . . . . .";
+    for (int col = 6; col < 20; ++col) cells += " .";
+    layout += "    " + cells + "\n";
+  }
+  try {
+    BuildGridProblem(ParseWorld(layout, "w.yaml"));
+    ADD_FAILURE() << "6.4e7 joint states were accepted";
+  } catch (const WorldError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "w.yaml:1: the joint state space has 6.4e+07 states; at most 5e7 are supported");
+  }
+}
+
 TEST(GridAbstraction, ShippedWorldsFitAndTheirTransientStatesAreBounded) {
   for (const auto& entry : std::filesystem::directory_iterator(testing::SourceDir() / "worlds")) {
     const WorldSpec world = LoadWorld(entry.path());
