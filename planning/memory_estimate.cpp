@@ -38,15 +38,18 @@ double EstimatePeakBytes(const GameDimensions& game, const SynthesisFootprint& s
 }
 
 double DefaultMemoryLimit() {
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long page_size = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page_size <= 0) return std::numeric_limits<double>::infinity();
-  double bytes = static_cast<double>(pages) * static_cast<double>(page_size);
-  // A cgroup v2 limit reads as a number of bytes, or "max" when there is none.
-  std::ifstream cgroup("/sys/fs/cgroup/memory.max");
-  double limit = 0.0;
-  if (cgroup >> limit && limit > 0.0) bytes = std::min(bytes, limit);
-  return 0.75 * bytes;
+  static const double limit = [] {
+    const long pages = sysconf(_SC_PHYS_PAGES);
+    const long page_size = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page_size <= 0) return std::numeric_limits<double>::infinity();
+    double bytes = static_cast<double>(pages) * static_cast<double>(page_size);
+    // A cgroup v2 limit reads as a number of bytes, or "max" when there is none.
+    std::ifstream cgroup("/sys/fs/cgroup/memory.max");
+    double cgroup_bytes = 0.0;
+    if (cgroup >> cgroup_bytes && cgroup_bytes > 0.0) bytes = std::min(bytes, cgroup_bytes);
+    return 0.75 * bytes;
+  }();
+  return limit;
 }
 
 }  // namespace hush
