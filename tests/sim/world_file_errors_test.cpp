@@ -244,6 +244,7 @@ TEST(WorldFileErrors, FilesThatCannotBeRead) {
   const auto big = dir.Write("big.yaml", "name: " + std::string(3 << 20, 'n') + "\n");
   EXPECT_EQ(error_of(big), ":1: world file is larger than 1 MiB");
   const auto locked = dir.Write("locked.yaml", World(""));
+  EXPECT_EQ(error_of(locked / "inside.yaml"), ":1: cannot open the world file: Not a directory");
   ::chmod(locked.c_str(), 0);
   if (::access(locked.c_str(), R_OK) != 0) {  // root reads it anyway
     EXPECT_EQ(error_of(locked), ":1: cannot open the world file: Permission denied");
