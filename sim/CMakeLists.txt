@@ -5,7 +5,8 @@ add_library(hush_sim
   waypoint_controller.cpp
   line_of_sight.cpp
   episode_record.cpp
-  epoch.cpp)
+  epoch.cpp
+  setting_text.cpp)
 target_include_directories(hush_sim PUBLIC ${PROJECT_SOURCE_DIR})
 # Box2D stays PRIVATE: no public sim header exposes its types.
 target_link_libraries(hush_sim PUBLIC hush_base PRIVATE yaml-cpp box2d::box2d)

@@ -54,12 +54,22 @@ hush_test(multistart_test SOURCES planning/multistart_test.cpp LIBS ${planning})
 hush_test(constrained_test SOURCES planning/constrained_test.cpp LIBS ${planning})
 
 hush_test(world_spec_test SOURCES sim/world_spec_test.cpp LIBS hush_abstraction)
+hush_test(setting_text_test SOURCES sim/setting_text_test.cpp LIBS hush_sim)
+hush_test(world_file_errors_test SOURCES sim/world_file_errors_test.cpp LIBS hush_abstraction)
 hush_test(geometry_test SOURCES sim/geometry_test.cpp LIBS hush_sim)
 hush_test(physics_world_test SOURCES sim/physics_world_test.cpp LIBS hush_sim)
 hush_test(waypoint_controller_test SOURCES sim/waypoint_controller_test.cpp LIBS hush_sim)
 hush_test(line_of_sight_test SOURCES sim/line_of_sight_test.cpp LIBS hush_sim)
 hush_test(episode_record_test SOURCES sim/episode_record_test.cpp LIBS hush_sim)
 
+hush_test(grid_abstraction_test SOURCES abstraction/grid_abstraction_test.cpp
+          LIBS hush_abstraction)
+
 hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI)
 hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)
 hush_test(output_directory_test SOURCES app/output_directory_test.cpp LIBS hush_app CLI)
+hush_test(command_line_test SOURCES app/command_line_test.cpp LIBS hush_app CLI)
+
+if(HUSH_HAVE_LIBFUZZER)
+  add_subdirectory(fuzz)
+endif()
