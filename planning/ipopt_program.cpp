@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
 
 #include "planning/transition_kernel.h"
 
@@ -129,7 +130,9 @@ class OccupancyNlp : public Ipopt::TNLP {
 
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
     std::fill(g, g + m, 0.0);
-    for (size_t k = 0; k < jac_rows_.size(); ++k) g[jac_rows_[k]] += jac_values_[k] * x[jac_cols_[k]];
+    for (size_t k = 0; k < jac_rows_.size(); ++k) {
+      g[jac_rows_[k]] += jac_values_[k] * x[jac_cols_[k]];
+    }
     return true;
   }
 
@@ -144,8 +147,8 @@ class OccupancyNlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number*, bool,
-              Index, Index* rows, Index* cols, Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index,
+              Index* rows, Index* cols, Number* values) override {
     if (!has_y_) return true;
     // Per term w x log(y/x) of -f: d2/dx2 = -1/x, d2/dxdy = 1/y, d2/dy2 = -x/y^2.
     Index k = 0;
@@ -249,12 +252,22 @@ class OccupancyNlp : public Ipopt::TNLP {
   std::vector<double> jac_values_;
 };
 
+// Debian's sequential MUMPS, Ipopt's linear solver, keeps global state and is
+// not thread-safe: every Ipopt application of the process lives under this
+// lock, from its creation to its destruction.
+std::mutex& IpoptMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 }  // namespace
 
 ProgramSolution SolveWithIpopt(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                const TransientTables& tables, std::span<const double> reward,
                                double weight, std::optional<double> max_length,
                                const ProgramSolution* warm, const IpoptOptions& options) {
+  // Declared first, so released after `app` and `nlp` are destroyed.
+  const std::lock_guard<std::mutex> lock(IpoptMutex());
   const auto started = std::chrono::steady_clock::now();
   Ipopt::SmartPtr<OccupancyNlp> nlp =
       new OccupancyNlp(game, analysis, tables, reward, weight, max_length, warm);

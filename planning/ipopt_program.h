@@ -22,7 +22,9 @@ struct IpoptOptions {
 
 // Solves max sum c x + w sum x log(y/x) s.t. the flow constraints, and, when
 // max_length is set, sum x * step_length <= max_length. `warm` (a previous
-// solution of a program of the same game) gives the initial point.
+// solution of a program of the same game) gives the initial point. Safe to
+// call from several threads: the solves run one at a time (Debian's MUMPS is
+// not thread-safe).
 ProgramSolution SolveWithIpopt(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                const TransientTables& tables, std::span<const double> reward,
                                double weight, std::optional<double> max_length,

@@ -28,9 +28,8 @@ TEST(MultiStart, EscapesTheFailFastOptimum) {
   ASSERT_TRUE(single.ok);
   EXPECT_LT(single.metrics.reach_avoid, 0.05);
 
-  const MultiStartResult multi = SynthesizeMultiStart(problem.game, problem.analysis, tables,
-                                                      options, {}, &baseline,
-                                                      optimum.initial_value);
+  const MultiStartResult multi = SynthesizeMultiStart(
+      problem.game, problem.analysis, tables, options, {}, &baseline, optimum.initial_value);
   ASSERT_GE(multi.best, 0);
   ASSERT_EQ(multi.starts.size(), 5u);
   const StartOutcome& best = multi.starts[multi.best];
@@ -71,8 +70,9 @@ TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
     std::vector<int> free;
     const GridMap map = testing::RandomGridMap(rng, 4, 4, 8, free);
     if (free.size() < 2) continue;
-    const MarkovGame game = MakeGridGame(map, {{{free[0] / 4, free[0] % 4}, {free[1] / 4, free[1] % 4}}},
-                                         0.1, CollisionRule::kSameCell);
+    const MarkovGame game =
+        MakeGridGame(map, {{{free[0] / 4, free[0] % 4}, {free[1] / 4, free[1] % 4}}}, 0.1,
+                     CollisionRule::kSameCell);
     const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
     if (!analysis.IsTransient(game.initial_state())) continue;
     const TransientTables tables = BuildTransientTables(game, analysis);
@@ -128,6 +128,36 @@ TEST(MultiStart, SameAnswerWhateverTheThreadCount) {
   }
   const size_t half = objectives.size() / 2;
   for (size_t k = 0; k < half; ++k) EXPECT_EQ(objectives[k], objectives[k + half]);
+}
+
+// Ipopt's sequential MUMPS is not thread-safe; starts on two threads used to
+// crash within a second. They must complete and agree with one thread.
+TEST(MultiStart, IpoptStartsOnTwoThreadsAgreeWithOne) {
+  const GridMap map{3, 3, std::vector<Terrain>(9, Terrain::kFree)};
+  const MarkovGame game =
+      MakeGridGame(map, {{{0, 0}, {2, 2}}, {{2, 2}, {0, 0}}}, 0.05, CollisionRule::kSameCell);
+  const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
+  const TransientTables tables = BuildTransientTables(game, analysis);
+  CcpOptions options;
+  options.solver = SubproblemSolver::kIpopt;
+  options.iterations = 2;
+  MultiStartOptions starts;
+  starts.random_starts = 3;
+  std::vector<MultiStartResult> runs;
+  for (int threads : {1, 2}) {
+    starts.threads = threads;
+    runs.push_back(SynthesizeMultiStart(game, analysis, tables, options, starts, nullptr, 1.0));
+  }
+  ASSERT_EQ(runs[0].starts.size(), 5u);
+  ASSERT_EQ(runs[1].starts.size(), runs[0].starts.size());
+  EXPECT_EQ(runs[1].best, runs[0].best);
+  for (size_t k = 0; k < runs[0].starts.size(); ++k) {
+    const MinDependencyResult& one = runs[0].starts[k].result;
+    const MinDependencyResult& two = runs[1].starts[k].result;
+    ASSERT_TRUE(one.ok) << runs[0].starts[k].name << ": " << one.failure;
+    EXPECT_EQ(two.policy, one.policy) << runs[0].starts[k].name;
+    EXPECT_EQ(runs[1].starts[k].objective, runs[0].starts[k].objective);
+  }
 }
 
 }  // namespace
