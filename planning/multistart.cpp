@@ -49,19 +49,55 @@ std::vector<double> RandomPolicy(const MarkovGame& game, const ReachAvoidAnalysi
   return policy;
 }
 
+// The CCP from the start called `name` (see multistart.h).
+MinDependencyResult RunStart(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                             const TransientTables& tables, const CcpOptions& options,
+                             const MultiStartOptions& starts, const Policy* baseline,
+                             const std::string& name) {
+  if (name == "entropy") return SynthesizeMinDependency(game, analysis, tables, options);
+  const int actions = game.num_joint_actions();
+  ProgramSolution start;
+  if (name == "reach") {
+    // max v - delta_r l + w H with delta_r = 1.25 w log|A| (bounded).
+    const double w = starts.reach_entropy_weight;
+    const double delta = 1.25 * w * std::log(static_cast<double>(actions));
+    std::vector<double> reward(tables.step_length.size());
+    for (size_t k = 0; k < reward.size(); ++k) {
+      reward[k] =
+          options.reach_weight * tables.target_probability[k] - delta * tables.step_length[k];
+    }
+    start = SolveSoftBellman(game, analysis, reward, w, nullptr, options.soft);
+  } else if (name == "baseline") {
+    std::vector<double> policy(analysis.transient.size() * actions);
+    std::vector<double> row(actions);
+    const PolicyRowFn rows = RowsOf(*baseline);
+    for (size_t j = 0; j < analysis.transient.size(); ++j) {
+      rows(analysis.transient[j], row);
+      for (int a = 0; a < actions; ++a) {
+        policy[j * actions + a] =
+            (1.0 - starts.baseline_mix) * row[a] + starts.baseline_mix / actions;
+      }
+    }
+    start = StartFromPolicy(game, analysis, std::move(policy));
+  } else {
+    const std::uint64_t seed = starts.seed * 0x100000001b3ULL + std::stoull(name.substr(7));
+    start = StartFromPolicy(game, analysis, RandomPolicy(game, analysis, seed));
+  }
+  return SynthesizeMinDependencyFrom(game, analysis, tables, options, std::move(start));
+}
+
 }  // namespace
 
-std::vector<std::string> MultiStartWarnings(const MultiStartResult& result,
-                                            double max_reach_avoid) {
+std::vector<std::string> SynthesisWarnings(const MinDependencyResult& result,
+                                           double max_reach_avoid) {
   std::vector<std::string> warnings;
-  if (result.best < 0) {
-    warnings.push_back("every CCP start failed; no minimum-dependency policy was found");
+  if (!result.ok) {
+    warnings.push_back("the convex-concave procedure failed: " + result.failure);
     return warnings;
   }
-  const StartOutcome& best = result.starts[result.best];
-  char text[512];
-  const double v = best.result.metrics.reach_avoid;
+  const double v = result.metrics.reach_avoid;
   if (v < 0.5 * max_reach_avoid) {
+    char text[512];
     std::snprintf(text, sizeof text,
                   "pi_MD reaches the goals with probability %.3f only, less than half of the "
                   "best possible %.3f: the convex-concave procedure settled on a 'fail fast' "
@@ -70,11 +106,22 @@ std::vector<std::string> MultiStartWarnings(const MultiStartResult& result,
                   v, max_reach_avoid);
     warnings.push_back(text);
   }
+  return warnings;
+}
+
+std::vector<std::string> MultiStartWarnings(const MultiStartResult& result,
+                                            double max_reach_avoid) {
+  if (result.best < 0) {
+    return {"every CCP start failed; no minimum-dependency policy was found"};
+  }
+  const StartOutcome& best = result.starts[result.best];
+  std::vector<std::string> warnings = SynthesisWarnings(best.result, max_reach_avoid);
   // The paper's single start would have answered much worse: local optima.
   for (const StartOutcome& s : result.starts) {
     if (s.name != "entropy" || &s == &best || !std::isfinite(best.objective)) continue;
     const double gap = best.objective - s.objective;
     if (gap > 0.05 + 0.1 * std::abs(best.objective) || !std::isfinite(s.objective)) {
+      char text[512];
       std::snprintf(text, sizeof text,
                     "the CCP has several local optima here: the paper's single start (entropy) "
                     "ends at objective %.4f (v_full %.3f), the best start (%s) at %.4f (v_full "
@@ -92,7 +139,6 @@ MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAn
                                       const TransientTables& tables, const CcpOptions& options,
                                       const MultiStartOptions& starts, const Policy* baseline,
                                       double max_reach_avoid) {
-  const int actions = game.num_joint_actions();
   // The starts' names, in order; each is built inside its own task.
   std::vector<std::string> names;
   if (starts.entropy_start) names.push_back("entropy");
@@ -104,50 +150,17 @@ MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAn
   result.starts.resize(names.size());
   CcpOptions inner = options;
   inner.soft.threads = 1;  // parallel across starts instead
-  internal::ParallelFor(static_cast<long long>(names.size()), starts.threads, 1,
-                        [&](long long begin, long long end) {
+  auto run = [&](long long begin, long long end) {
     for (long long i = begin; i < end; ++i) {
-      const std::string& name = names[i];
       StartOutcome& out = result.starts[i];
-      out.name = name;
-      if (name == "entropy") {
-        out.result = SynthesizeMinDependency(game, analysis, tables, inner);
-      } else {
-        ProgramSolution start;
-        if (name == "reach") {
-          // max v - delta_r l + w H with delta_r = 1.25 w log|A| (bounded).
-          const double w = starts.reach_entropy_weight;
-          const double delta = 1.25 * w * std::log(static_cast<double>(actions));
-          std::vector<double> reward(tables.step_length.size());
-          for (size_t k = 0; k < reward.size(); ++k) {
-            reward[k] = options.reach_weight * tables.target_probability[k] -
-                        delta * tables.step_length[k];
-          }
-          SoftBellmanOptions soft = inner.soft;
-          start = SolveSoftBellman(game, analysis, reward, w, nullptr, soft);
-        } else if (name == "baseline") {
-          std::vector<double> policy(analysis.transient.size() * actions);
-          std::vector<double> row(actions);
-          const PolicyRowFn rows = RowsOf(*baseline);
-          for (size_t j = 0; j < analysis.transient.size(); ++j) {
-            rows(analysis.transient[j], row);
-            for (int a = 0; a < actions; ++a) {
-              policy[j * actions + a] =
-                  (1.0 - starts.baseline_mix) * row[a] + starts.baseline_mix / actions;
-            }
-          }
-          start = StartFromPolicy(game, analysis, std::move(policy));
-        } else {
-          const std::uint64_t seed = starts.seed * 0x100000001b3ULL + std::stoull(name.substr(7));
-          start = StartFromPolicy(game, analysis, RandomPolicy(game, analysis, seed));
-        }
-        out.result = SynthesizeMinDependencyFrom(game, analysis, tables, inner, std::move(start));
-      }
+      out.name = names[i];
+      out.result = RunStart(game, analysis, tables, inner, starts, baseline, names[i]);
       out.objective = out.result.ok && !out.result.trace.empty()
                           ? out.result.trace.back().objective
                           : -std::numeric_limits<double>::infinity();
     }
-  });
+  };
+  internal::ParallelFor(static_cast<long long>(names.size()), starts.threads, 1, run);
   for (size_t i = 0; i < result.starts.size(); ++i) {
     if (!std::isfinite(result.starts[i].objective)) continue;
     if (result.best < 0 || result.starts[i].objective > result.starts[result.best].objective) {

@@ -23,12 +23,12 @@ namespace hush {
 struct MultiStartOptions {
   bool entropy_start = true;
   bool reach_start = true;
-  bool baseline_start = true;    // used when a baseline policy is given
-  int random_starts = 2;         // K seeded random starts
-  std::uint64_t seed = 1;        // random starts' seed
-  double baseline_mix = 0.05;    // weight of uniform in the baseline start
+  bool baseline_start = true;  // used when a baseline policy is given
+  int random_starts = 2;       // K seeded random starts
+  std::uint64_t seed = 1;      // random starts' seed
+  double baseline_mix = 0.05;  // weight of uniform in the baseline start
   double reach_entropy_weight = 0.01;
-  int threads = 0;               // starts run in parallel; 0: all cores
+  int threads = 0;  // starts run in parallel; 0: all cores
 };
 
 struct StartOutcome {
@@ -51,10 +51,15 @@ MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAn
                                       const MultiStartOptions& starts, const Policy* baseline,
                                       double max_reach_avoid);
 
+// Plain-language warnings about one pi_MD result, whichever way it was
+// synthesized (single start, multi-start, constrained): the CCP failed, or
+// v_full is below half of max_reach_avoid (a 'fail fast' optimum).
+std::vector<std::string> SynthesisWarnings(const MinDependencyResult& result,
+                                           double max_reach_avoid);
+
 // The warnings of a multi-start result (also filled in by SynthesizeMultiStart):
-// the best v_full is below half of max_reach_avoid, or the paper's entropy
-// start ends far below the best start.
-std::vector<std::string> MultiStartWarnings(const MultiStartResult& result,
-                                            double max_reach_avoid);
+// every start failed, SynthesisWarnings of the best start, or the paper's
+// entropy start ends far below the best start.
+std::vector<std::string> MultiStartWarnings(const MultiStartResult& result, double max_reach_avoid);
 
 }  // namespace hush

@@ -61,6 +61,37 @@ TEST(MultiStart, WarnsWhenTheBestStillFailsFast) {
   EXPECT_TRUE(MultiStartWarnings(result, 0.99).empty());
 }
 
+// The single-start path (the paper's procedure alone) is warned too: on
+// long_valley it fails fast, on paper_two_agent it does not.
+TEST(SynthesisWarnings, SingleStartThatFailsFastIsWarned) {
+  for (const bool fails_fast : {true, false}) {
+    const WorldSpec world =
+        LoadWorld(testing::WorldPath(fails_fast ? "long_valley" : "paper_two_agent"));
+    const GridProblem problem = BuildGridProblem(world);
+    const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+    const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+    const MinDependencyResult single =
+        SynthesizeMinDependency(problem.game, problem.analysis, tables, OptionsFor(world));
+    ASSERT_TRUE(single.ok) << world.name;
+    ASSERT_EQ(single.metrics.reach_avoid < 0.5 * optimum.initial_value, fails_fast) << world.name;
+    const auto warnings = SynthesisWarnings(single, optimum.initial_value);
+    if (fails_fast) {
+      ASSERT_EQ(warnings.size(), 1u);
+      EXPECT_NE(warnings[0].find("less than half"), std::string::npos) << warnings[0];
+    } else {
+      EXPECT_TRUE(warnings.empty()) << warnings[0];
+    }
+  }
+}
+
+TEST(SynthesisWarnings, FailedRunIsWarned) {
+  MinDependencyResult failed;
+  failed.failure = "subproblem 3: ipopt status -2";
+  const auto warnings = SynthesisWarnings(failed, 0.99);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find(failed.failure), std::string::npos) << warnings[0];
+}
+
 // With one agent C-bar is 0, so the objective v - delta l is maximized by
 // value iteration exactly; on random single-agent grids multi-start finds it.
 TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
