@@ -1,19 +1,43 @@
 // hush: the command line. Exit codes: 0 success, 1 a solver failure (reported
 // in the output), 2 bad input (world file, policy file, arguments).
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <memory>
+#include <string_view>
 
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
 #include "sim/world_spec.h"
 
+namespace {
+
+// The %* log flag: "warning: " or "error: " before warnings and errors,
+// nothing before information.
+class LevelPrefix : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg& message, const std::tm&,
+              spdlog::memory_buf_t& out) override {
+    if (message.level < spdlog::level::warn) return;
+    const std::string_view prefix = message.level == spdlog::level::warn ? "warning: " : "error: ";
+    out.append(prefix.data(), prefix.data() + prefix.size());
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override {
+    return std::make_unique<LevelPrefix>();
+  }
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
-  spdlog::set_pattern("[%H:%M:%S] %v");
+  auto formatter = std::make_unique<spdlog::pattern_formatter>();
+  formatter->add_flag<LevelPrefix>('*').set_pattern("[%H:%M:%S] %^%*%$%v");
+  spdlog::set_formatter(std::move(formatter));
 
   CLI::App app{"hush: multi-robot navigation that plans not to talk"};
   app.require_subcommand(1);
