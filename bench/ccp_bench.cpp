@@ -2,10 +2,12 @@
 // the fast and the Ipopt subproblem solvers side by side, and imaginary-play
 // rollouts per second with pi_base.
 // Usage: ccp_bench [world.yaml] [iterations] [--no-ipopt] [--threads N]
-//                  [--fast-only [repeats]]
+//                  [--fast-only [repeats]] [--against-one-thread]
 // --threads sets the synthesis threads (default 0: all cores).
 // --fast-only runs only the fast CCP, `repeats` times (for profilers), and
-// prints the median time.
+// prints the median time. With --against-one-thread the repeats alternate
+// between one thread and --threads, so both see the same machine load, and
+// both medians are printed side by side.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,11 +29,14 @@ int main(int argc, char** argv) {
   bool with_ipopt = true;
   int fast_only_repeats = 0;
   int threads = 0;
+  bool against_one_thread = false;
   for (int k = 3; k < argc; ++k) {
     if (std::strcmp(argv[k], "--no-ipopt") == 0) {
       with_ipopt = false;
     } else if (std::strcmp(argv[k], "--threads") == 0 && k + 1 < argc) {
       threads = std::atoi(argv[++k]);
+    } else if (std::strcmp(argv[k], "--against-one-thread") == 0) {
+      against_one_thread = true;
     } else if (std::strcmp(argv[k], "--fast-only") == 0) {
       fast_only_repeats = k + 1 < argc ? std::atoi(argv[++k]) : 1;
       fast_only_repeats = std::max(1, fast_only_repeats);
@@ -54,19 +59,32 @@ int main(int argc, char** argv) {
   std::printf("world %s: %zu transient joint states, %d joint actions\n", world.name.c_str(),
               problem.analysis.transient.size(), problem.game.num_joint_actions());
   if (fast_only_repeats > 0) {
-    std::vector<double> seconds;
+    // Runs of each thread count (one, --threads), alternating when compared.
+    std::vector<int> counts = {threads};
+    if (against_one_thread) counts = {1, threads};
+    std::vector<std::vector<double>> seconds(counts.size());
     double c_bar = 0.0;
     for (int r = 0; r < fast_only_repeats; ++r) {
-      const MinDependencyResult run =
-          SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
-      seconds.push_back(run.seconds);
-      c_bar = run.metrics.total_correlation_bound;
+      for (size_t c = 0; c < counts.size(); ++c) {
+        options.soft.threads = counts[c];
+        const MinDependencyResult run =
+            SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+        seconds[c].push_back(run.seconds);
+        c_bar = run.metrics.total_correlation_bound;
+      }
     }
-    std::sort(seconds.begin(), seconds.end());
-    std::printf(
-        "fast : %d iterations + initial guess, %d runs: median %.4f s, min %.4f s, "
-        "C-bar %.4f\n",
-        iterations, fast_only_repeats, seconds[seconds.size() / 2], seconds.front(), c_bar);
+    for (size_t c = 0; c < counts.size(); ++c) {
+      std::sort(seconds[c].begin(), seconds[c].end());
+      std::printf(
+          "fast : %d iterations + initial guess, threads %d, %d runs: median %.4f s, min %.4f "
+          "s, C-bar %.4f\n",
+          iterations, counts[c], fast_only_repeats, seconds[c][seconds[c].size() / 2],
+          seconds[c].front(), c_bar);
+    }
+    if (against_one_thread) {
+      std::printf("median threads %d / threads 1: %.3f\n", threads,
+                  seconds[1][seconds[1].size() / 2] / seconds[0][seconds[0].size() / 2]);
+    }
     return 0;
   }
   const MinDependencyResult fast =

@@ -9,10 +9,13 @@
 namespace hush::internal {
 namespace {
 
-// Workers wait for a new job on `epoch_`: they spin for a short while (CCP
+// Workers wait for a new job on `job_`: they spin for a short while (CCP
 // sweeps follow each other within microseconds), then sleep on the atomic.
-// Every worker checks in on `finished_` after each job, so the caller returns
-// only when no worker touches the job any more.
+// Tasks are claimed one by one with a compare-and-swap on `job_`, which holds
+// the job's epoch, task count and next unclaimed task, so a claim can only
+// succeed on the job in progress. The caller claims tasks too and returns once
+// every task is done: a worker that wakes late (its core busy with another
+// process) finds nothing left and costs the caller nothing.
 class WorkerPool {
  public:
   WorkerPool() {
@@ -21,40 +24,53 @@ class WorkerPool {
   }
   ~WorkerPool() {
     stop_.store(true, std::memory_order_relaxed);
-    Publish();
+    Publish(0);
     for (auto& thread : threads_) thread.join();
   }
 
   bool Run(int tasks, const std::function<void(int)>& task) {
-    if (threads_.empty() || busy_.exchange(true, std::memory_order_acquire)) return false;
+    if (threads_.empty() || tasks > kMaxTasks || busy_.exchange(true, std::memory_order_acquire)) {
+      return false;
+    }
     task_ = &task;
-    tasks_ = tasks;
-    next_.store(0, std::memory_order_relaxed);
-    finished_.store(0, std::memory_order_relaxed);
-    Publish();
+    done_.store(0, std::memory_order_relaxed);
+    Publish(tasks);
     Drain();
-    const int workers = static_cast<int>(threads_.size());
-    while (finished_.load(std::memory_order_acquire) < workers) std::this_thread::yield();
+    while (done_.load(std::memory_order_acquire) < tasks) std::this_thread::yield();
     busy_.store(false, std::memory_order_release);
     return true;
   }
 
  private:
-  // A new epoch; sleeping workers are woken. Both sides use sequentially
-  // consistent operations on epoch_ and sleepers_, so either the caller sees
-  // the sleeper or the sleeper sees the new epoch before it waits.
-  void Publish() {
-    epoch_.fetch_add(1);
+  // job_ layout: epoch << 32 | tasks << 16 | next task.
+  static constexpr int kMaxTasks = 0xffff;
+  static std::uint64_t Epoch(std::uint64_t job) { return job >> 32; }
+  static int Tasks(std::uint64_t job) { return static_cast<int>((job >> 16) & 0xffff); }
+  static int Next(std::uint64_t job) { return static_cast<int>(job & 0xffff); }
+
+  // A new job of `tasks` tasks; sleeping workers are woken. Both sides use
+  // sequentially consistent operations on job_ and sleepers_, so either the
+  // caller sees the sleeper or the sleeper sees the new epoch before it waits.
+  void Publish(int tasks) {
+    job_.store((Epoch(job_.load()) + 1) << 32 | static_cast<std::uint64_t>(tasks) << 16);
     if (sleepers_.load() > 0) {
       { std::lock_guard<std::mutex> lock(mutex_); }
       wake_.notify_all();
     }
   }
 
+  // Claims and runs tasks of the job in progress until none is left. A
+  // successful claim keeps the job (and task_) alive until its task is done.
   void Drain() {
-    for (int t = next_.fetch_add(1, std::memory_order_relaxed); t < tasks_;
-         t = next_.fetch_add(1, std::memory_order_relaxed)) {
-      (*task_)(t);
+    std::uint64_t job = job_.load(std::memory_order_acquire);
+    while (Next(job) < Tasks(job)) {
+      if (!job_.compare_exchange_weak(job, job + 1, std::memory_order_acq_rel,
+                                      std::memory_order_acquire)) {
+        continue;
+      }
+      (*task_)(Next(job));
+      done_.fetch_add(1, std::memory_order_release);
+      job = job_.load(std::memory_order_acquire);
     }
   }
 
@@ -62,35 +78,32 @@ class WorkerPool {
     std::uint64_t seen = 0;  // the epoch at construction: no job missed
     while (true) {
       const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
-      std::uint64_t now = epoch_.load(std::memory_order_acquire);
+      std::uint64_t now = Epoch(job_.load(std::memory_order_acquire));
       while (now == seen && std::chrono::steady_clock::now() < spin_until) {
-        now = epoch_.load(std::memory_order_acquire);
+        now = Epoch(job_.load(std::memory_order_acquire));
       }
       if (now == seen) {
         std::unique_lock<std::mutex> lock(mutex_);
         sleepers_.fetch_add(1);
-        wake_.wait(lock, [&] { return epoch_.load() != seen; });
+        wake_.wait(lock, [&] { return Epoch(job_.load()) != seen; });
         sleepers_.fetch_sub(1);
-        now = epoch_.load(std::memory_order_acquire);
+        now = Epoch(job_.load(std::memory_order_acquire));
       }
       seen = now;
       if (stop_.load(std::memory_order_relaxed)) return;
       Drain();
-      finished_.fetch_add(1, std::memory_order_release);
     }
   }
 
   std::vector<std::thread> threads_;
-  std::atomic<std::uint64_t> epoch_{0};
+  std::atomic<std::uint64_t> job_{0};
   std::atomic<bool> stop_{false};
   std::atomic<bool> busy_{false};
-  std::atomic<int> next_{0};
-  std::atomic<int> finished_{0};
+  std::atomic<int> done_{0};
   std::atomic<int> sleepers_{0};
   std::mutex mutex_;
   std::condition_variable wake_;
   const std::function<void(int)>* task_ = nullptr;
-  int tasks_ = 0;
 };
 
 }  // namespace
