@@ -40,7 +40,7 @@ MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysi
   result.value.assign(n, 0.0);
   std::vector<double> updated(n);
   for (result.sweeps = 1; result.sweeps <= options.max_sweeps; ++result.sweeps) {
-    internal::ParallelFor(n, options.threads, 256, [&](long long begin, long long end) {
+    internal::ParallelForStates(n, actions, options.threads, [&](long long begin, long long end) {
       TransitionKernel kernel(game);
       std::vector<double> next;
       std::vector<double> q(actions);
@@ -50,7 +50,8 @@ MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysi
       }
     });
     double largest = 0.0;
-    for (long long j = 0; j < n; ++j) largest = std::max(largest, std::abs(updated[j] - result.value[j]));
+    for (long long j = 0; j < n; ++j)
+      largest = std::max(largest, std::abs(updated[j] - result.value[j]));
     result.value.swap(updated);
     if (largest <= options.tolerance) break;
   }

@@ -28,11 +28,6 @@ const char* ToString(SolveStatus status) {
 
 namespace {
 
-// A thread gets at least this many state-action pairs of a backup: below it,
-// handing work to the pool costs more than it saves (measured on the two-agent
-// paper world, 341 x 25 pairs, which runs faster on one thread).
-constexpr long long kPairsPerThread = 16384;
-
 // The soft maximum of one state from c(a) and E_a (see SoftBackup). Cloned for
 // AVX2 (chosen at load time): the exp loop is the hot spot of the CCP.
 __attribute__((target_clones("avx2", "default"))) void SoftmaxRow(const double* c,
@@ -76,8 +71,7 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                 std::vector<double>& policy, Eigen::VectorXd& gain, int threads) {
   const int actions = game.num_joint_actions();
   const long long n = static_cast<long long>(analysis.transient.size());
-  const long long states_per_thread = std::max(1LL, kPairsPerThread / actions);
-  internal::ParallelFor(n, threads, states_per_thread, [&](long long begin, long long end) {
+  internal::ParallelForStates(n, actions, threads, [&](long long begin, long long end) {
     TransitionKernel kernel(game);
     std::vector<double> next_values;
     std::vector<double> expected(actions);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <functional>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace hush::internal {
@@ -39,6 +40,19 @@ void ParallelFor(long long count, int threads, long long min_per_thread, Body&& 
   std::vector<std::thread> pool;
   for (int t = 0; t < chunks; ++t) pool.emplace_back(run_chunk, t);
   for (auto& worker : pool) worker.join();
+}
+
+// The fewest state-action pairs of a sweep (a soft backup, a chain fill, a
+// value-iteration sweep) worth handing to one more thread: below it the pool
+// hand-off costs more than the thread saves (bench/RESULTS.md).
+inline constexpr long long kPairsPerThread = 16384;
+
+// ParallelFor over `states` states of `actions` actions each, with at least
+// kPairsPerThread state-action pairs per thread.
+template <typename Body>
+void ParallelForStates(long long states, int actions, int threads, Body&& body) {
+  ParallelFor(states, threads, std::max(1LL, kPairsPerThread / std::max(1, actions)),
+              std::forward<Body>(body));
 }
 
 }  // namespace hush::internal

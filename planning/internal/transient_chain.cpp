@@ -73,7 +73,7 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
 TransientChainSolver::~TransientChainSolver() = default;
 
 void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
-  ParallelFor(n_, threads, 256, [&](long long begin, long long end) {
+  ParallelForStates(n_, game_.num_joint_actions(), threads, [&](long long begin, long long end) {
     TransitionKernel kernel(game_);
     std::vector<double> row(game_.num_joint_actions());
     std::vector<double> next;

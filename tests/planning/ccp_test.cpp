@@ -67,6 +67,29 @@ TEST(MinDependency, ThreeAgentPaperWorld) {
   EXPECT_GE(Success(s, CommunicationModel::Never(), BelievedEnd::kResample, n), 0.80);
 }
 
+// The soft backups and chain fills split their states across threads (on
+// this world at any thread count above one): the CCP must not notice.
+TEST(MinDependency, SameResultWhateverTheThreadCount) {
+  const WorldSpec world = LoadWorld(testing::WorldPath("paper_three_agent_5x5"));
+  const GridProblem problem = BuildGridProblem(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  std::vector<MinDependencyResult> runs;
+  for (int threads : {1, 2, 3}) {
+    CcpOptions options = CcpOptionsFromWorld(world, threads);
+    options.iterations = 1;
+    runs.push_back(SynthesizeMinDependency(problem.game, problem.analysis, tables, options));
+  }
+  ASSERT_TRUE(runs[0].ok) << runs[0].failure;
+  for (size_t k = 1; k < runs.size(); ++k) {
+    EXPECT_EQ(runs[k].policy, runs[0].policy) << k;
+    EXPECT_EQ(runs[k].visits, runs[0].visits) << k;
+    ASSERT_EQ(runs[k].trace.size(), runs[0].trace.size());
+    for (size_t i = 0; i < runs[0].trace.size(); ++i) {
+      EXPECT_EQ(runs[k].trace[i].objective, runs[0].trace[i].objective) << k << " " << i;
+    }
+  }
+}
+
 // The cap binds in the initial guess and in no CCP subproblem, on every
 // shipped world (the four-agent one takes about half a minute).
 class LengthCapOnWorld : public ::testing::TestWithParam<const char*> {};
