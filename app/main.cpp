@@ -1,13 +1,14 @@
-// hush: the command line. Exit codes: 0 success, 1 a solver failure (reported
-// in the output), 2 bad input (world file, policy file, arguments).
+// hush: the command line. Exit codes: app/errors.h.
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <cstdio>
-#include <exception>
 #include <limits>
+#include <memory>
+#include <string_view>
 
+#include "app/errors.h"
 #include "app/output_directory.h"
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
@@ -15,6 +16,21 @@
 #include "sim/world_spec.h"
 
 namespace {
+
+// The %* log flag: "warning: " or "error: " before warnings and errors,
+// nothing before information.
+class LevelPrefix : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg& message, const std::tm&,
+              spdlog::memory_buf_t& out) override {
+    if (message.level < spdlog::level::warn) return;
+    const std::string_view prefix = message.level == spdlog::level::warn ? "warning: " : "error: ";
+    out.append(prefix.data(), prefix.data() + prefix.size());
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override {
+    return std::make_unique<LevelPrefix>();
+  }
+};
 
 // Flag values are read by the world file's rules (sim/setting_text.h) and
 // limits (hush::limits), so both refuse the same values.
@@ -44,13 +60,44 @@ const CLI::Validator kUtf8Path(
     },
     "");
 
+// The settings flags both commands share; `all` adds those only synthesize has.
+void AddOverrides(CLI::App* command, hush::SettingOverrides& overrides, bool all) {
+  command->add_option("--episodes", overrides.episodes, "Monte Carlo episodes per figure")
+      ->transform(IntegerIn(1, hush::limits::kEpisodes));
+  command->add_option("--iterations", overrides.iterations, "CCP iterations")
+      ->transform(IntegerIn(0, hush::limits::kIterations));
+  command
+      ->add_option("--starts", overrides.starts,
+                   "random CCP starts besides entropy, reach, baseline")
+      ->transform(IntegerIn(0, hush::limits::kStarts));
+  command->add_flag("--single-start", overrides.single_start,
+                    "run the CCP from the paper's entropy initial guess only");
+  command
+      ->add_option("--synthesis-seed", overrides.synthesis_seed,
+                   "seed of the random CCP starts (overrides synthesis.seed)")
+      ->transform(IntegerIn(0, std::numeric_limits<std::uint64_t>::max()));
+  if (!all) return;
+  command->add_option("--seed", overrides.seed, "Monte Carlo seed (overrides evaluation.seed)")
+      ->transform(IntegerIn(0, std::numeric_limits<std::uint64_t>::max()));
+  command->add_option("--solver", overrides.solver, "CCP subproblem solver: fast | ipopt")
+      ->check(CLI::IsMember(hush::SettingNames(hush::kSolverNames)));
+  command->add_option("--baseline", overrides.baseline, "baseline: greedy | lp")
+      ->check(CLI::IsMember(hush::SettingNames(hush::kBaselineNames)));
+  command
+      ->add_option("--believed-end", overrides.believed_end,
+                   "action when the imagined state is absorbing: uniform | stay | resample")
+      ->check(CLI::IsMember(hush::SettingNames(hush::kBelievedEndNames)));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   // Before any thread exists: every thread inherits the blocked signals.
   hush::InstallInterruptCleanup();
   spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
-  spdlog::set_pattern("[%H:%M:%S] %v");
+  auto formatter = std::make_unique<spdlog::pattern_formatter>();
+  formatter->add_flag<LevelPrefix>('*').set_pattern("[%H:%M:%S] %^%*%$%v");
+  spdlog::set_formatter(std::move(formatter));
 
   const char* kOutHelp =
       "output directory: created, or replaced as a whole if hush wrote it; a directory with "
@@ -61,35 +108,18 @@ int main(int argc, char** argv) {
       "not write";
   CLI::App app{"hush: multi-robot navigation that plans not to talk"};
   app.require_subcommand(1);
+
   hush::SynthesizeOptions synth;
   CLI::App* synthesize = app.add_subcommand(
       "synthesize", "synthesize pi_base and pi_MD on a world's grid game and evaluate them");
   synthesize->add_option("world", synth.world, "world file (YAML)")->required()->check(kUtf8Path);
   synthesize->add_option("--out", synth.out, kOutHelp)->required();
   synthesize->add_flag("--force", synth.force, kForceHelp);
-  synthesize->add_option("--seed", synth.seed, "Monte Carlo seed (overrides the world)")
-      ->transform(IntegerIn(0, std::numeric_limits<std::uint64_t>::max()));
-  synthesize->add_option("--solver", synth.solver, "CCP subproblem solver: fast | ipopt")
-      ->check(CLI::IsMember({"fast", "ipopt"}));
-  synthesize->add_option("--baseline", synth.baseline, "baseline: greedy | lp")
-      ->check(CLI::IsMember({"greedy", "lp"}));
+  AddOverrides(synthesize, synth.overrides, true);
   synthesize
       ->add_option("--baseline-file", synth.baseline_file,
                    "import the baseline policy from a CSV (state,action,probability)")
       ->check(kUtf8Path);
-  synthesize->add_option("--episodes", synth.episodes, "Monte Carlo episodes per figure")
-      ->transform(IntegerIn(1, hush::limits::kEpisodes));
-  synthesize->add_option("--iterations", synth.iterations, "CCP iterations")
-      ->transform(IntegerIn(0, hush::limits::kIterations));
-  synthesize
-      ->add_option("--believed-end", synth.believed_end,
-                   "action when the imagined state is absorbing: uniform | stay | resample")
-      ->check(CLI::IsMember({"uniform", "stay", "resample"}));
-  synthesize
-      ->add_option("--starts", synth.starts, "random CCP starts besides entropy, reach, baseline")
-      ->transform(IntegerIn(0, hush::limits::kStarts));
-  synthesize->add_flag("--single-start", synth.single_start,
-                       "run the CCP from the paper's entropy initial guess only");
   auto* min_reach = synthesize->add_option(
       "--min-reach", synth.min_reach,
       "least correlated pi_MD with v_full at least this (search on the reach weight)");
@@ -111,13 +141,7 @@ int main(int argc, char** argv) {
   tradeoff->add_option("--betas", trade.betas, "correlation weights to sweep")
       ->delimiter(',')
       ->check(RealIn(hush::limits::kMinWeight, hush::limits::kMaxWeight));
-  tradeoff->add_option("--episodes", trade.episodes, "Monte Carlo episodes per point")
-      ->transform(IntegerIn(1, hush::limits::kEpisodes));
-  tradeoff->add_option("--iterations", trade.iterations, "CCP iterations")
-      ->transform(IntegerIn(0, hush::limits::kIterations));
-  tradeoff->add_option("--starts", trade.starts, "random CCP starts per point")
-      ->transform(IntegerIn(0, hush::limits::kStarts));
-  tradeoff->add_flag("--single-start", trade.single_start, "the paper's entropy start only");
+  AddOverrides(tradeoff, trade.overrides, false);
   tradeoff->add_option("--threads", trade.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
 
@@ -125,23 +149,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    return code == 0 ? hush::kExitDone : hush::kExitBadInput;
   }
-  try {
+  return hush::RunCommand([&] {
     if (*synthesize) return hush::RunSynthesize(synth);
-    if (*tradeoff) return hush::RunTradeoff(trade);
-  } catch (const hush::OutputError& e) {
-    std::fprintf(stderr, "hush: error: %s\n", e.what());
-    return 2;
-  } catch (const hush::WorldError& e) {
-    std::fprintf(stderr, "hush: error: %s\n", e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "hush: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hush: error: %s\n", e.what());
-    return 2;
-  }
-  return 0;
+    return hush::RunTradeoff(trade);
+  });
 }

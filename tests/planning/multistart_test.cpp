@@ -61,6 +61,37 @@ TEST(MultiStart, WarnsWhenTheBestStillFailsFast) {
   EXPECT_TRUE(MultiStartWarnings(result, 0.99).empty());
 }
 
+// The single-start path (the paper's procedure alone) is warned too: on
+// long_valley it fails fast, on paper_two_agent it does not.
+TEST(SynthesisWarnings, SingleStartThatFailsFastIsWarned) {
+  for (const bool fails_fast : {true, false}) {
+    const WorldSpec world =
+        LoadWorld(testing::WorldPath(fails_fast ? "long_valley" : "paper_two_agent"));
+    const GridProblem problem = BuildGridProblem(world);
+    const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+    const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+    const MinDependencyResult single =
+        SynthesizeMinDependency(problem.game, problem.analysis, tables, OptionsFor(world));
+    ASSERT_TRUE(single.ok) << world.name;
+    ASSERT_EQ(single.metrics.reach_avoid < 0.5 * optimum.initial_value, fails_fast) << world.name;
+    const auto warnings = SynthesisWarnings(single, optimum.initial_value);
+    if (fails_fast) {
+      ASSERT_EQ(warnings.size(), 1u);
+      EXPECT_NE(warnings[0].find("less than half"), std::string::npos) << warnings[0];
+    } else {
+      EXPECT_TRUE(warnings.empty()) << warnings[0];
+    }
+  }
+}
+
+TEST(SynthesisWarnings, FailedRunIsWarned) {
+  MinDependencyResult failed;
+  failed.failure = "subproblem 3: ipopt status -2";
+  const auto warnings = SynthesisWarnings(failed, 0.99);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find(failed.failure), std::string::npos) << warnings[0];
+}
+
 // With one agent C-bar is 0, so the objective v - delta l is maximized by
 // value iteration exactly; on random single-agent grids multi-start finds it.
 TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
@@ -128,6 +159,36 @@ TEST(MultiStart, SameAnswerWhateverTheThreadCount) {
   }
   const size_t half = objectives.size() / 2;
   for (size_t k = 0; k < half; ++k) EXPECT_EQ(objectives[k], objectives[k + half]);
+}
+
+// Ipopt's sequential MUMPS is not thread-safe; starts on two threads used to
+// crash within a second. They must complete and agree with one thread.
+TEST(MultiStart, IpoptStartsOnTwoThreadsAgreeWithOne) {
+  const GridMap map{3, 3, std::vector<Terrain>(9, Terrain::kFree)};
+  const MarkovGame game =
+      MakeGridGame(map, {{{0, 0}, {2, 2}}, {{2, 2}, {0, 0}}}, 0.05, CollisionRule::kSameCell);
+  const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
+  const TransientTables tables = BuildTransientTables(game, analysis);
+  CcpOptions options;
+  options.solver = SubproblemSolver::kIpopt;
+  options.iterations = 2;
+  MultiStartOptions starts;
+  starts.random_starts = 3;
+  std::vector<MultiStartResult> runs;
+  for (int threads : {1, 2}) {
+    starts.threads = threads;
+    runs.push_back(SynthesizeMultiStart(game, analysis, tables, options, starts, nullptr, 1.0));
+  }
+  ASSERT_EQ(runs[0].starts.size(), 5u);
+  ASSERT_EQ(runs[1].starts.size(), runs[0].starts.size());
+  EXPECT_EQ(runs[1].best, runs[0].best);
+  for (size_t k = 0; k < runs[0].starts.size(); ++k) {
+    const MinDependencyResult& one = runs[0].starts[k].result;
+    const MinDependencyResult& two = runs[1].starts[k].result;
+    ASSERT_TRUE(one.ok) << runs[0].starts[k].name << ": " << one.failure;
+    EXPECT_EQ(two.policy, one.policy) << runs[0].starts[k].name;
+    EXPECT_EQ(runs[1].starts[k].objective, runs[0].starts[k].objective);
+  }
 }
 
 }  // namespace
