@@ -125,8 +125,8 @@ double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
   synthesis.threads = threads;
   synthesis.ccp_runs = world.synthesis.multistart ? 3 + world.synthesis.starts : 1;
   synthesis.capped = world.synthesis.max_length.has_value();
-  synthesis.ipopt = world.synthesis.solver == "ipopt";
-  synthesis.lp_baseline = world.synthesis.baseline == "lp";
+  synthesis.ipopt = world.synthesis.solver == SolverSetting::kIpopt;
+  synthesis.lp_baseline = world.synthesis.baseline == BaselineSetting::kLp;
   return EstimatePeakBytes(DimensionsOf(world.grid), synthesis);
 }
 
@@ -170,7 +170,7 @@ GridProblem BuildGridProblem(const WorldSpec& world, const GridProblemOptions& o
   }
   CheckGameSize(world, options);
   const CollisionRule rule =
-      grid.collision == "adjacent" ? CollisionRule::kAdjacent : CollisionRule::kSameCell;
+      grid.collision == CollisionSetting::kAdjacent ? CollisionRule::kAdjacent : CollisionRule::kSameCell;
   MarkovGame game = MakeGridGame(map, agents, grid.slip, rule);
   ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
   if (game.IsAvoid(game.initial_state())) {

@@ -60,7 +60,7 @@ std::string Reason(int error) { return std::strerror(error); }
 }
 
 [[noreturn]] void Fail(const std::string& what, const fs::path& path, int error) {
-  throw OutputError(what + " " + path.string() + ": " + Reason(error));
+  throw OutputWriteError(what + " " + path.string() + ": " + Reason(error));
 }
 
 // A name hush may write in an output directory: one path component, not

@@ -51,6 +51,11 @@ class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// The failed write (a full disk, an I/O error), as opposed to a bad `--out`.
+class OutputWriteError : public OutputError {
+ public:
+  using OutputError::OutputError;
+};
 
 // The manifest hush leaves in every output directory, and the marker of a
 // staging directory (both reserved names).

@@ -6,29 +6,25 @@
 #include <optional>
 #include <string>
 
+#include "app/settings.h"
+
 namespace hush {
 
 struct SynthesizeOptions {
   std::filesystem::path world;
   std::filesystem::path out;
-  bool force = false;                          // --force: write beside foreign files in out
-  std::optional<unsigned long long> seed;      // overrides evaluation.seed
-  std::optional<std::string> solver;           // fast | ipopt
-  std::optional<std::string> baseline;         // greedy | lp
-  std::optional<std::filesystem::path> baseline_file;  // CSV policy instead
-  std::optional<long long> episodes;           // overrides evaluation.episodes
-  std::optional<int> iterations;               // overrides synthesis.iterations
-  std::optional<std::string> believed_end;     // uniform | stay | resample
-  std::optional<int> starts;                   // random CCP starts (overrides synthesis.starts)
-  bool single_start = false;                   // the paper's single entropy start only
-  std::optional<double> min_reach;             // constrained form: v_full >= this
-  std::optional<double> min_reach_fraction;    // ... >= this times the maximum
-  int threads = 0;                             // 0: all cores
+  bool force = false;          // --force: write beside foreign files in out
+  SettingOverrides overrides;  // flags that replace the world file's settings
+  std::optional<std::filesystem::path> baseline_file;  // CSV policy instead of the baseline
+  std::optional<double> min_reach;                     // constrained form: v_full >= this
+  std::optional<double> min_reach_fraction;            // ... >= this times the maximum
+  int threads = 0;                                     // 0: all cores
 };
 
-// Runs the command; returns the process exit code (0, or 1 on a solver failure
-// reported in the output). Throws WorldError / std::runtime_error on bad input,
-// OutputError on a bad `out` (before any computation) or a failed write.
+// Runs the command; returns the process exit code (0, or 1 when no pi_MD was
+// found, reported in the output). Throws WorldError / std::invalid_argument
+// on bad input, OutputError on a bad `out` (before any computation),
+// OutputWriteError on a failed write, SolverError when the baseline LP fails.
 int RunSynthesize(const SynthesizeOptions& options);
 
 }  // namespace hush

@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include "app/settings.h"
+
 namespace hush {
 
 struct TradeoffOptions {
@@ -15,11 +17,8 @@ struct TradeoffOptions {
   std::filesystem::path out;
   bool force = false;  // --force: write beside foreign files in out
   std::vector<double> betas = {0.05, 0.1, 0.2, 0.4, 0.8, 1.6};
-  std::optional<long long> episodes;  // overrides evaluation.episodes
-  std::optional<int> iterations;      // overrides synthesis.iterations
-  std::optional<int> starts;          // random starts per point
-  bool single_start = false;          // the paper's entropy start only
-  int threads = 0;
+  SettingOverrides overrides;  // flags that replace the world file's settings
+  int threads = 0;             // 0: all cores
 };
 
 // Returns the exit code (0); throws WorldError / std::invalid_argument on bad input,

@@ -15,6 +15,7 @@ add_library(hush_planning
   imaginary_play.cpp
   execution.cpp
   evaluation.cpp
+  synthesis.cpp
   multistart.cpp
   constrained.cpp
   internal/transient_chain.cpp

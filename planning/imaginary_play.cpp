@@ -16,19 +16,6 @@ const char* ToString(BelievedEnd behaviour) {
   return "unknown";
 }
 
-bool ParseBelievedEnd(const std::string& text, BelievedEnd& behaviour) {
-  if (text == "uniform") {
-    behaviour = BelievedEnd::kUniform;
-  } else if (text == "stay") {
-    behaviour = BelievedEnd::kStay;
-  } else if (text == "resample") {
-    behaviour = BelievedEnd::kResample;
-  } else {
-    return false;
-  }
-  return true;
-}
-
 ImaginaryPlay::ImaginaryPlay(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                              const JointPolicySampler& policy,
                              const LocalTransitionSampler& transitions, BelievedEnd believed_end)

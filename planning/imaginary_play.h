@@ -38,8 +38,6 @@ namespace hush {
 //    position; if no draw is in play it acts uniformly.
 enum class BelievedEnd { kUniform, kStay, kResample };
 const char* ToString(BelievedEnd behaviour);
-// Parses "uniform" / "stay" / "resample"; returns false otherwise.
-bool ParseBelievedEnd(const std::string& text, BelievedEnd& behaviour);
 
 class ImaginaryPlay {
  public:

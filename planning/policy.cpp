@@ -70,7 +70,7 @@ bool ParseField(std::string_view text, T& value) {
 
 Policy ReadPolicyCsv(const std::filesystem::path& path, const MarkovGame& game) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open policy file");
+  if (!in) throw std::invalid_argument(path.string() + ": cannot open policy file");
   const int num_states = game.num_joint_states();
   const int num_actions = game.num_joint_actions();
   std::vector<std::vector<PolicyEntry>> rows(num_states);
@@ -78,7 +78,7 @@ Policy ReadPolicyCsv(const std::filesystem::path& path, const MarkovGame& game) 
   std::string line;
   int line_number = 0;
   auto fail = [&](const std::string& what) {
-    throw std::runtime_error(path.string() + ":" + std::to_string(line_number) + ": " + what);
+    throw std::invalid_argument(path.string() + ":" + std::to_string(line_number) + ": " + what);
   };
   while (std::getline(in, line)) {
     ++line_number;

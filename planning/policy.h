@@ -45,7 +45,7 @@ Policy UniformPolicy(const MarkovGame& game, std::span<const int> states);
 // with 17 significant digits. Throws std::runtime_error on I/O failure.
 void WritePolicyCsv(const Policy& policy, const std::filesystem::path& path);
 
-// Reads a policy CSV for `game`. Throws std::runtime_error naming file:line on a
+// Reads a policy CSV for `game`. Throws std::invalid_argument naming file:line on a
 // malformed row, an index out of range, a duplicate (state, action) or a row
 // that does not sum to 1 within 1e-6 (rows are renormalized exactly).
 Policy ReadPolicyCsv(const std::filesystem::path& path, const MarkovGame& game);

@@ -257,13 +257,14 @@ class Parser {
     }
     return text;
   }
-  std::string OneOf(const YamlNode& node, const std::string& what,
-                    const std::set<std::string>& values) const {
+  template <typename Enum, std::size_t N>
+  Enum OneOf(const YamlNode& node, const std::string& what,
+             const std::array<SettingName<Enum>, N>& names) const {
     const std::string& v = Scalar(node, what);
-    if (!values.count(v)) {
-      Fail(node, what + " must be one of " + ListOf(values) + ", not " + Quoted(v));
-    }
-    return v;
+    if (const auto value = FindSetting(names, v)) return *value;
+    const std::vector<std::string> list = SettingNames(names);
+    Fail(node, what + " must be one of " + ListOf(std::set<std::string>(list.begin(), list.end())) +
+                   ", not " + Quoted(v));
   }
 
   // The S<k> and G<k> markers of a layout, by agent k.
@@ -415,14 +416,14 @@ class Parser {
       if (world.grid.slip >= 1.0) Fail(*slip, "grid.slip must be below 1");
     }
     if (const YamlNode* collision = grid.Find("collision")) {
-      world.grid.collision = OneOf(*collision, "grid.collision", {"same_cell", "adjacent"});
+      world.grid.collision = OneOf(*collision, "grid.collision", kCollisionNames);
     }
   }
 
   void ParseSynthesis(const YamlNode& s, SynthesisSpec& out) const {
     ExpectMap(s, "synthesis",
               {"reach_weight", "length_weight", "correlation_weight", "iterations", "max_length",
-               "initial_guess", "baseline", "solver", "multistart", "starts"});
+               "initial_guess", "baseline", "solver", "multistart", "starts", "seed"});
     if (auto* v = s.Find("reach_weight")) out.reach_weight = Weight(*v, "synthesis.reach_weight");
     if (auto* v = s.Find("length_weight"))
       out.length_weight = Weight(*v, "synthesis.length_weight");
@@ -434,11 +435,15 @@ class Parser {
     }
     if (auto* v = s.Find("max_length")) out.max_length = LengthCap(*v, "synthesis.max_length");
     if (auto* v = s.Find("baseline"))
-      out.baseline = OneOf(*v, "synthesis.baseline", {"greedy", "lp"});
-    if (auto* v = s.Find("solver")) out.solver = OneOf(*v, "synthesis.solver", {"fast", "ipopt"});
+      out.baseline = OneOf(*v, "synthesis.baseline", kBaselineNames);
+    if (auto* v = s.Find("solver")) out.solver = OneOf(*v, "synthesis.solver", kSolverNames);
     if (auto* v = s.Find("multistart")) out.multistart = Boolean(*v, "synthesis.multistart");
     if (auto* v = s.Find("starts"))
       out.starts = Integer(*v, "synthesis.starts", 0, limits::kStarts);
+    if (auto* v = s.Find("seed")) {
+      out.seed =
+          Integer(*v, "synthesis.seed", 0ULL, std::numeric_limits<unsigned long long>::max());
+    }
     if (const YamlNode* g = s.Find("initial_guess")) {
       ExpectMap(*g, "synthesis.initial_guess", {"length_weight", "entropy_weight", "max_length"});
       const std::string what = "synthesis.initial_guess.";
@@ -470,7 +475,7 @@ class Parser {
       out.loss_probability = Probability(*v, "evaluation.loss_probability");
     }
     if (auto* v = e.Find("believed_end")) {
-      out.believed_end = OneOf(*v, "evaluation.believed_end", {"uniform", "stay", "resample"});
+      out.believed_end = OneOf(*v, "evaluation.believed_end", kBelievedEndNames);
     }
     if (const YamlNode* q = e.Find("q")) {
       if (q->kind != YamlNode::Kind::kSequence || q->items.empty()) {

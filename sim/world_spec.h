@@ -4,6 +4,7 @@
 // will sit beside `grid:` without changing it.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -44,6 +45,54 @@ class WorldError : public std::runtime_error {
   int line_;
 };
 
+// Settings that are names in a world file, parsed once into enums. Each has
+// one name table, used by the parser and the command line alike.
+enum class CollisionSetting { kSameCell, kAdjacent };
+enum class BaselineSetting { kGreedy, kLp };
+enum class SolverSetting { kFast, kIpopt };
+enum class BelievedEndSetting { kUniform, kStay, kResample };
+
+template <typename Enum>
+struct SettingName {
+  std::string_view name;
+  Enum value;
+};
+inline constexpr std::array<SettingName<CollisionSetting>, 2> kCollisionNames{
+    {{"same_cell", CollisionSetting::kSameCell}, {"adjacent", CollisionSetting::kAdjacent}}};
+inline constexpr std::array<SettingName<BaselineSetting>, 2> kBaselineNames{
+    {{"greedy", BaselineSetting::kGreedy}, {"lp", BaselineSetting::kLp}}};
+inline constexpr std::array<SettingName<SolverSetting>, 2> kSolverNames{
+    {{"fast", SolverSetting::kFast}, {"ipopt", SolverSetting::kIpopt}}};
+inline constexpr std::array<SettingName<BelievedEndSetting>, 3> kBelievedEndNames{
+    {{"uniform", BelievedEndSetting::kUniform},
+     {"stay", BelievedEndSetting::kStay},
+     {"resample", BelievedEndSetting::kResample}}};
+
+// The value named `text` in `names`, or nothing.
+template <typename Enum, std::size_t N>
+std::optional<Enum> FindSetting(const std::array<SettingName<Enum>, N>& names,
+                                std::string_view text) {
+  for (const auto& entry : names) {
+    if (entry.name == text) return entry.value;
+  }
+  return std::nullopt;
+}
+// The name of `value` in `names`.
+template <typename Enum, std::size_t N>
+std::string_view SettingNameOf(const std::array<SettingName<Enum>, N>& names, Enum value) {
+  for (const auto& entry : names) {
+    if (entry.value == value) return entry.name;
+  }
+  return "unknown";
+}
+// The names of `names`, e.g. for a command-line check.
+template <typename Enum, std::size_t N>
+std::vector<std::string> SettingNames(const std::array<SettingName<Enum>, N>& names) {
+  std::vector<std::string> out;
+  for (const auto& entry : names) out.emplace_back(entry.name);
+  return out;
+}
+
 struct GridAgentSpec {
   int start_row = -1, start_col = -1;
   int goal_row = -1, goal_col = -1;
@@ -56,10 +105,10 @@ struct GridSpec {
   int cols = 0;
   std::vector<char> terrain;  // row major: '.' free, 'M' mountain, 'W' water
   std::vector<GridAgentSpec> agents;
-  double slip = 0.05;                   // probability of slipping to another valid move
-  std::string collision = "same_cell";  // same_cell | adjacent
-  int line = 0;                         // line of `grid:`
-  int layout_line = 0;                  // line of the first layout row
+  double slip = 0.05;  // probability of slipping to another valid move
+  CollisionSetting collision = CollisionSetting::kSameCell;
+  int line = 0;         // line of `grid:`
+  int layout_line = 0;  // line of the first layout row
 };
 
 struct SynthesisSpec {
@@ -71,10 +120,11 @@ struct SynthesisSpec {
   double initial_length_weight = 0.1;
   double initial_entropy_weight = 0.1;
   double initial_max_length = 20.0;
-  std::string baseline = "greedy";  // greedy | lp
-  std::string solver = "fast";      // fast | ipopt
-  bool multistart = true;           // run the CCP from several starts, keep the best
-  int starts = 2;                   // random starts besides entropy, reach and baseline
+  BaselineSetting baseline = BaselineSetting::kGreedy;
+  SolverSetting solver = SolverSetting::kFast;
+  bool multistart = true;       // run the CCP from several starts, keep the best
+  int starts = 2;               // random starts besides entropy, reach and baseline
+  unsigned long long seed = 1;  // seed of the random starts (not of the Monte Carlo)
 };
 
 struct EvaluationSpec {
@@ -82,8 +132,8 @@ struct EvaluationSpec {
   int max_steps = 200;
   unsigned long long seed = 1;
   std::vector<double> q = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
-  double loss_probability = 0.1;          // p of Theorem 2 (geometric loss)
-  std::string believed_end = "resample";  // uniform | stay | resample
+  double loss_probability = 0.1;  // p of Theorem 2 (geometric loss)
+  BelievedEndSetting believed_end = BelievedEndSetting::kResample;
 };
 
 struct WorldSpec {

@@ -65,10 +65,12 @@ hush_test(episode_record_test SOURCES sim/episode_record_test.cpp LIBS hush_sim)
 hush_test(grid_abstraction_test SOURCES abstraction/grid_abstraction_test.cpp
           LIBS hush_abstraction)
 
-hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI)
+hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI
+          GROUP ipopt "Synthesize.Ipopt*")
 hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)
 hush_test(output_directory_test SOURCES app/output_directory_test.cpp LIBS hush_app CLI)
 hush_test(command_line_test SOURCES app/command_line_test.cpp LIBS hush_app CLI)
+hush_test(errors_test SOURCES app/errors_test.cpp LIBS hush_app)
 
 if(HUSH_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)

@@ -565,11 +565,11 @@ TEST(HushOutput, ConcurrentWritersLeaveOneCompleteOutput) {
     fs::remove(logs[k]);
   }
   EXPECT_EQ(ManifestFiles(out), FilesIn(out));
-  EXPECT_EQ(FilesIn(out).size(), 8u);
+  EXPECT_EQ(FilesIn(out).size(), 9u);
   // report.json and summary.md come from the same writer.
   const nlohmann::json report = nlohmann::json::parse(ReadText(out / "report.json"));
   const std::string seed = std::to_string(report["evaluation"]["seed"].get<long long>());
-  EXPECT_NE(ReadText(out / "summary.md").find("seed " + seed + "."), std::string::npos);
+  EXPECT_NE(ReadText(out / "summary.md").find("Monte Carlo seed " + seed + ","), std::string::npos);
   std::vector<std::string> entries;
   for (const auto& entry : fs::directory_iterator(temp.path())) {
     entries.push_back(entry.path().filename().string());

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/errors.h"
 #include "tests/fixture.h"
 
 namespace hush {
@@ -75,7 +76,7 @@ TEST(Synthesize, WritesAReportWhosePoliciesCheckOut) {
   SynthesizeOptions options;
   options.world = testing::WorldPath("paper_two_agent");
   options.out = dir.path() / "out";
-  options.episodes = 2000;
+  options.overrides.episodes = 2000;
   ASSERT_EQ(RunSynthesize(options), 0);
   const nlohmann::json report = ReadJson(options.out / "report.json");
   EXPECT_EQ(report["game"]["agents"], 2);
@@ -122,24 +123,25 @@ TEST(Synthesize, WritesAReportWhosePoliciesCheckOut) {
   EXPECT_EQ(header, "0=\"init\" 1=\"deadlock\" 2=\"target\" 3=\"avoid\"");
 }
 
-TEST(Synthesize, SameSeedSameFiguresWhateverTheThreads) {
+TEST(Synthesize, ReportIsByteIdenticalWhateverTheThreads) {
   testing::TempDir dir;
   SynthesizeOptions options;
   options.world = testing::WorldPath("paper_three_agent");
-  options.episodes = 3000;
-  options.iterations = 5;
-  std::vector<nlohmann::json> runs;
+  options.overrides.episodes = 3000;
+  options.overrides.iterations = 5;
+  std::vector<std::string> reports;
   for (int threads : {1, 2}) {
     options.threads = threads;
     options.out = dir.path() / ("out" + std::to_string(threads));
     ASSERT_EQ(RunSynthesize(options), 0);
-    runs.push_back(ReadJson(options.out / "report.json"));
+    std::ifstream in(options.out / "report.json");
+    reports.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    // The seconds are in timings.json, not in the report.
+    EXPECT_TRUE(std::filesystem::exists(options.out / "timings.json"));
   }
-  for (const char* name : {"baseline", "min_dependency"}) {
-    EXPECT_EQ(runs[0]["policies"][name]["success"], runs[1]["policies"][name]["success"]) << name;
-    EXPECT_EQ(runs[0]["policies"][name]["total_correlation_bound"],
-              runs[1]["policies"][name]["total_correlation_bound"]);
-  }
+  EXPECT_GT(reports[0].size(), 1000u);
+  EXPECT_EQ(reports[0], reports[1]);
+  EXPECT_EQ(reports[0].find("seconds"), std::string::npos);
 }
 
 // FNV-1a of a JSON subtree's canonical text.
@@ -158,9 +160,9 @@ TEST(Synthesize, SuccessFiguresForASeedArePinned) {
   SynthesizeOptions options;
   options.world = testing::WorldPath("paper_two_agent");
   options.out = dir.path() / "out";
-  options.episodes = 2000;
-  options.iterations = 3;
-  options.seed = 7;
+  options.overrides.episodes = 2000;
+  options.overrides.iterations = 3;
+  options.overrides.seed = 7;
   options.baseline_file = testing::ReferencePolicy("paper_two_agent");
   ASSERT_EQ(RunSynthesize(options), 0);
   const nlohmann::json report = ReadJson(options.out / "report.json");
@@ -177,8 +179,8 @@ TEST(Synthesize, ImportedReferenceBaselineIsReported) {
   SynthesizeOptions options;
   options.world = testing::WorldPath("paper_two_agent");
   options.out = dir.path() / "out";
-  options.episodes = 1000;
-  options.iterations = 2;
+  options.overrides.episodes = 1000;
+  options.overrides.iterations = 2;
   options.baseline_file = testing::ReferencePolicy("paper_two_agent");
   ASSERT_EQ(RunSynthesize(options), 0);
   const nlohmann::json report = ReadJson(options.out / "report.json");
@@ -208,6 +210,98 @@ TEST(Synthesize, BadWorldExitsTwoAndLeavesNoOutput) {
                                " --out " + out.string() + " --solver magic 2> /dev/null";
   const int flag_status = std::system(bad_flag.c_str());
   EXPECT_EQ(WEXITSTATUS(flag_status), 2);
+}
+
+std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The Monte Carlo seed never changes pi_MD; the synthesis seed is its own.
+TEST(Synthesize, MonteCarloSeedLeavesTheSynthesisAlone) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("paper_two_agent");
+  options.overrides.episodes = 500;
+  options.overrides.iterations = 3;
+  options.overrides.starts = 3;
+  std::vector<nlohmann::json> reports;
+  std::vector<std::string> policies;
+  for (unsigned long long seed : {1ULL, 2ULL}) {
+    options.overrides.seed = seed;
+    options.out = dir.path() / ("out" + std::to_string(seed));
+    ASSERT_EQ(RunSynthesize(options), 0);
+    reports.push_back(ReadJson(options.out / "report.json"));
+    policies.push_back(ReadText(options.out / "policy_min_dependency.csv"));
+  }
+  EXPECT_EQ(policies[0], policies[1]);
+  EXPECT_EQ(reports[0]["evaluation"]["seed"], 1);
+  EXPECT_EQ(reports[1]["evaluation"]["seed"], 2);
+  EXPECT_EQ(reports[0]["policies"]["min_dependency"]["multistart"]["seed"], 1);
+  EXPECT_EQ(reports[1]["policies"]["min_dependency"]["multistart"]["seed"], 1);
+  EXPECT_NE(reports[0]["policies"]["baseline"]["success"],
+            reports[1]["policies"]["baseline"]["success"]);
+  // The synthesis seed moves the random starts.
+  options.overrides.synthesis_seed = 99;
+  options.out = dir.path() / "out99";
+  ASSERT_EQ(RunSynthesize(options), 0);
+  const nlohmann::json other = ReadJson(options.out / "report.json");
+  EXPECT_EQ(other["policies"]["min_dependency"]["multistart"]["seed"], 99);
+  const auto& starts = other["policies"]["min_dependency"]["multistart"]["starts"];
+  const auto& before = reports[1]["policies"]["min_dependency"]["multistart"]["starts"];
+  ASSERT_EQ(starts.size(), before.size());
+  EXPECT_EQ(starts[0], before[0]) << "the entropy start does not depend on the seed";
+  EXPECT_NE(starts.back(), before.back()) << "a random start does";
+}
+
+// Debian's MUMPS is not thread-safe: the default multi-start runs its starts
+// on two threads, and every Ipopt solve must be serialized (ctest label ipopt).
+TEST(Synthesize, IpoptSolverWithTheDefaultMultiStartOnTwoThreads) {
+  testing::TempDir dir;
+  const auto out = dir.path() / "out";
+  const std::string command =
+      std::string(HUSH_BINARY) + " synthesize " + testing::WorldPath("paper_two_agent").string() +
+      " --out " + out.string() + " --solver ipopt --iterations 1 --episodes 200 --threads 2 2> " +
+      (dir.path() / "err").string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << ReadText(dir.path() / "err");
+  EXPECT_EQ(WEXITSTATUS(status), 0) << ReadText(dir.path() / "err");
+  const nlohmann::json report = ReadJson(out / "report.json");
+  EXPECT_EQ(report["policies"]["min_dependency"]["synthesis"]["solver"], "ipopt");
+  EXPECT_EQ(report["policies"]["min_dependency"]["multistart"]["starts"].size(), 5u);
+}
+
+// The paper's single start fails fast on long_valley: the report says so.
+TEST(Synthesize, SingleStartWarnsLikeEveryPath) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("long_valley");
+  options.out = dir.path() / "out";
+  options.overrides.episodes = 200;
+  options.overrides.single_start = true;
+  ASSERT_EQ(RunSynthesize(options), 0);
+  const nlohmann::json report = ReadJson(options.out / "report.json");
+  ASSERT_FALSE(report["warnings"].empty());
+  EXPECT_NE(report["warnings"][0].get<std::string>().find("fail fast"), std::string::npos)
+      << report["warnings"];
+  EXPECT_NE(ReadText(options.out / "summary.md").find("**Warning:**"), std::string::npos);
+}
+
+// A reach level above the maximum is reported at once, without a search.
+TEST(Synthesize, UnreachableMinReachIsReportedWithoutSearching) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("paper_two_agent");
+  options.out = dir.path() / "out";
+  options.overrides.episodes = 200;
+  options.min_reach = 1.0;
+  EXPECT_EQ(RunSynthesize(options), kExitRunFailed);
+  const nlohmann::json report = ReadJson(options.out / "report.json");
+  const auto& constraint = report["policies"]["min_dependency"]["constraint"];
+  EXPECT_EQ(constraint["met"], false);
+  EXPECT_TRUE(constraint["trials"].empty());
+  EXPECT_NE(report["warnings"][0].get<std::string>().find("0.9986"), std::string::npos)
+      << report["warnings"];
 }
 
 }  // namespace

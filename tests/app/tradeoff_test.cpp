@@ -38,7 +38,7 @@ TEST(Tradeoff, HigherBetaLowerCorrelationOnThePaperMap) {
   options.world = testing::WorldPath("paper_two_agent");
   options.out = dir.path() / "sweep";
   options.betas = {0.05, 0.1, 0.2, 0.4, 0.8};
-  options.episodes = 2000;
+  options.overrides.episodes = 2000;
   ASSERT_EQ(RunTradeoff(options), 0);
   const std::vector<Row> rows = ReadCsv(options.out / "tradeoff.csv");
   ASSERT_EQ(rows.size(), options.betas.size());
@@ -62,8 +62,8 @@ TEST(Tradeoff, ContainsThePapersPointWithThePapersStart) {
   options.world = testing::WorldPath("paper_two_agent");
   options.out = dir.path() / "paper";
   options.betas = {0.4};
-  options.episodes = 2000;
-  options.single_start = true;
+  options.overrides.episodes = 2000;
+  options.overrides.single_start = true;
   ASSERT_EQ(RunTradeoff(options), 0);
   const std::vector<Row> rows = ReadCsv(options.out / "tradeoff.csv");
   ASSERT_EQ(rows.size(), 1u);

@@ -105,7 +105,7 @@ TEST(PolicyCsv, RoundTripsAndRejectsBadRows) {
     try {
       ReadPolicyCsv(path, problem.game);
       ADD_FAILURE() << "accepted: " << text;
-    } catch (const std::runtime_error& e) {
+    } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
     }
   };

@@ -40,7 +40,7 @@ TEST(WorldSpec, ParsesTheLayout) {
   EXPECT_EQ(world.grid.agents[1].start_col, 2);
   EXPECT_EQ(world.grid.terrain[4], 'M');
   EXPECT_EQ(world.synthesis.correlation_weight, 0.4);
-  EXPECT_EQ(world.evaluation.believed_end, "resample");
+  EXPECT_EQ(world.evaluation.believed_end, BelievedEndSetting::kResample);
   EXPECT_EQ(ErrorOf(kGood), "");
 }
 
@@ -54,9 +54,10 @@ TEST(WorldSpec, ShippedWorldsLoad) {
 TEST(WorldSpec, UnknownKeyNamesLineAndKey) {
   std::string text = kGood;
   text += "synthesis:\n  betta: 0.4\n";
-  EXPECT_EQ(ErrorOf(text), ":9: unknown key `betta` in synthesis (allowed: baseline, "
-                           "correlation_weight, initial_guess, iterations, length_weight, "
-                           "max_length, multistart, reach_weight, solver, starts)");
+  EXPECT_EQ(ErrorOf(text),
+            ":9: unknown key `betta` in synthesis (allowed: baseline, "
+            "correlation_weight, initial_guess, iterations, length_weight, "
+            "max_length, multistart, reach_weight, seed, solver, starts)");
 }
 
 TEST(WorldSpec, MissingGoal) {
@@ -71,8 +72,9 @@ TEST(WorldSpec, StartInAMountain) {
   EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . W .\n    . . .\n  agents:\n"
                     "    - {start: [0, 0], goal: [0, 1]}\n"),
             ":6: agent 1 has its goal in water");
-  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . . .\n  agents:\n    - {start: [0, 0], goal: [3, 1]}\n"),
-            ":5: grid.agents[1].goal [3, 1] is outside the 1 x 3 grid");
+  EXPECT_EQ(
+      ErrorOf("grid:\n  layout: |\n    . . .\n  agents:\n    - {start: [0, 0], goal: [3, 1]}\n"),
+      ":5: grid.agents[1].goal [3, 1] is outside the 1 x 3 grid");
 }
 
 TEST(WorldSpec, StartWalledInByMountains) {

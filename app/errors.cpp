@@ -1,0 +1,39 @@
+#include "app/errors.h"
+
+#include <cstdio>
+#include <exception>
+
+#include "app/output_directory.h"
+#include "sim/world_spec.h"
+
+namespace hush {
+namespace {
+
+int Report(const char* kind, const std::exception& error, int code) {
+  std::fprintf(stderr, "hush: %s: %s\n", kind, error.what());
+  return code;
+}
+
+}  // namespace
+
+int RunCommand(const std::function<int()>& command) {
+  try {
+    return command();
+  } catch (const WorldError& e) {
+    return Report("error", e, kExitBadInput);
+  } catch (const OutputWriteError& e) {
+    return Report("error", e, kExitRunFailed);
+  } catch (const OutputError& e) {
+    return Report("error", e, kExitBadInput);
+  } catch (const std::invalid_argument& e) {
+    return Report("error", e, kExitBadInput);
+  } catch (const SolverError& e) {
+    return Report("error", e, kExitRunFailed);
+  } catch (const std::runtime_error& e) {
+    return Report("error", e, kExitRunFailed);
+  } catch (const std::exception& e) {
+    return Report("internal error", e, kExitInternalError);
+  }
+}
+
+}  // namespace hush

@@ -1,0 +1,33 @@
+// hush's exit codes and the one mapping from what a command throws to them:
+//   0  done
+//   1  the run failed: a solver did not converge, or writing failed (the
+//      message says which; an output directory is then left as it was)
+//   2  bad input: world file (file:line), policy file, flags, --out
+//   3  an expectation (--expect) did not hold
+//   70 an internal error (a bug: please report it)
+// 128 + N is an interruption by signal N (app/output_directory.h).
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace hush {
+
+inline constexpr int kExitDone = 0;
+inline constexpr int kExitRunFailed = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitExpectationFailed = 3;
+inline constexpr int kExitInternalError = 70;
+
+// A solver failure that leaves nothing to report (e.g. the baseline LP).
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Runs `command` and returns its exit code; an exception it throws is printed
+// as one `hush: error: ...` line on stderr and mapped to its exit code.
+int RunCommand(const std::function<int()>& command);
+
+}  // namespace hush
