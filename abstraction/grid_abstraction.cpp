@@ -88,7 +88,7 @@ std::string Gigabytes(double bytes) {
 
 // Refuses a game with more than 5e7 joint states, or whose synthesis would
 // not fit in memory or in int indices.
-void CheckGameSize(const WorldSpec& world, const GridProblemOptions& options) {
+void CheckGameSize(const WorldSpec& world, const GridAbstractionOptions& options) {
   const GameDimensions game = DimensionsOf(world.grid);
   if (game.joint_states > 5e7) {
     char states[64];
@@ -130,7 +130,7 @@ double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
   return EstimatePeakBytes(DimensionsOf(world.grid), synthesis);
 }
 
-GridProblem BuildGridProblem(const WorldSpec& world, const GridProblemOptions& options) {
+GridAbstraction BuildGridAbstraction(const WorldSpec& world, const GridAbstractionOptions& options) {
   const GridSpec& grid = world.grid;
   const auto& file = world.source;
   GridMap map = MapOf(grid);
@@ -180,7 +180,7 @@ GridProblem BuildGridProblem(const WorldSpec& world, const GridProblemOptions& o
     throw WorldError(file, grid.layout_line,
                      "no joint policy can bring all agents to their goals without a collision");
   }
-  return GridProblem{std::move(map), std::move(agents), rule, std::move(game), std::move(analysis)};
+  return GridAbstraction{std::move(map), std::move(agents), rule, std::move(game), std::move(analysis)};
 }
 
 }  // namespace hush

@@ -9,11 +9,11 @@
 #include "planning/gridworld.h"
 #include "planning/markov_game.h"
 #include "planning/reach_avoid.h"
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace hush {
 
-struct GridProblem {
+struct GridAbstraction {
   GridMap map;
   std::vector<GridAgent> agents;
   CollisionRule collision = CollisionRule::kSameCell;
@@ -21,7 +21,7 @@ struct GridProblem {
   ReachAvoidAnalysis analysis;
 };
 
-struct GridProblemOptions {
+struct GridAbstractionOptions {
   // Bytes the synthesis may use: a world whose estimate (EstimateSynthesisBytes)
   // is larger is refused before its game is built. 0: DefaultMemoryLimit().
   double memory_limit = 0.0;
@@ -36,6 +36,6 @@ double EstimateSynthesisBytes(const WorldSpec& world, int threads = 0);
 
 // Throws WorldError naming the world file and line of what is inconsistent,
 // and of a game too large for the memory limit or for 32-bit indices.
-GridProblem BuildGridProblem(const WorldSpec& world, const GridProblemOptions& options = {});
+GridAbstraction BuildGridAbstraction(const WorldSpec& world, const GridAbstractionOptions& options = {});
 
 }  // namespace hush

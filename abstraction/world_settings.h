@@ -7,7 +7,7 @@
 #include "planning/execution.h"
 #include "planning/imaginary_play.h"
 #include "planning/synthesis.h"
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace hush {
 

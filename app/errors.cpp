@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "app/output_directory.h"
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace hush {
 namespace {

@@ -13,7 +13,7 @@
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
 #include "sim/setting_text.h"
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace {
 

@@ -134,7 +134,7 @@ Json MinDependencyJson(const SynthesisReport& report) {
   return json;
 }
 
-Json GameJson(const GridProblem& problem, double max_reach_avoid) {
+Json GameJson(const GridAbstraction& problem, double max_reach_avoid) {
   const MarkovGame& game = problem.game;
   const long long transient = static_cast<long long>(problem.analysis.transient.size());
   return {{"agents", game.num_agents()},

@@ -13,7 +13,7 @@
 #include "planning/baseline.h"
 #include "planning/evaluation.h"
 #include "planning/synthesis.h"
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace hush {
 
@@ -28,7 +28,7 @@ struct BaselineSource {
 
 struct SynthesisReport {
   const WorldSpec* world = nullptr;
-  const GridProblem* problem = nullptr;
+  const GridAbstraction* problem = nullptr;
   MaxReachAvoid optimum;
   BaselineSource baseline_source;
   PolicyFigures baseline;

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace hush {
 

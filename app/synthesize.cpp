@@ -16,7 +16,7 @@
 namespace hush {
 namespace {
 
-MaxReachAvoid SolveOptimum(const GridProblem& problem, const TransientTables& tables, int threads) {
+MaxReachAvoid SolveOptimum(const GridAbstraction& problem, const TransientTables& tables, int threads) {
   const MarkovGame& game = problem.game;
   spdlog::info("{} agents, {} joint states ({} transient), {} joint actions", game.num_agents(),
                game.num_joint_states(), problem.analysis.transient.size(),
@@ -31,7 +31,7 @@ MaxReachAvoid SolveOptimum(const GridProblem& problem, const TransientTables& ta
 
 // pi_base: imported from a CSV, or synthesized by the world's method.
 BaselineSource ChooseBaseline(const WorldSpec& world, const SynthesizeOptions& options,
-                              const GridProblem& problem, const TransientTables& tables,
+                              const GridAbstraction& problem, const TransientTables& tables,
                               const MaxReachAvoid& optimum) {
   BaselineSource source;
   if (options.baseline_file) {
@@ -68,7 +68,7 @@ void LogStarts(const MinDependencySynthesis& md) {
   }
 }
 
-MinDependencySynthesis SynthesizePiMd(const GridProblem& problem, const TransientTables& tables,
+MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const TransientTables& tables,
                                       const MinDependencyRequest& request, const Policy& baseline,
                                       double max_reach_avoid) {
   const CcpOptions& ccp = request.ccp;
@@ -90,7 +90,7 @@ MinDependencySynthesis SynthesizePiMd(const GridProblem& problem, const Transien
   return md;
 }
 
-PolicyFigures Evaluate(const GridProblem& problem, const Policy& policy,
+PolicyFigures Evaluate(const GridAbstraction& problem, const Policy& policy,
                        const EvaluationOptions& evaluation, const std::string& label) {
   return ComputePolicyFigures(problem.game, problem.analysis, policy, evaluation,
                               [&](double q, const SuccessEstimate& e) {
@@ -129,7 +129,7 @@ int RunSynthesize(const SynthesizeOptions& options) {
   if ((options.min_reach || options.min_reach_fraction) && !world.synthesis.multistart) {
     throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
   }
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   spdlog::info("world {}", world.name);
 
   SynthesisReport report;

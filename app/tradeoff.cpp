@@ -50,7 +50,7 @@ int RunTradeoff(const TradeoffOptions& options) {
   WorldSpec world = LoadWorld(options.world);
   ApplyOverrides(options.overrides, world);
   if (options.betas.empty()) throw std::invalid_argument("--betas needs at least one value");
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const MarkovGame& game = problem.game;
   const TransientTables tables = BuildTransientTables(game, problem.analysis);
   const MaxReachAvoid optimum = SolveMaxReachAvoid(game, problem.analysis, tables);

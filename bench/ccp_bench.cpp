@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const WorldSpec world = LoadWorld(world_path);
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   CcpOptions options;
   options.reach_weight = world.synthesis.reach_weight;

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   const long long episodes = argc > 2 ? std::atoll(argv[2]) : 1000000;
   const int repetitions = argc > 3 ? std::max(1, std::atoi(argv[3])) : 5;
   const int threads = argc > 4 ? std::atoi(argv[4]) : 0;
-  const GridProblem problem = BuildGridProblem(LoadWorld(world_path));
+  const GridAbstraction problem = BuildGridAbstraction(LoadWorld(world_path));
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
   const Policy baseline = GreedyBaseline(problem.game, problem.analysis, tables, optimum);

@@ -36,7 +36,7 @@ double RelativeDifference(double a, double reference) {
 }
 
 // sum_j y_j sum_a pi (c - w log pi) of a dense policy, y from the chain.
-double ExactObjective(const GridProblem& problem, const std::vector<double>& reward,
+double ExactObjective(const GridAbstraction& problem, const std::vector<double>& reward,
                       double weight, const std::vector<double>& policy) {
   const std::vector<double> visits = TransientVisits(problem.game, problem.analysis, policy);
   const int actions = problem.game.num_joint_actions();
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const WorldSpec world = LoadWorld(argv[1]);
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   const CcpOptions fast_options = CcpOptionsFromWorld(world, 0);
   CcpOptions ipopt_options = fast_options;

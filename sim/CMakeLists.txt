@@ -1,5 +1,5 @@
 add_library(hush_sim
-  world_spec.cpp
+  world_file.cpp
   geometry.cpp
   physics_world.cpp
   waypoint_controller.cpp

@@ -13,7 +13,7 @@
 #include "abstraction/grid_abstraction.h"
 #include "planning/gridworld.h"
 #include "planning/markov_game.h"
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace hush::testing {
 
@@ -24,8 +24,8 @@ inline std::filesystem::path WorldPath(const std::string& name) {
 inline std::filesystem::path ReferencePolicy(const std::string& name) {
   return SourceDir() / "tests" / "data" / "reference-policies" / (name + "_baseline.csv");
 }
-inline GridProblem LoadProblem(const std::string& name) {
-  return BuildGridProblem(LoadWorld(WorldPath(name)));
+inline GridAbstraction LoadAbstraction(const std::string& name) {
+  return BuildGridAbstraction(LoadWorld(WorldPath(name)));
 }
 
 // A fresh directory under the system temp dir, removed on destruction.

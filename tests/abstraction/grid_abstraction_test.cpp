@@ -30,10 +30,10 @@ double NeededBytes(const std::string& message) {
 
 TEST(GridAbstraction, GameTooLargeForMemoryIsRefusedWithTheEstimate) {
   const WorldSpec world = ParseWorld(kFiveOn4x4, "five.yaml");
-  GridProblemOptions options;
+  GridAbstractionOptions options;
   options.memory_limit = 8e9;
   try {
-    BuildGridProblem(world, options);
+    BuildGridAbstraction(world, options);
     ADD_FAILURE() << "five robots on 4x4 were accepted under an 8 GB limit";
   } catch (const WorldError& e) {
     const std::string message = e.what();
@@ -55,7 +55,7 @@ TEST(GridAbstraction, GameTooLargeForIntIndicesIsRefused) {
   const WorldSpec world = ParseWorld(
       "grid:\n  layout: |\n    S1G2 S2G3 S3G4\n    S4G5 S5G6 S6G7\n    S7G8 S8G1 .\n", "w.yaml");
   try {
-    BuildGridProblem(world);
+    BuildGridAbstraction(world);
     ADD_FAILURE() << "eight agents on 3x3 were accepted";
   } catch (const WorldError& e) {
     EXPECT_EQ(std::string(e.what()),
@@ -73,7 +73,7 @@ TEST(GridAbstraction, TooManyJointStatesAreRefused) {
     layout += "    " + cells + "\n";
   }
   try {
-    BuildGridProblem(ParseWorld(layout, "w.yaml"));
+    BuildGridAbstraction(ParseWorld(layout, "w.yaml"));
     ADD_FAILURE() << "6.4e7 joint states were accepted";
   } catch (const WorldError& e) {
     EXPECT_EQ(std::string(e.what()),
@@ -84,7 +84,7 @@ TEST(GridAbstraction, TooManyJointStatesAreRefused) {
 TEST(GridAbstraction, ShippedWorldsFitAndTheirTransientStatesAreBounded) {
   for (const auto& entry : std::filesystem::directory_iterator(testing::SourceDir() / "worlds")) {
     const WorldSpec world = LoadWorld(entry.path());
-    const GridProblem problem = BuildGridProblem(world);
+    const GridAbstraction problem = BuildGridAbstraction(world);
     // The estimate counts at least the tables of the actual transient states.
     const double tables = 3.0 * 8.0 * static_cast<double>(problem.analysis.transient.size()) *
                           problem.game.num_joint_actions();
@@ -109,6 +109,51 @@ TEST(GridAbstraction, EstimateIsAboveTheMeasuredPeakAndNotFarAbove) {
   const double one_start = EstimateSynthesisBytes(world, 2);
   EXPECT_GE(one_start, 2.16e9);
   EXPECT_LE(one_start, 2.0 * 2.16e9);
+}
+
+// The world-file error BuildGridAbstraction gives for `text`, without the
+// file name, or "".
+std::string CheckError(const std::string& text) {
+  try {
+    BuildGridAbstraction(ParseWorld(text, "world.yaml"));
+  } catch (const WorldError& e) {
+    return std::string(e.what()).substr(e.file().string().size());
+  }
+  return "";
+}
+
+TEST(GridAbstractionChecks, ShippedWorldsLoad) {
+  for (const char* name : {"paper_two_agent", "paper_three_agent"}) {
+    const GridAbstraction problem = testing::LoadAbstraction(name);
+    EXPECT_GE(problem.game.num_agents(), 2);
+  }
+}
+
+TEST(GridAbstractionChecks, StartInAMountain) {
+  EXPECT_EQ(CheckError("grid:\n  layout: |\n    . M .\n    . . .\n  agents:\n"
+                       "    - {start: [0, 1], goal: [1, 1]}\n"),
+            ":6: agent 1 starts in a mountain");
+  EXPECT_EQ(CheckError("grid:\n  layout: |\n    . W .\n    . . .\n  agents:\n"
+                       "    - {start: [0, 0], goal: [0, 1]}\n"),
+            ":6: agent 1 has its goal in water");
+  EXPECT_EQ(
+      CheckError("grid:\n  layout: |\n    . . .\n  agents:\n    - {start: [0, 0], goal: [3, 1]}\n"),
+      ":5: grid.agents[1].goal [3, 1] is outside the 1 x 3 grid");
+}
+
+TEST(GridAbstractionChecks, StartWalledInByMountains) {
+  EXPECT_EQ(CheckError("grid:\n  layout: |\n    S1 M  G2\n    M  .  .\n    G1 .  S2\n"),
+            ":5: agent 1's goal is unreachable from its start (mountains and water block it)");
+}
+
+TEST(GridAbstractionChecks, GoalUnreachableBehindWater) {
+  EXPECT_EQ(CheckError("grid:\n  layout: |\n    S1 W  G1\n    W  W  .\n    G2 .  S2\n"),
+            ":3: agent 1's goal is unreachable from its start (mountains and water block it)");
+}
+
+TEST(GridAbstractionChecks, TwoAgentsWithOneGoal) {
+  EXPECT_EQ(CheckError("grid:\n  layout: |\n    S1 G1G2 S2\n"),
+            ":3: agent 2 has the same goal as agent 1");
 }
 
 }  // namespace

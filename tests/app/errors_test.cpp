@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "app/output_directory.h"
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 namespace hush {
 namespace {

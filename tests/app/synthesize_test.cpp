@@ -93,7 +93,7 @@ TEST(Synthesize, WritesAReportWhosePoliciesCheckOut) {
   EXPECT_LT(md["total_correlation_bound"].get<double>(),
             report["policies"]["baseline"]["total_correlation_bound"].get<double>());
 
-  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent");
   for (const char* name : {"baseline", "min_dependency"}) {
     const double recomputed =
         IndependentReachAvoid(problem.game, options.out / ("policy_" + std::string(name) + ".csv"));

@@ -16,7 +16,7 @@ struct Case {
 class BaselineTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BaselineTest, GreedyReachesTheExactOptimum) {
-  const GridProblem problem = testing::LoadProblem(GetParam().world);
+  const GridAbstraction problem = testing::LoadAbstraction(GetParam().world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
   EXPECT_NEAR(optimum.initial_value, GetParam().optimum, 1e-6);
@@ -31,7 +31,7 @@ TEST_P(BaselineTest, GreedyReachesTheExactOptimum) {
 // many minutes on the three-agent one (63k variables, 7.8M Jacobian entries),
 // so it is checked on the two-agent world.
 TEST(LpBaseline, AgreesWithValueIterationOnTheTwoAgentWorld) {
-  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent");
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
   IpoptOptions options;

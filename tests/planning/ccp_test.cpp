@@ -15,14 +15,14 @@ namespace {
 CcpOptions OptionsFor(const WorldSpec& world) { return CcpOptionsFromWorld(world, 0); }
 
 struct Synthesized {
-  GridProblem problem;
+  GridAbstraction problem;
   MinDependencyResult result;
   Policy policy;
 };
 
 Synthesized Synthesize(const std::string& name) {
   const WorldSpec world = LoadWorld(testing::WorldPath(name));
-  GridProblem problem = BuildGridProblem(world);
+  GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   MinDependencyResult result =
       SynthesizeMinDependency(problem.game, problem.analysis, tables, OptionsFor(world));
@@ -71,7 +71,7 @@ TEST(MinDependency, ThreeAgentPaperWorld) {
 // this world at any thread count above one): the CCP must not notice.
 TEST(MinDependency, SameResultWhateverTheThreadCount) {
   const WorldSpec world = LoadWorld(testing::WorldPath("paper_three_agent_5x5"));
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   std::vector<MinDependencyResult> runs;
   for (int threads : {1, 2, 3}) {
@@ -97,7 +97,7 @@ class LengthCapOnWorld : public ::testing::TestWithParam<const char*> {};
 TEST_P(LengthCapOnWorld, BindsInTheInitialGuessOnly) {
   const char* name = GetParam();
   const WorldSpec world = LoadWorld(testing::WorldPath(name));
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   CcpOptions options = OptionsFor(world);
   options.iterations = 3;
@@ -127,7 +127,7 @@ class SolversAgreeOnWorld : public ::testing::TestWithParam<const char*> {};
 // Each solver runs its own CCP: the C-bar traces agree over 10 iterations.
 TEST_P(SolversAgreeOnWorld, CcpTraceOverTenIterations) {
   const WorldSpec world = LoadWorld(testing::WorldPath(GetParam()));
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   CcpOptions options = OptionsFor(world);
   options.iterations = 10;
@@ -148,7 +148,7 @@ TEST_P(SolversAgreeOnWorld, CcpTraceOverTenIterations) {
 // iterations, and the initial guess): objectives agree to 1e-6 relative.
 TEST_P(SolversAgreeOnWorld, SameSubproblemSameObjective) {
   const WorldSpec world = LoadWorld(testing::WorldPath(GetParam()));
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   CcpOptions options = OptionsFor(world);
   CcpOptions reference = options;

@@ -13,7 +13,7 @@ namespace hush {
 namespace {
 
 struct WorldSetup {
-  GridProblem problem;
+  GridAbstraction problem;
   TransientTables tables;
   CcpOptions options;
   MaxReachAvoid optimum;
@@ -22,7 +22,7 @@ struct WorldSetup {
 
 WorldSetup Load(const std::string& name) {
   const WorldSpec world = LoadWorld(testing::WorldPath(name));
-  GridProblem problem = BuildGridProblem(world);
+  GridAbstraction problem = BuildGridAbstraction(world);
   TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   CcpOptions options = CcpOptionsFromWorld(world, 0);
   MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);

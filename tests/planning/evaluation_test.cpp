@@ -16,7 +16,7 @@ bool SameEstimate(const SuccessEstimate& a, const SuccessEstimate& b) {
 }
 
 TEST(PolicyFigures, EveryFigureIsTheOneItsDefinitionGives) {
-  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent");
   const Policy policy = ReadPolicyCsv(testing::ReferencePolicy("paper_two_agent"), problem.game);
   EvaluationOptions options;
   options.q = {0.0, 0.3, 1.0};

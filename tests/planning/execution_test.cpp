@@ -12,10 +12,10 @@ namespace {
 class ExecutionTest : public ::testing::Test {
  protected:
   ExecutionTest()
-      : problem_(testing::LoadProblem("paper_two_agent")),
+      : problem_(testing::LoadAbstraction("paper_two_agent")),
         policy_(ReadPolicyCsv(testing::ReferencePolicy("paper_two_agent"), problem_.game)),
         executor_(problem_.game, problem_.analysis, policy_) {}
-  GridProblem problem_;
+  GridAbstraction problem_;
   Policy policy_;
   PolicyExecutor executor_;
 };
@@ -113,7 +113,7 @@ TEST(PaperReproduction, ReferenceBaselineSuccessVersusQ) {
       {"paper_three_agent",
        {.9911, .9792, .9518, .907, .8539, .7722, .681, .5753, .4481, .3189, .1698}}};
   for (const Reproduction& c : cases) {
-    const GridProblem problem = testing::LoadProblem(c.world);
+    const GridAbstraction problem = testing::LoadAbstraction(c.world);
     const Policy policy = ReadPolicyCsv(testing::ReferencePolicy(c.world), problem.game);
     const PolicyExecutor executor(problem.game, problem.analysis, policy);
     RolloutOptions options;

@@ -9,7 +9,7 @@
 namespace hush {
 namespace {
 
-GridMap PaperMap() { return testing::LoadProblem("paper_two_agent").map; }
+GridMap PaperMap() { return testing::LoadAbstraction("paper_two_agent").map; }
 
 double Probability(const LocalMdp& mdp, int s, int a, int next) {
   double p = 0.0;
@@ -60,7 +60,7 @@ TEST(GridMdp, SlipSpreadsOverOtherValidMoves) {
 }
 
 TEST(GridGame, ClassifiesTargetCollisionAndWater) {
-  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent");
   const MarkovGame& game = problem.game;
   const int goals[2] = {4 * 5 + 3, 4 * 5 + 1};
   EXPECT_TRUE(game.IsTarget(game.EncodeState(goals)));

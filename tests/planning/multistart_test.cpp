@@ -17,7 +17,7 @@ CcpOptions OptionsFor(const WorldSpec& world) { return CcpOptionsFromWorld(world
 // long_valley: the paper's single start lands in the fail-fast optimum.
 TEST(MultiStart, EscapesTheFailFastOptimum) {
   const WorldSpec world = LoadWorld(testing::WorldPath("long_valley"));
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   const CcpOptions options = OptionsFor(world);
   const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
@@ -67,7 +67,7 @@ TEST(SynthesisWarnings, SingleStartThatFailsFastIsWarned) {
   for (const bool fails_fast : {true, false}) {
     const WorldSpec world =
         LoadWorld(testing::WorldPath(fails_fast ? "long_valley" : "paper_two_agent"));
-    const GridProblem problem = BuildGridProblem(world);
+    const GridAbstraction problem = BuildGridAbstraction(world);
     const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
     const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
     const MinDependencyResult single =
@@ -145,7 +145,7 @@ TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
 
 TEST(MultiStart, SameAnswerWhateverTheThreadCount) {
   const WorldSpec world = LoadWorld(testing::WorldPath("paper_two_agent"));
-  const GridProblem problem = BuildGridProblem(world);
+  const GridAbstraction problem = BuildGridAbstraction(world);
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   CcpOptions options = OptionsFor(world);
   options.iterations = 10;

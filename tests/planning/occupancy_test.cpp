@@ -82,7 +82,7 @@ TEST(ReferencePolicies, ReproducePaperCorrelationAndReach) {
   };
   for (const Case& c :
        {Case{"paper_two_agent", 0.998637, 13.99}, Case{"paper_three_agent", 0.991317, 26.20}}) {
-    const GridProblem problem = testing::LoadProblem(c.world);
+    const GridAbstraction problem = testing::LoadAbstraction(c.world);
     const Policy policy = ReadPolicyCsv(testing::ReferencePolicy(c.world), problem.game);
     const PolicyMetrics m = EvaluatePolicy(problem.game, problem.analysis, policy);
     EXPECT_NEAR(m.reach_avoid, c.reach, 1e-6) << c.world;
@@ -91,7 +91,7 @@ TEST(ReferencePolicies, ReproducePaperCorrelationAndReach) {
 }
 
 TEST(PolicyCsv, RoundTripsAndRejectsBadRows) {
-  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent");
   testing::TempDir dir;
   const Policy uniform = UniformPolicy(problem.game, problem.analysis.transient);
   WritePolicyCsv(uniform, dir.path() / "p.csv");

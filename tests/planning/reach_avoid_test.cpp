@@ -67,7 +67,7 @@ TEST(ReachAvoid, DeadEndsOutsideTheAvoidSet) {
 }
 
 TEST(ReachAvoid, PaperMapHasNoDeadEndsBeyondTheAvoidSet) {
-  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent");
   for (int s : problem.analysis.absorbing) {
     if (problem.analysis.state_class[s] == StateClass::kDeadEnd) {
       EXPECT_TRUE(problem.game.IsAvoid(s)) << s;

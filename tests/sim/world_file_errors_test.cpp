@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 #include "tests/fixture.h"
 
 namespace hush {

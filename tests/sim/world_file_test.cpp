@@ -1,8 +1,7 @@
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 #include <gtest/gtest.h>
 
-#include "abstraction/grid_abstraction.h"
 #include "tests/fixture.h"
 
 namespace hush {
@@ -17,12 +16,12 @@ grid:
   slip: 0.05
 )";
 
-// Loads `text` (and builds its game); returns the error message or "".
+// Parses `text`; returns the error message or "".
 std::string ErrorOf(const std::string& text) {
   testing::TempDir dir;
   const auto path = dir.Write("world.yaml", text);
   try {
-    BuildGridProblem(LoadWorld(path));
+    LoadWorld(path);
   } catch (const WorldError& e) {
     return std::string(e.what()).substr(e.file().string().size());
   }
@@ -44,13 +43,6 @@ TEST(WorldSpec, ParsesTheLayout) {
   EXPECT_EQ(ErrorOf(kGood), "");
 }
 
-TEST(WorldSpec, ShippedWorldsLoad) {
-  for (const char* name : {"paper_two_agent", "paper_three_agent"}) {
-    const GridProblem problem = testing::LoadProblem(name);
-    EXPECT_GE(problem.game.num_agents(), 2);
-  }
-}
-
 TEST(WorldSpec, UnknownKeyNamesLineAndKey) {
   std::string text = kGood;
   text += "synthesis:\n  betta: 0.4\n";
@@ -63,28 +55,6 @@ TEST(WorldSpec, UnknownKeyNamesLineAndKey) {
 TEST(WorldSpec, MissingGoal) {
   EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 . .\n    . . S2\n    . G1 .\n"),
             ":2: grid.layout: agent 2 has no goal G2");
-}
-
-TEST(WorldSpec, StartInAMountain) {
-  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . M .\n    . . .\n  agents:\n"
-                    "    - {start: [0, 1], goal: [1, 1]}\n"),
-            ":6: agent 1 starts in a mountain");
-  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    . W .\n    . . .\n  agents:\n"
-                    "    - {start: [0, 0], goal: [0, 1]}\n"),
-            ":6: agent 1 has its goal in water");
-  EXPECT_EQ(
-      ErrorOf("grid:\n  layout: |\n    . . .\n  agents:\n    - {start: [0, 0], goal: [3, 1]}\n"),
-      ":5: grid.agents[1].goal [3, 1] is outside the 1 x 3 grid");
-}
-
-TEST(WorldSpec, StartWalledInByMountains) {
-  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 M  G2\n    M  .  .\n    G1 .  S2\n"),
-            ":5: agent 1's goal is unreachable from its start (mountains and water block it)");
-}
-
-TEST(WorldSpec, GoalUnreachableBehindWater) {
-  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 W  G1\n    W  W  .\n    G2 .  S2\n"),
-            ":3: agent 1's goal is unreachable from its start (mountains and water block it)");
 }
 
 TEST(WorldSpec, BadProbability) {
@@ -105,8 +75,6 @@ TEST(WorldSpec, OtherMistakes) {
             ":3: YAML syntax error:");
   EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 G2 S2 G1\n  collision: swap\n"),
             ":4: grid.collision must be one of adjacent, same_cell, not `swap`");
-  EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 G1G2 S2\n"),
-            ":3: agent 2 has the same goal as agent 1");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "sim/world_spec.h"
+#include "sim/world_file.h"
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/exceptions.h>
