@@ -130,7 +130,8 @@ double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
   return EstimatePeakBytes(DimensionsOf(world.grid), synthesis);
 }
 
-GridAbstraction BuildGridAbstraction(const WorldSpec& world, const GridAbstractionOptions& options) {
+GridAbstraction BuildGridAbstraction(const WorldSpec& world,
+                                     const GridAbstractionOptions& options) {
   const GridSpec& grid = world.grid;
   const auto& file = world.source;
   GridMap map = MapOf(grid);
@@ -169,8 +170,9 @@ GridAbstraction BuildGridAbstraction(const WorldSpec& world, const GridAbstracti
                      "at most " + std::to_string(limits::kAgents) + " agents are supported");
   }
   CheckGameSize(world, options);
-  const CollisionRule rule =
-      grid.collision == CollisionSetting::kAdjacent ? CollisionRule::kAdjacent : CollisionRule::kSameCell;
+  const CollisionRule rule = grid.collision == CollisionSetting::kAdjacent
+                                 ? CollisionRule::kAdjacent
+                                 : CollisionRule::kSameCell;
   MarkovGame game = MakeGridGame(map, agents, grid.slip, rule);
   ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
   if (game.IsAvoid(game.initial_state())) {
@@ -180,7 +182,8 @@ GridAbstraction BuildGridAbstraction(const WorldSpec& world, const GridAbstracti
     throw WorldError(file, grid.layout_line,
                      "no joint policy can bring all agents to their goals without a collision");
   }
-  return GridAbstraction{std::move(map), std::move(agents), rule, std::move(game), std::move(analysis)};
+  return GridAbstraction{std::move(map), std::move(agents), rule, std::move(game),
+                         std::move(analysis)};
 }
 
 }  // namespace hush

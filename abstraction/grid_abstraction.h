@@ -36,6 +36,7 @@ double EstimateSynthesisBytes(const WorldSpec& world, int threads = 0);
 
 // Throws WorldError naming the world file and line of what is inconsistent,
 // and of a game too large for the memory limit or for 32-bit indices.
-GridAbstraction BuildGridAbstraction(const WorldSpec& world, const GridAbstractionOptions& options = {});
+GridAbstraction BuildGridAbstraction(const WorldSpec& world,
+                                     const GridAbstractionOptions& options = {});
 
 }  // namespace hush

@@ -16,7 +16,8 @@
 namespace hush {
 namespace {
 
-MaxReachAvoid SolveOptimum(const GridAbstraction& problem, const TransientTables& tables, int threads) {
+MaxReachAvoid SolveOptimum(const GridAbstraction& problem, const TransientTables& tables,
+                           int threads) {
   const MarkovGame& game = problem.game;
   spdlog::info("{} agents, {} joint states ({} transient), {} joint actions", game.num_agents(),
                game.num_joint_states(), problem.analysis.transient.size(),

@@ -56,8 +56,9 @@ double ExactObjective(const GridAbstraction& problem, const std::vector<double>&
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: solver_agreement WORLD [ITERATIONS] [--traces | --traces-only] "
-                         "[--from K] [--ipopt-tol T]\n");
+    std::fprintf(stderr,
+                 "usage: solver_agreement WORLD [ITERATIONS] [--traces | --traces-only] "
+                 "[--from K] [--ipopt-tol T]\n");
     return 2;
   }
   const int iterations = argc > 2 ? std::atoi(argv[2]) : 10;

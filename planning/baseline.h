@@ -28,8 +28,8 @@ struct ValueIterationOptions {
 };
 
 struct MaxReachAvoid {
-  std::vector<double> value;  // per transient slot: max reach-avoid probability
-  double initial_value = 0.0; // at the initial state
+  std::vector<double> value;   // per transient slot: max reach-avoid probability
+  double initial_value = 0.0;  // at the initial state
   int sweeps = 0;
 };
 

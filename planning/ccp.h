@@ -57,7 +57,7 @@ struct CcpIterate {
 };
 
 struct MinDependencyResult {
-  bool ok = false;             // false: a subproblem failed (see trace and failure)
+  bool ok = false;  // false: a subproblem failed (see trace and failure)
   std::string failure;
   std::vector<double> policy;  // dense pi over transient slots (j * |A| + a)
   std::vector<double> visits;  // y_j of transient slots

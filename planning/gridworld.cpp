@@ -87,8 +87,8 @@ MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents
       for (int j = i + 1; j < n; ++j) {
         const int dr = std::abs(cell[i] / map.cols - cell[j] / map.cols);
         const int dc = std::abs(cell[i] % map.cols - cell[j] % map.cols);
-        collision = collision || cell[i] == cell[j] ||
-                    (rule == CollisionRule::kAdjacent && dr + dc == 1);
+        collision =
+            collision || cell[i] == cell[j] || (rule == CollisionRule::kAdjacent && dr + dc == 1);
       }
     }
     if (collision) {

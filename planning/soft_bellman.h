@@ -35,8 +35,8 @@ struct SoftBellmanOptions {
   // this times the expected length, so 1e-11 keeps it below 1e-9 for l < 100.
   double residual_tolerance = 1e-11;
   int max_newton_steps = 200;
-  double divergence_value = 1e9;      // |V| above this: the program is unbounded
-  int threads = 0;                    // 0: all hardware threads
+  double divergence_value = 1e9;  // |V| above this: the program is unbounded
+  int threads = 0;                // 0: all hardware threads
 };
 
 namespace internal {

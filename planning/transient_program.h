@@ -18,9 +18,9 @@ namespace hush {
 // Per (transient slot j, joint action a) tables of a game, layout j * |A| + a.
 struct TransientTables {
   int num_actions = 0;
-  std::vector<double> target_probability;   // P(s_{t+1} in T | s_j, a)
-  std::vector<double> step_length;          // 1 + P(s_{t+1} in T u D' | s_j, a)
-  std::vector<double> transition_entropy;   // H(T(s_j, a, .)) = sum_i H(T^i), nats
+  std::vector<double> target_probability;  // P(s_{t+1} in T | s_j, a)
+  std::vector<double> step_length;         // 1 + P(s_{t+1} in T u D' | s_j, a)
+  std::vector<double> transition_entropy;  // H(T(s_j, a, .)) = sum_i H(T^i), nats
 };
 
 TransientTables BuildTransientTables(const MarkovGame& game, const ReachAvoidAnalysis& analysis);
