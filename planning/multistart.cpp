@@ -5,19 +5,12 @@
 #include <cstdio>
 #include <limits>
 
+#include "base/random.h"
 #include "planning/internal/parallel.h"
 #include "planning/occupancy.h"
 
 namespace hush {
 namespace {
-
-// SplitMix64, for the random starts.
-std::uint64_t NextRandom(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 ProgramSolution StartFromPolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                 std::vector<double> policy) {
@@ -33,13 +26,13 @@ std::vector<double> RandomPolicy(const MarkovGame& game, const ReachAvoidAnalysi
                                  std::uint64_t seed) {
   const int actions = game.num_joint_actions();
   std::vector<double> policy(analysis.transient.size() * actions);
-  std::uint64_t state = seed;
+  RandomStream random(seed);
   for (size_t j = 0; j < analysis.transient.size(); ++j) {
     double sum = 0.0;
     for (int a = 0; a < actions; ++a) {
       // Sum of 4 uniforms, centred: close to a normal with variance 1/3.
       double noise = 0.0;
-      for (int k = 0; k < 4; ++k) noise += static_cast<double>(NextRandom(state) >> 11) * 0x1.0p-53;
+      for (int k = 0; k < 4; ++k) noise += random.Uniform();
       const double p = std::exp(2.0 * std::sqrt(3.0) * (noise - 2.0));
       policy[j * actions + a] = p;
       sum += p;
