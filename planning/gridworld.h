@@ -31,14 +31,35 @@ struct GridMap {
 
 // Which joint states count as collisions.
 enum class CollisionRule : std::uint8_t {
-  kSameCell,  // two agents in one cell
-  kAdjacent,  // two agents in one cell or in 4-neighbouring cells
+  kSameCell,        // two agents in one cell (the paper's rule)
+  kAdjacent,        // two agents in one cell or in 4-neighbouring cells
+  kCentreDistance,  // agents whose cell centres are closer than their discs plus a margin
+};
+
+// The collision rule of a grid game, with the geometry kCentreDistance needs:
+// agents i and j collide in a joint state when the distance between the
+// centres of their cells, sqrt((dr * cell_height)^2 + (dc * cell_width)^2),
+// is below radius[i] + radius[j] + min_separation: robots at rest on those
+// centres would touch or violate the physics' minimum separation. Same cell
+// always collides then; adjacent cells when the threshold exceeds the cell size.
+// Swaps (two agents exchanging cells in one step) are transitions, not
+// states: no rule here sees them.
+struct CollisionModel {
+  CollisionRule rule = CollisionRule::kSameCell;
+  double cell_width = 1.0;          // m, kCentreDistance only: extent of a column
+  double cell_height = 1.0;         // m, kCentreDistance only: extent of a row
+  std::vector<double> radius = {};  // m, kCentreDistance only: one disc radius per agent
+  double min_separation = 0.0;      // m, kCentreDistance only: required surface gap
 };
 
 struct GridAgent {
   GridCell start;
   GridCell goal;
 };
+
+// The destination of local `action` from `cell` (row * cols + col), or -1
+// when the move leaves the map or enters a mountain; kStay gives `cell`.
+int GridDestination(const GridMap& map, int cell, int action);
 
 // The local MDP of one agent on `map`. From a cell the valid moves are the
 // actions whose destination is on the map and not a mountain (stay is always
@@ -50,8 +71,18 @@ struct GridAgent {
 LocalMdp MakeGridMdp(const GridMap& map, double slip);
 
 // The reach-avoid game: target = every agent at its goal; avoid = collision
-// under `rule` or any agent in water.
+// under `rule` or any agent in water. Every agent moves by MakeGridMdp(map,
+// slip). Throws std::invalid_argument for kCentreDistance (it needs the
+// geometry of CollisionModel: use the overload below).
 MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents, double slip,
                         CollisionRule rule);
+
+// The same game with prebuilt local MDPs (one per agent, map.rows * map.cols
+// states each, e.g. calibrated from a simulator) and any collision model.
+// Throws std::invalid_argument when the MDP count or sizes do not match, or a
+// kCentreDistance model lacks a finite, non-negative radius per agent, positive
+// cell sizes or a finite, non-negative min_separation.
+MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents,
+                        std::vector<LocalMdp> local_mdps, const CollisionModel& collision);
 
 }  // namespace hush

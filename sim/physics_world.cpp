@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -201,6 +202,7 @@ struct PhysicsWorld::Impl : public b2ContactListener {
   int robots_in_water = 0;              // entries of in_water that are set
   std::vector<std::uint8_t> too_close;  // per robot pair (i * n + j, i < j)
   std::vector<double> close_distance2;  // per pair: (r_i + r_j + min_separation)^2, m^2
+  std::vector<double> least_distance2;  // per pair: smallest squared centre distance, m^2
 };
 
 PhysicsWorld::Impl::Impl(const PhysicsSpec& physics_spec)
@@ -212,10 +214,13 @@ PhysicsWorld::Impl::Impl(const PhysicsSpec& physics_spec)
   in_water.assign(pairs, 0);
   too_close.assign(spec.robots.size() * spec.robots.size(), 0);
   close_distance2.assign(too_close.size(), 0.0);
+  least_distance2.assign(too_close.size(), 0.0);
   for (int i = 0; i < robot_count; ++i) {
     for (int j = i + 1; j < robot_count; ++j) {
       const double reach = spec.robots[i].radius + spec.robots[j].radius + spec.min_separation;
       close_distance2[PairIndex(i, j)] = reach * reach;
+      const Vec2 apart = spec.robots[i].start - spec.robots[j].start;
+      least_distance2[PairIndex(i, j)] = Dot(apart, apart);
     }
   }
   world.SetContactListener(this);
@@ -321,14 +326,17 @@ void PhysicsWorld::Impl::EndContact(b2Contact* contact) {
 }
 
 void PhysicsWorld::Impl::CheckSeparations() {
-  if (spec.min_separation <= 0.0) return;
+  const bool check = spec.min_separation > 0.0;
   for (int i = 0; i < robot_count; ++i) {
     const b2Vec2 ci = robots[i]->GetPosition();
     for (int j = i + 1; j < robot_count; ++j) {
       // Squared centre distances against the precomputed threshold: no root.
       const b2Vec2 cj = robots[j]->GetPosition();
-      const double dx = ci.x - cj.x, dy = ci.y - cj.y;
-      const bool close = dx * dx + dy * dy < close_distance2[PairIndex(i, j)];
+      const double dx = ci.x - cj.x, dy = ci.y - cj.y, distance2 = dx * dx + dy * dy;
+      double& least = least_distance2[PairIndex(i, j)];
+      least = std::min(least, distance2);
+      if (!check) continue;
+      const bool close = distance2 < close_distance2[PairIndex(i, j)];
       std::uint8_t& was_close = too_close[PairIndex(i, j)];
       if (close && !was_close) {
         events.push_back({EventKind::kSeparation, static_cast<double>(steps) * dt, steps,
@@ -402,6 +410,18 @@ std::int64_t PhysicsWorld::step_count() const { return impl_->steps; }
 double PhysicsWorld::step_duration() const { return impl_->dt; }
 double PhysicsWorld::time() const { return static_cast<double>(impl_->steps) * impl_->dt; }
 const std::vector<PhysicsEvent>& PhysicsWorld::events() const { return impl_->events; }
+
+double PhysicsWorld::ClosestGap() const {
+  double gap = std::numeric_limits<double>::infinity();
+  const int n = impl_->robot_count;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double reach = impl_->spec.robots[i].radius + impl_->spec.robots[j].radius;
+      gap = std::min(gap, std::sqrt(impl_->least_distance2[impl_->PairIndex(i, j)]) - reach);
+    }
+  }
+  return gap;
+}
 
 bool PhysicsWorld::MountainBetween(Vec2 a, Vec2 b) const {
   const b2Vec2 from = ToB2(a), to = ToB2(b);

@@ -113,6 +113,11 @@ class PhysicsWorld {
   // Every event so far, in the order found.
   const std::vector<PhysicsEvent>& events() const;
 
+  // The smallest surface gap |c_a - c_b| - r_a - r_b of any robot pair, at
+  // the start or after any step so far (m; below 0 while discs overlap,
+  // +infinity with fewer than two robots).
+  double ClosestGap() const;
+
   // Whether the segment from a to b meets a mountain (a Box2D ray cast; water,
   // walls and robots do not count). False when a and b coincide.
   bool MountainBetween(Vec2 a, Vec2 b) const;

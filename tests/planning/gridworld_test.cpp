@@ -87,5 +87,82 @@ TEST(GridGame, AdjacentRuleAddsNeighbourCollisions) {
   EXPECT_TRUE(adjacent.IsAvoid(adjacent.EncodeState(neighbours)));
 }
 
+TEST(GridGame, CentreDistanceRuleFollowsTheDiscs) {
+  // 3 x 3 open grid of 1 m x 2 m cells (width x height); agents of radius
+  // 0.3 and 0.45 m, 0.3 m margin: threshold 1.05 m. A column neighbour is
+  // 1 m away (collides), a row neighbour 2 m (does not), a diagonal sqrt(5).
+  const GridMap map{3, 3, std::vector<Terrain>(9, Terrain::kFree)};
+  const std::vector<GridAgent> agents = {{{0, 0}, {2, 2}}, {{2, 2}, {0, 0}}};
+  const CollisionModel model{.rule = CollisionRule::kCentreDistance,
+                             .cell_width = 1.0,
+                             .cell_height = 2.0,
+                             .radius = {0.3, 0.45},
+                             .min_separation = 0.3};
+  const MarkovGame game =
+      MakeGridGame(map, agents, {MakeGridMdp(map, 0.1), MakeGridMdp(map, 0.1)}, model);
+  auto cause = [&](int a, int b) {
+    const int locals[2] = {a, b};
+    return game.avoid_cause(game.EncodeState(locals));
+  };
+  EXPECT_EQ(cause(4, 4), AvoidCause::kCollision);  // same cell
+  EXPECT_EQ(cause(4, 5), AvoidCause::kCollision);  // next column, 1 m
+  EXPECT_EQ(cause(4, 3), AvoidCause::kCollision);
+  EXPECT_EQ(cause(4, 1), AvoidCause::kNone);  // next row, 2 m
+  EXPECT_EQ(cause(4, 8), AvoidCause::kNone);  // diagonal
+  // A smaller margin keeps only the same cell: 0.3 + 0.45 + 0.2 = 0.95 m < 1 m.
+  CollisionModel narrow = model;
+  narrow.min_separation = 0.2;
+  const MarkovGame loose =
+      MakeGridGame(map, agents, {MakeGridMdp(map, 0.1), MakeGridMdp(map, 0.1)}, narrow);
+  const int next_column[2] = {4, 5};
+  EXPECT_FALSE(loose.IsAvoid(loose.EncodeState(next_column)));
+  const int same_cell[2] = {4, 4};
+  EXPECT_TRUE(loose.IsAvoid(loose.EncodeState(same_cell)));
+}
+
+TEST(GridGame, CentreDistanceRuleNeedsItsGeometry) {
+  const GridMap map{1, 3, std::vector<Terrain>(3, Terrain::kFree)};
+  const std::vector<GridAgent> agents = {{{0, 0}, {0, 2}}, {{0, 2}, {0, 0}}};
+  EXPECT_THROW(MakeGridGame(map, agents, 0.1, CollisionRule::kCentreDistance),
+               std::invalid_argument);
+  const LocalMdp mdp = MakeGridMdp(map, 0.1);
+  CollisionModel model{.rule = CollisionRule::kCentreDistance, .radius = {0.25}};
+  EXPECT_THROW(MakeGridGame(map, agents, {mdp, mdp}, model), std::invalid_argument);
+  model.radius = {0.25, 0.25};
+  model.cell_width = 0.0;
+  EXPECT_THROW(MakeGridGame(map, agents, {mdp, mdp}, model), std::invalid_argument);
+  EXPECT_THROW(MakeGridGame(map, agents, {mdp}, CollisionModel{}), std::invalid_argument);
+  const LocalMdp small = MakeGridMdp(GridMap{1, 2, std::vector<Terrain>(2, Terrain::kFree)}, 0.1);
+  EXPECT_THROW(MakeGridGame(map, agents, {mdp, small}, CollisionModel{}), std::invalid_argument);
+}
+
+TEST(GridGame, PrebuiltMdpsGiveTheSameGameAsTheSlip) {
+  const GridProblem problem = testing::LoadProblem("paper_two_agent");
+  const LocalMdp local = MakeGridMdp(problem.map, 0.05);
+  for (CollisionRule rule : {CollisionRule::kSameCell, CollisionRule::kAdjacent}) {
+    const MarkovGame a = MakeGridGame(problem.map, problem.agents, 0.05, rule);
+    const MarkovGame b =
+        MakeGridGame(problem.map, problem.agents, {local, local}, CollisionModel{.rule = rule});
+    ASSERT_EQ(a.num_joint_states(), b.num_joint_states());
+    EXPECT_EQ(a.initial_state(), b.initial_state());
+    for (int s = 0; s < a.num_joint_states(); ++s) {
+      ASSERT_EQ(a.IsTarget(s), b.IsTarget(s)) << s;
+      ASSERT_EQ(a.avoid_cause(s), b.avoid_cause(s)) << s;
+    }
+  }
+}
+
+TEST(GridDestination, MovesStayOnTheMapAndOffMountains) {
+  // Paper map: (3, 2) has mountains above and below; (3, 0) is on the left edge.
+  const GridMap map = PaperMap();
+  EXPECT_EQ(GridDestination(map, 3 * 5 + 2, kRight), 3 * 5 + 3);
+  EXPECT_EQ(GridDestination(map, 3 * 5 + 2, kUp), -1);
+  EXPECT_EQ(GridDestination(map, 3 * 5 + 2, kDown), -1);
+  EXPECT_EQ(GridDestination(map, 3 * 5 + 2, kStay), 3 * 5 + 2);
+  EXPECT_EQ(GridDestination(map, 3 * 5 + 0, kLeft), -1);
+  EXPECT_EQ(GridDestination(map, 3 * 5 + 0, kUp), 2 * 5 + 0);
+  EXPECT_EQ(GridDestination(map, 0 * 5 + 4, kUp), -1);
+}
+
 }  // namespace
 }  // namespace hush

@@ -223,6 +223,22 @@ TEST(PhysicsWorld, ClosePassIsASeparationViolationNotAContact) {
   EXPECT_NEAR(world.Position(RobotId{1}).y, 5.55, 1e-5);
 }
 
+TEST(PhysicsWorld, ClosestGapIsTheSmallestGapAfterAnyStep) {
+  // The close pass again, with min_separation off: the gap is tracked anyway.
+  PhysicsSpec spec = OpenWorld();
+  spec.robots = {Robot("a", {2, 5}), Robot("b", {8, 5.55}), Robot("c", {5, 9})};
+  PhysicsWorld world(spec);
+  EXPECT_NEAR(world.ClosestGap(), Distance({5, 9}, {8, 5.55}) - 2 * kRadius, 1e-12);
+  double min_gap = INFINITY;
+  Drive(world, {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 0.0}}, 6.0, [&] {
+    min_gap = std::min(
+        min_gap, Distance(world.Position(RobotId{0}), world.Position(RobotId{1})) - 2 * kRadius);
+  });
+  EXPECT_NEAR(world.ClosestGap(), min_gap, 1e-6);
+  EXPECT_NEAR(world.ClosestGap(), 0.05, 0.02);
+  EXPECT_EQ(PhysicsWorld(OpenWorld()).ClosestGap(), INFINITY);
+}
+
 TEST(PhysicsWorld, PassWiderThanMinSeparationIsNoEvent) {
   PhysicsSpec spec = OpenWorld();
   spec.min_separation = 0.04;
