@@ -1,0 +1,70 @@
+#include "abstraction/cell_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace hush {
+namespace {
+
+// Distance (m) from a point to an axis-aligned rectangle; 0 inside.
+double DistanceToBox(const Box& box, Vec2 point) {
+  const double dx = std::max({box.min.x - point.x, 0.0, point.x - box.max.x});
+  const double dy = std::max({box.min.y - point.y, 0.0, point.y - box.max.y});
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+}  // namespace
+
+int CellGrid::CellOf(Vec2 point) const {
+  const double col = std::floor((point.x - bounds.min.x) / cell_width());
+  const double row = std::floor((bounds.max.y - point.y) / cell_height());
+  const int c = static_cast<int>(std::clamp(col, 0.0, static_cast<double>(cols - 1)));
+  const int r = static_cast<int>(std::clamp(row, 0.0, static_cast<double>(rows - 1)));
+  return r * cols + c;
+}
+
+Vec2 CellGrid::Centre(int cell) const {
+  const int r = cell / cols, c = cell % cols;
+  return {bounds.min.x + (c + 0.5) * cell_width(), bounds.max.y - (r + 0.5) * cell_height()};
+}
+
+Box CellGrid::CellBox(int cell) const {
+  const int r = cell / cols, c = cell % cols;
+  const double w = cell_width(), h = cell_height();
+  return {{bounds.min.x + c * w, bounds.max.y - (r + 1) * h},
+          {bounds.min.x + (c + 1) * w, bounds.max.y - r * h}};
+}
+
+void CheckCellGrid(const CellGrid& grid) {
+  if (auto problem = ValidateBox(grid.bounds)) {
+    throw std::invalid_argument("cell grid bounds: " + *problem);
+  }
+  if (grid.rows < 1 || grid.cols < 1) {
+    throw std::invalid_argument("cell grid: rows and cols must be >= 1");
+  }
+}
+
+int ObservedCell(const CellGrid& grid, const GridMap& map, Vec2 pose) {
+  const int cell = grid.CellOf(pose);
+  if (map.terrain[cell] != Terrain::kMountain) return cell;
+  const int row = cell / grid.cols, col = cell % grid.cols;
+  int best = cell;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int r = row - 1; r <= row + 1; ++r) {
+    for (int c = col - 1; c <= col + 1; ++c) {
+      if (r < 0 || r >= grid.rows || c < 0 || c >= grid.cols) continue;
+      const int next = r * grid.cols + c;
+      if (map.terrain[next] == Terrain::kMountain) continue;
+      const double distance = DistanceToBox(grid.CellBox(next), pose);
+      if (distance < best_distance) {
+        best = next;
+        best_distance = distance;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace hush
