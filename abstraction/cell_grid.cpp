@@ -6,16 +6,6 @@
 #include <stdexcept>
 
 namespace hush {
-namespace {
-
-// Distance (m) from a point to an axis-aligned rectangle; 0 inside.
-double DistanceToBox(const Box& box, Vec2 point) {
-  const double dx = std::max({box.min.x - point.x, 0.0, point.x - box.max.x});
-  const double dy = std::max({box.min.y - point.y, 0.0, point.y - box.max.y});
-  return std::sqrt(dx * dx + dy * dy);
-}
-
-}  // namespace
 
 int CellGrid::CellOf(Vec2 point) const {
   const double col = std::floor((point.x - bounds.min.x) / cell_width());
@@ -46,18 +36,17 @@ void CheckCellGrid(const CellGrid& grid) {
   }
 }
 
-int ObservedCell(const CellGrid& grid, const GridMap& map, Vec2 pose) {
-  const int cell = grid.CellOf(pose);
-  if (map.terrain[cell] != Terrain::kMountain) return cell;
+int NearestAround(const CellGrid& grid, const GridMap& map, int cell, Vec2 point,
+                  bool (*accept)(Terrain)) {
   const int row = cell / grid.cols, col = cell % grid.cols;
-  int best = cell;
+  int best = -1;
   double best_distance = std::numeric_limits<double>::infinity();
-  for (int r = row - 1; r <= row + 1; ++r) {
-    for (int c = col - 1; c <= col + 1; ++c) {
-      if (r < 0 || r >= grid.rows || c < 0 || c >= grid.cols) continue;
+  for (int r = std::max(0, row - 1); r <= std::min(grid.rows - 1, row + 1); ++r) {
+    for (int c = std::max(0, col - 1); c <= std::min(grid.cols - 1, col + 1); ++c) {
       const int next = r * grid.cols + c;
-      if (map.terrain[next] == Terrain::kMountain) continue;
-      const double distance = DistanceToBox(grid.CellBox(next), pose);
+      if (next == cell || !accept(map.terrain[next])) continue;
+      // `point` lies outside the neighbour: its boundary distance is its distance.
+      const double distance = BoundaryDistance(grid.CellBox(next), point);
       if (distance < best_distance) {
         best = next;
         best_distance = distance;
@@ -65,6 +54,14 @@ int ObservedCell(const CellGrid& grid, const GridMap& map, Vec2 pose) {
     }
   }
   return best;
+}
+
+int ObservedCell(const CellGrid& grid, const GridMap& map, Vec2 pose) {
+  const int cell = grid.CellOf(pose);
+  if (map.terrain[cell] != Terrain::kMountain) return cell;
+  const int other =
+      NearestAround(grid, map, cell, pose, [](Terrain t) { return t != Terrain::kMountain; });
+  return other >= 0 ? other : cell;
 }
 
 }  // namespace hush

@@ -31,6 +31,12 @@ struct CellGrid {
 // (ValidateBox) or rows or cols is below 1.
 void CheckCellGrid(const CellGrid& grid);
 
+// Among the (up to 8) cells around `cell` whose terrain `accept` approves,
+// the one whose rectangle is nearest to `point` (ties: the lower index);
+// -1 when there is none.
+int NearestAround(const CellGrid& grid, const GridMap& map, int cell, Vec2 point,
+                  bool (*accept)(Terrain));
+
 // The cell a robot at `pose` observes itself in: grid.CellOf(pose), except
 // that a robot whose centre lies in a cell classified as a mountain (possible
 // when a mountain covers most but not all of a cell) observes the

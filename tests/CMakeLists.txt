@@ -63,6 +63,8 @@ hush_test(episode_record_test SOURCES sim/episode_record_test.cpp LIBS hush_sim)
 hush_test(cell_grid_test SOURCES abstraction/cell_grid_test.cpp LIBS hush_abstraction hush_sim)
 hush_test(cell_classification_test SOURCES abstraction/cell_classification_test.cpp
           LIBS hush_abstraction hush_sim)
+hush_test(slip_calibration_test SOURCES abstraction/slip_calibration_test.cpp
+          LIBS hush_abstraction hush_sim)
 
 hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI)
 hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)
