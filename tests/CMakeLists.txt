@@ -65,6 +65,7 @@ hush_test(cell_classification_test SOURCES abstraction/cell_classification_test.
           LIBS hush_abstraction hush_sim)
 hush_test(slip_calibration_test SOURCES abstraction/slip_calibration_test.cpp
           LIBS hush_abstraction hush_sim)
+hush_test(closed_loop_test SOURCES abstraction/closed_loop_test.cpp LIBS hush_abstraction hush_sim)
 
 hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI)
 hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)

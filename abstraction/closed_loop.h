@@ -1,0 +1,152 @@
+// The physics closed loop: episodes of a joint policy executed by robots in
+// Box2D. Each robot is its own agent running the shared policy; the decision
+// at each epoch is planning's ImaginaryPlay::Step (Algorithms 1 and 2), the
+// motion is sim's waypoint controllers and RunEpoch.
+//
+// One decision epoch:
+//  1. every robot observes its cell from its pose (ObservedCell);
+//  2. success when the observed joint state is in the game's target set (all
+//     robots in their goal cells at once, judged at epoch boundaries);
+//     stuck when it has not changed for `stuck_epochs` epochs in a row;
+//     timeout after `max_epochs` epochs;
+//  3. the episode's CommChannel (link_model.h) gives every pair's link; the
+//     team's link is up when all pairs are;
+//  4. ImaginaryPlay::Step gives every robot's local action: the agreed joint
+//     action with the link up, each robot's own imagined one otherwise;
+//  5. each robot's waypoint is the centre of its action's destination cell
+//     (stay: the centre of its current cell). An invalid action (off the map
+//     or into a mountain) is executed as a valid one drawn uniformly from the
+//     robot's own stream: the meaning MakeGridMdp and CalibrateSlip give it;
+//  6. RunEpoch steps the physics for one epoch (disturbances on).
+// Failure when the epoch brought physics events (PhysicsWorld): robot
+// contact, water entry, or separation below the minimum distance. An epoch
+// with several counts as the most severe, contact before water before
+// separation, since a head-on approach passes below min_separation just
+// before the discs touch.
+//
+// Random streams of episode e with N robots, under the options' seed: the
+// team (link draws and the agreed joint action) RandomStream::For(seed,
+// e (2N + 1)); robot i's decisions (imagined actions, invalid-action draws)
+// For(seed, e (2N + 1) + 1 + i); robot i's disturbances For(seed, e (2N + 1)
+// + 1 + N + i). Episodes are independent, so results do not depend on the
+// thread count.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+#include "abstraction/cell_grid.h"
+#include "abstraction/link_model.h"
+#include "planning/gridworld.h"
+#include "planning/imaginary_play.h"
+#include "planning/markov_game.h"
+#include "planning/policy.h"
+#include "planning/reach_avoid.h"
+#include "planning/samplers.h"
+#include "sim/episode_record.h"
+#include "sim/physics_world.h"
+
+namespace hush {
+
+struct ClosedLoopOptions {
+  long long episodes = 1000;    // episodes of an Estimate
+  int max_epochs = 200;         // decision epochs before an episode is a timeout
+  int stuck_epochs = 20;        // unchanged joint cell state for this many epochs: stuck (0: off)
+  double epoch_duration = 0.0;  // s per decision epoch; 0: DecisionEpoch(grid, physics)
+  std::uint64_t seed = 1;       // names the episodes' random streams (header comment)
+  int threads = 0;              // 0: all hardware threads; results do not depend on it
+  BelievedEnd believed_end = BelievedEnd::kResample;  // see planning/imaginary_play.h
+  int frame_every = 1;  // recording: a pose frame every k-th physics step
+};
+
+enum class ClosedLoopOutcome : std::uint8_t {
+  kSuccess,
+  kContact,     // robot discs touched
+  kSeparation,  // a surface gap fell below the world's min_separation
+  kWater,       // a robot's centre entered water
+  kStuck,       // no change of the joint cell state for stuck_epochs epochs
+  kTimeout,     // max_epochs epochs without an end
+};
+const char* ToString(ClosedLoopOutcome outcome);
+
+struct ClosedLoopEpisode {
+  ClosedLoopOutcome outcome = ClosedLoopOutcome::kTimeout;
+  int epochs = 0;       // decision epochs run
+  double time = 0.0;    // s of physics
+  int contacts = 0;     // robot contact events
+  int separations = 0;  // separation events
+  // Smallest surface gap of any pair during the episode (m; +infinity with one robot).
+  double closest_gap = std::numeric_limits<double>::infinity();
+  // A contact failure in an epoch whose grid step swapped the touching pair
+  // (each robot's destination was the other's cell): the grid's state-based
+  // collision rules do not see it.
+  bool swap_contact = false;
+};
+
+// Summary of a per-episode quantity.
+struct Distribution {
+  double mean = 0.0;
+  double min = 0.0;
+  double q05 = 0.0;  // quantiles, linear interpolation between order statistics
+  double q25 = 0.0;
+  double median = 0.0;
+  double q75 = 0.0;
+  double q95 = 0.0;
+  double max = 0.0;
+};
+
+struct ClosedLoopStatistics {
+  long long episodes = 0;
+  long long successes = 0;
+  double rate = 0.0;    // successes / episodes
+  double ci_low = 0.0;  // Wilson 95% interval (planning's WilsonInterval)
+  double ci_high = 0.0;
+  // Episodes by the cause that ended them.
+  long long contact = 0;
+  long long separation = 0;
+  long long water = 0;
+  long long stuck = 0;
+  long long timeout = 0;
+  long long swap_contacts = 0;           // contact failures during a grid swap (ClosedLoopEpisode)
+  double contacts_per_episode = 0.0;     // robot contact events
+  double separations_per_episode = 0.0;  // min-distance violations
+  Distribution closest_gap;              // m, per episode (+infinity with one robot)
+  double mean_time_to_goal = 0.0;        // s, over successes (0 without any)
+  double mean_epochs_to_goal = 0.0;      // epochs, over successes
+};
+
+class ClosedLoop {
+ public:
+  // The game's agents are the robots of `physics`, in order; its local states
+  // are the cells of `grid` (map: their classification) and its local actions
+  // the grid actions. Keeps references: all arguments must outlive it. Throws
+  // std::invalid_argument when the physics is invalid (PhysicsWorld), the
+  // sizes disagree, there are more than ImaginaryPlay::kMaxAgents robots, or a
+  // robot's start cell is not its agent's initial state in the game.
+  ClosedLoop(const PhysicsSpec& physics, const CellGrid& grid, const GridMap& map,
+             const MarkovGame& game, const ReachAvoidAnalysis& analysis, const Policy& policy);
+
+  // One episode, numbered `episode` (it names the random streams). Records
+  // into `record` when given: frames every options.frame_every steps, one
+  // EpochEntry per decision epoch (believed teammate positions: centres of
+  // the believed cells), and the events.
+  ClosedLoopEpisode RunEpisode(const LinkModel& link, const ClosedLoopOptions& options,
+                               std::uint64_t episode, EpisodeRecord* record = nullptr) const;
+
+  // options.episodes episodes 0, 1, ..., in parallel.
+  ClosedLoopStatistics Estimate(const LinkModel& link, const ClosedLoopOptions& options) const;
+
+ private:
+  const PhysicsSpec& physics_;
+  const CellGrid& grid_;
+  const GridMap& map_;
+  const MarkovGame& game_;
+  const ReachAvoidAnalysis& analysis_;
+  JointPolicySampler policy_;
+  LocalTransitionSampler transitions_;
+};
+
+// Statistics of a set of episodes (in order; the sums run in that order).
+ClosedLoopStatistics Summarize(const std::vector<ClosedLoopEpisode>& episodes);
+
+}  // namespace hush
