@@ -8,8 +8,6 @@
 //   ./build/bench/physics_bench [STEPS] [REPETITIONS] [--only a|b]
 // (--only runs one side, e.g. under valgrind --tool=callgrind to count
 // instructions, which the machine's load does not disturb.)
-#include <box2d/box2d.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bare_box2d.h"
 #include "sim/epoch.h"
 #include "sim/physics_world.h"
 
@@ -70,51 +69,15 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 // (a): the world built with Box2D's API directly. Returns steps per second.
 double BareBox2d(const PhysicsSpec& spec, int steps) {
-  b2World world(b2Vec2(0.0f, 0.0f));
-  b2BodyDef ground_def;
-  b2Body* ground = world.CreateBody(&ground_def);
-  const float thickness = 1.0f, w = 10.0f, h = 10.0f;
-  const float walls[4][4] = {{w / 2, -thickness / 2, w / 2 + thickness, thickness / 2},
-                             {w / 2, h + thickness / 2, w / 2 + thickness, thickness / 2},
-                             {-thickness / 2, h / 2, thickness / 2, h / 2},
-                             {w + thickness / 2, h / 2, thickness / 2, h / 2}};
-  for (const auto& wall : walls) {
-    b2PolygonShape box;
-    box.SetAsBox(wall[2], wall[3], b2Vec2(wall[0], wall[1]), 0.0f);
-    ground->CreateFixture(&box, 0.0f);
-  }
-  for (const TerrainSpec& terrain : spec.terrain) {
-    const Polygon& rock = std::get<Polygon>(terrain.shape);
-    b2Vec2 points[b2_maxPolygonVertices];
-    for (std::size_t k = 0; k < rock.vertices.size(); ++k) {
-      points[k].Set(static_cast<float>(rock.vertices[k].x), static_cast<float>(rock.vertices[k].y));
-    }
-    b2PolygonShape shape;
-    shape.Set(points, static_cast<int>(rock.vertices.size()));
-    ground->CreateFixture(&shape, 0.0f);
-  }
-  std::vector<b2Body*> robots;
-  for (const RobotSpec& robot : spec.robots) {
-    b2BodyDef body_def;
-    body_def.type = b2_dynamicBody;
-    body_def.position.Set(static_cast<float>(robot.start.x), static_cast<float>(robot.start.y));
-    body_def.fixedRotation = true;
-    body_def.allowSleep = false;
-    b2Body* body = world.CreateBody(&body_def);
-    b2CircleShape disc;
-    disc.m_radius = static_cast<float>(robot.radius);
-    body->CreateFixture(&disc, 1.0f);
-    robots.push_back(body);
-  }
+  BareBox2dWorld world(spec);
   // Constant velocity along each lane, reversed every lane length.
   const int lane_steps = static_cast<int>((kLaneEnd - kLaneStart) / kSpeed * kRate);
-  const float dt = static_cast<float>(1.0 / kRate);
   const auto start = std::chrono::steady_clock::now();
   for (int step = 0; step < steps; ++step) {
-    const float direction = (step / lane_steps) % 2 == 0 ? 1.0f : -1.0f;
-    robots[0]->SetLinearVelocity(b2Vec2(direction * kSpeed, 0.0f));
-    robots[1]->SetLinearVelocity(b2Vec2(-direction * kSpeed, 0.0f));
-    world.Step(dt, spec.velocity_iterations, spec.position_iterations);
+    const double direction = (step / lane_steps) % 2 == 0 ? 1.0 : -1.0;
+    world.SetVelocity(0, {direction * kSpeed, 0.0});
+    world.SetVelocity(1, {-direction * kSpeed, 0.0});
+    world.Step();
   }
   return steps / Seconds(start);
 }

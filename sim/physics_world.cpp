@@ -176,6 +176,13 @@ class MountainRayCast : public b2RayCastCallback {
 
 struct PhysicsWorld::Impl : public b2ContactListener {
   explicit Impl(const PhysicsSpec& physics_spec);
+  // Episode loops destroy one world and create the next: the storage of the
+  // last destroyed world (100 KB, mostly Box2D's stack allocator) is kept per
+  // thread for the next one, so that the allocator does not hand the heap top
+  // back to the kernel every episode (bench/RESULTS.md, closed_loop_bench).
+  static void* operator new(std::size_t size);
+  static void operator delete(void* storage, std::size_t size);
+
   void AddWalls(b2Body* ground);
   void AddTerrain(b2Body* ground);
   void AddRobots();
@@ -204,6 +211,30 @@ struct PhysicsWorld::Impl : public b2ContactListener {
   std::vector<double> close_distance2;  // per pair: (r_i + r_j + min_separation)^2, m^2
   std::vector<double> least_distance2;  // per pair: smallest squared centre distance, m^2
 };
+
+namespace {
+
+// One spare block of Impl storage per thread, freed with the thread.
+struct SpareStorage {
+  void* block = nullptr;
+  ~SpareStorage() { ::operator delete(block); }
+};
+thread_local SpareStorage spare_storage;
+
+}  // namespace
+
+void* PhysicsWorld::Impl::operator new(std::size_t size) {
+  if (void* block = std::exchange(spare_storage.block, nullptr)) return block;
+  return ::operator new(size);
+}
+
+void PhysicsWorld::Impl::operator delete(void* storage, std::size_t) {
+  if (spare_storage.block == nullptr) {
+    spare_storage.block = storage;
+  } else {
+    ::operator delete(storage);
+  }
+}
 
 PhysicsWorld::Impl::Impl(const PhysicsSpec& physics_spec)
     : spec(physics_spec),
