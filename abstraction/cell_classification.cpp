@@ -192,6 +192,16 @@ std::vector<GridAgent> AgentCells(const CellGrid& grid, const GridMap& map,
   return agents;
 }
 
+CollisionModel CentreDistanceCollisions(const CellGrid& grid, const PhysicsSpec& physics) {
+  CollisionModel model{.rule = CollisionRule::kCentreDistance,
+                       .cell_width = grid.cell_width(),
+                       .cell_height = grid.cell_height(),
+                       .radius = {},
+                       .min_separation = physics.min_separation};
+  for (const RobotSpec& robot : physics.robots) model.radius.push_back(robot.radius);
+  return model;
+}
+
 std::string FormatLayout(const GridMap& map, const std::vector<GridAgent>& agents) {
   const int cells = map.rows * map.cols;
   std::vector<std::string> tokens;

@@ -60,6 +60,12 @@ std::vector<GridAgent> AgentCells(const CellGrid& grid, const GridMap& map,
                                   const std::vector<RobotSpec>& robots,
                                   const std::vector<GoalRegion>& goals);
 
+// The grid collision model that punishes what the physics punishes:
+// kCentreDistance with the grid's cell sizes, each robot's radius and the
+// world's min_separation (planning/gridworld.h). Swaps stay unseen (see
+// ClosedLoopEpisode::swap_contact).
+CollisionModel CentreDistanceCollisions(const CellGrid& grid, const PhysicsSpec& physics);
+
 // The grid as the text a world file's `grid.layout` accepts (README "World
 // files"): one line per row, row 0 first, cells `.` free, `M` mountain, `W`
 // water, and a free cell holding starts or goals written as its markers

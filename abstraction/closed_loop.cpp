@@ -230,7 +230,7 @@ double Quantile(const std::vector<double>& sorted, double q) {
   const std::size_t below = static_cast<std::size_t>(std::floor(position));
   const std::size_t above = std::min(below + 1, sorted.size() - 1);
   const double weight = position - static_cast<double>(below);
-  if (weight == 0.0) return sorted[below];
+  if (weight == 0.0 || sorted[above] == sorted[below]) return sorted[below];  // also +infinity
   return sorted[below] + weight * (sorted[above] - sorted[below]);
 }
 

@@ -6,7 +6,8 @@
 // One decision epoch:
 //  1. every robot observes its cell from its pose (ObservedCell);
 //  2. success when the observed joint state is in the game's target set (all
-//     robots in their goal cells at once, judged at epoch boundaries);
+//     robots in their goal cells at once, judged at epoch boundaries; with
+//     MakeGridGame also not a collision under the game's rule);
 //     stuck when it has not changed for `stuck_epochs` epochs in a row;
 //     timeout after `max_epochs` epochs;
 //  3. the episode's CommChannel (link_model.h) gives every pair's link; the
@@ -18,6 +19,9 @@
 //     or into a mountain) is executed as a valid one drawn uniformly from the
 //     robot's own stream: the meaning MakeGridMdp and CalibrateSlip give it;
 //  6. RunEpoch steps the physics for one epoch (disturbances on).
+// The grid's avoid set does not end an episode: the physics does. (A robot
+// observed in a cell classified as water, its centre still dry, goes on; the
+// policy acts uniformly at such absorbing joint states.)
 // Failure when the epoch brought physics events (PhysicsWorld): robot
 // contact, water entry, or separation below the minimum distance. An epoch
 // with several counts as the most severe, contact before water before

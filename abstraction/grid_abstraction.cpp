@@ -11,9 +11,7 @@ GridMap MapOf(const GridSpec& grid) {
   map.rows = grid.rows;
   map.cols = grid.cols;
   for (char c : grid.terrain) {
-    map.terrain.push_back(c == 'M'   ? Terrain::kMountain
-                          : c == 'W' ? Terrain::kWater
-                                     : Terrain::kFree);
+    map.terrain.push_back(c == 'M' ? Terrain::kMountain : c == 'W' ? Terrain::kWater : Terrain::kFree);
   }
   return map;
 }
@@ -63,9 +61,8 @@ GridProblem BuildGridProblem(const WorldSpec& world) {
       throw WorldError(file, spec.goal_line, who + " has its goal in " + TerrainName(goal));
     }
     if (!Connected(map, agent.start, agent.goal)) {
-      throw WorldError(
-          file, spec.goal_line,
-          who + "'s goal is unreachable from its start (mountains and water block it)");
+      throw WorldError(file, spec.goal_line,
+                       who + "'s goal is unreachable from its start (mountains and water block it)");
     }
     for (size_t j = 0; j < i; ++j) {
       if (map.index(agents[j].start) == map.index(agent.start)) {
@@ -98,7 +95,8 @@ GridProblem BuildGridProblem(const WorldSpec& world) {
     throw WorldError(file, grid.layout_line,
                      "no joint policy can bring all agents to their goals without a collision");
   }
-  return GridProblem{std::move(map), std::move(agents), rule, std::move(game), std::move(analysis)};
+  return GridProblem{std::move(map), std::move(agents), rule, std::move(game),
+                     std::move(analysis)};
 }
 
 }  // namespace hush

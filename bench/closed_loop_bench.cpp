@@ -132,9 +132,7 @@ int Main(int argc, char** argv) {
   const std::vector<GridAgent> agents =
       AgentCells(grid, map, spec.robots, {Circle{At(1, 4), 0.3}, Circle{At(2, 0), 0.3}});
   const MarkovGame game = MakeGridGame(map, agents, {calibration.mdp, calibration.mdp},
-                                       {.rule = CollisionRule::kCentreDistance,
-                                        .radius = {0.25, 0.25},
-                                        .min_separation = spec.min_separation});
+                                       CentreDistanceCollisions(grid, spec));
   const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
   const TransientTables tables = BuildTransientTables(game, analysis);
   const Policy policy =

@@ -125,6 +125,22 @@ TEST(StartAndGoalCells, CentresOfRegionsAndChecksThatTheCellIsFree) {
   EXPECT_THROW(AgentCells(kGrid, map, {robot}, {}), std::invalid_argument);
 }
 
+TEST(CentreDistanceCollisions, TakesTheGeometryOfTheGridAndTheRobots) {
+  PhysicsSpec physics;
+  physics.min_separation = 0.15;
+  RobotSpec small, large;
+  small.radius = 0.2;
+  large.radius = 0.4;
+  physics.robots = {small, large};
+  const CellGrid grid{{{0, 0}, {6, 2}}, 2, 4};  // 1.5 m x 1 m cells
+  const CollisionModel model = CentreDistanceCollisions(grid, physics);
+  EXPECT_EQ(model.rule, CollisionRule::kCentreDistance);
+  EXPECT_DOUBLE_EQ(model.cell_width, 1.5);
+  EXPECT_DOUBLE_EQ(model.cell_height, 1.0);
+  EXPECT_EQ(model.radius, (std::vector<double>{0.2, 0.4}));
+  EXPECT_DOUBLE_EQ(model.min_separation, 0.15);
+}
+
 TEST(FormatLayout, RoundTripsAsAGridWorld) {
   // 3 x 4 cells of 1 m: a mountain, two water shapes and two robots.
   const CellGrid grid{{{0, 0}, {4, 3}}, 3, 4};

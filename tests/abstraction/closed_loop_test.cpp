@@ -61,12 +61,8 @@ Problem MakeProblem(PhysicsSpec physics, int rows, int cols, const std::vector<G
   GridMap map = ClassifyCells(grid, physics.terrain).map;
   std::vector<GridAgent> agents = AgentCells(grid, map, physics.robots, goals);
   if (mdps.empty()) mdps.assign(agents.size(), MakeGridMdp(map, 0.0));
-  CollisionModel collision{.rule = CollisionRule::kCentreDistance,
-                           .cell_width = grid.cell_width(),
-                           .cell_height = grid.cell_height(),
-                           .radius = std::vector<double>(agents.size(), kRadius),
-                           .min_separation = physics.min_separation};
-  MarkovGame game = MakeGridGame(map, agents, std::move(mdps), collision);
+  MarkovGame game =
+      MakeGridGame(map, agents, std::move(mdps), CentreDistanceCollisions(grid, physics));
   ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
   return Problem{std::move(physics),  grid,    std::move(map), std::move(agents), std::move(game),
                  std::move(analysis), Policy()};
@@ -102,6 +98,45 @@ ClosedLoopEpisode RunOne(const Problem& p, const LinkModel& link = LinkModel::Pe
                          ClosedLoopOptions options = {}, EpisodeRecord* record = nullptr) {
   const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy);
   return loop.RunEpisode(link, options, 0, record);
+}
+
+TEST(Summarize, CountsCausesAndDescribesTheClosestApproach) {
+  using O = ClosedLoopOutcome;
+  const std::vector<ClosedLoopEpisode> episodes = {{O::kSuccess, 4, 10.0, 0, 0, 0.5, false},
+                                                   {O::kContact, 2, 5.0, 2, 1, -0.01, true},
+                                                   {O::kWater, 3, 7.5, 0, 0, 0.3, false},
+                                                   {O::kSuccess, 8, 20.0, 0, 0, 0.1, false},
+                                                   {O::kStuck, 9, 22.5, 0, 0, 0.2, false}};
+  const ClosedLoopStatistics s = Summarize(episodes);
+  EXPECT_EQ(s.episodes, 5);
+  EXPECT_EQ(s.successes, 2);
+  EXPECT_DOUBLE_EQ(s.rate, 0.4);
+  double low, high;
+  WilsonInterval(2, 5, low, high);
+  EXPECT_DOUBLE_EQ(s.ci_low, low);
+  EXPECT_DOUBLE_EQ(s.ci_high, high);
+  EXPECT_EQ(s.contact, 1);
+  EXPECT_EQ(s.water, 1);
+  EXPECT_EQ(s.stuck, 1);
+  EXPECT_EQ(s.separation + s.timeout, 0);
+  EXPECT_EQ(s.swap_contacts, 1);
+  EXPECT_DOUBLE_EQ(s.contacts_per_episode, 0.4);
+  EXPECT_DOUBLE_EQ(s.separations_per_episode, 0.2);
+  EXPECT_DOUBLE_EQ(s.mean_time_to_goal, 15.0);
+  EXPECT_DOUBLE_EQ(s.mean_epochs_to_goal, 6.0);
+  // Gaps sorted: -0.01, 0.1, 0.2, 0.3, 0.5; quantile q at position 4 q.
+  EXPECT_DOUBLE_EQ(s.closest_gap.min, -0.01);
+  EXPECT_DOUBLE_EQ(s.closest_gap.max, 0.5);
+  EXPECT_NEAR(s.closest_gap.mean, 1.09 / 5, 1e-15);
+  EXPECT_DOUBLE_EQ(s.closest_gap.q25, 0.1);
+  EXPECT_DOUBLE_EQ(s.closest_gap.median, 0.2);
+  EXPECT_DOUBLE_EQ(s.closest_gap.q75, 0.3);
+  EXPECT_NEAR(s.closest_gap.q05, -0.01 + 0.2 * 0.11, 1e-15);
+  EXPECT_NEAR(s.closest_gap.q95, 0.3 + 0.8 * 0.2, 1e-15);
+  // One robot: every gap is +infinity, and so is every figure of them.
+  const ClosedLoopStatistics alone = Summarize({{}, {}});
+  EXPECT_EQ(alone.closest_gap.q05, INFINITY);
+  EXPECT_EQ(alone.closest_gap.median, INFINITY);
 }
 
 TEST(ClosedLoop, OneRobotInOpenSpaceReachesItsGoalInTheManhattanDistance) {
