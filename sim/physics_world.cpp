@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -175,6 +176,13 @@ class MountainRayCast : public b2RayCastCallback {
 
 struct PhysicsWorld::Impl : public b2ContactListener {
   explicit Impl(const PhysicsSpec& physics_spec);
+  // Episode loops destroy one world and create the next: the storage of the
+  // last destroyed world (100 KB, mostly Box2D's stack allocator) is kept per
+  // thread for the next one, so that the allocator does not hand the heap top
+  // back to the kernel every episode (bench/RESULTS.md, closed_loop_bench).
+  static void* operator new(std::size_t size);
+  static void operator delete(void* storage, std::size_t size);
+
   void AddWalls(b2Body* ground);
   void AddTerrain(b2Body* ground);
   void AddRobots();
@@ -201,7 +209,32 @@ struct PhysicsWorld::Impl : public b2ContactListener {
   int robots_in_water = 0;              // entries of in_water that are set
   std::vector<std::uint8_t> too_close;  // per robot pair (i * n + j, i < j)
   std::vector<double> close_distance2;  // per pair: (r_i + r_j + min_separation)^2, m^2
+  std::vector<double> least_distance2;  // per pair: smallest squared centre distance, m^2
 };
+
+namespace {
+
+// One spare block of Impl storage per thread, freed with the thread.
+struct SpareStorage {
+  void* block = nullptr;
+  ~SpareStorage() { ::operator delete(block); }
+};
+thread_local SpareStorage spare_storage;
+
+}  // namespace
+
+void* PhysicsWorld::Impl::operator new(std::size_t size) {
+  if (void* block = std::exchange(spare_storage.block, nullptr)) return block;
+  return ::operator new(size);
+}
+
+void PhysicsWorld::Impl::operator delete(void* storage, std::size_t) {
+  if (spare_storage.block == nullptr) {
+    spare_storage.block = storage;
+  } else {
+    ::operator delete(storage);
+  }
+}
 
 PhysicsWorld::Impl::Impl(const PhysicsSpec& physics_spec)
     : spec(physics_spec),
@@ -212,10 +245,13 @@ PhysicsWorld::Impl::Impl(const PhysicsSpec& physics_spec)
   in_water.assign(pairs, 0);
   too_close.assign(spec.robots.size() * spec.robots.size(), 0);
   close_distance2.assign(too_close.size(), 0.0);
+  least_distance2.assign(too_close.size(), 0.0);
   for (int i = 0; i < robot_count; ++i) {
     for (int j = i + 1; j < robot_count; ++j) {
       const double reach = spec.robots[i].radius + spec.robots[j].radius + spec.min_separation;
       close_distance2[PairIndex(i, j)] = reach * reach;
+      const Vec2 apart = spec.robots[i].start - spec.robots[j].start;
+      least_distance2[PairIndex(i, j)] = Dot(apart, apart);
     }
   }
   world.SetContactListener(this);
@@ -321,14 +357,17 @@ void PhysicsWorld::Impl::EndContact(b2Contact* contact) {
 }
 
 void PhysicsWorld::Impl::CheckSeparations() {
-  if (spec.min_separation <= 0.0) return;
+  const bool check = spec.min_separation > 0.0;
   for (int i = 0; i < robot_count; ++i) {
     const b2Vec2 ci = robots[i]->GetPosition();
     for (int j = i + 1; j < robot_count; ++j) {
       // Squared centre distances against the precomputed threshold: no root.
       const b2Vec2 cj = robots[j]->GetPosition();
-      const double dx = ci.x - cj.x, dy = ci.y - cj.y;
-      const bool close = dx * dx + dy * dy < close_distance2[PairIndex(i, j)];
+      const double dx = ci.x - cj.x, dy = ci.y - cj.y, distance2 = dx * dx + dy * dy;
+      double& least = least_distance2[PairIndex(i, j)];
+      least = std::min(least, distance2);
+      if (!check) continue;
+      const bool close = distance2 < close_distance2[PairIndex(i, j)];
       std::uint8_t& was_close = too_close[PairIndex(i, j)];
       if (close && !was_close) {
         events.push_back({EventKind::kSeparation, static_cast<double>(steps) * dt, steps,
@@ -402,6 +441,18 @@ std::int64_t PhysicsWorld::step_count() const { return impl_->steps; }
 double PhysicsWorld::step_duration() const { return impl_->dt; }
 double PhysicsWorld::time() const { return static_cast<double>(impl_->steps) * impl_->dt; }
 const std::vector<PhysicsEvent>& PhysicsWorld::events() const { return impl_->events; }
+
+double PhysicsWorld::ClosestGap() const {
+  double gap = std::numeric_limits<double>::infinity();
+  const int n = impl_->robot_count;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double reach = impl_->spec.robots[i].radius + impl_->spec.robots[j].radius;
+      gap = std::min(gap, std::sqrt(impl_->least_distance2[impl_->PairIndex(i, j)]) - reach);
+    }
+  }
+  return gap;
+}
 
 bool PhysicsWorld::MountainBetween(Vec2 a, Vec2 b) const {
   const b2Vec2 from = ToB2(a), to = ToB2(b);
