@@ -9,6 +9,8 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -25,6 +27,14 @@ WorldError::WorldError(const std::filesystem::path& file, int line, const std::s
       file_(file),
       line_(line) {}
 
+WorldError::WorldError(const std::filesystem::path& file, int line, int column,
+                       const std::string& message)
+    : std::runtime_error(file.string() + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                         ": " + message),
+      file_(file),
+      line_(line),
+      column_(column) {}
+
 namespace {
 
 // A YAML node as the world parser sees it: plain values with their lines.
@@ -32,6 +42,7 @@ struct YamlNode {
   enum class Kind { kNull, kScalar, kSequence, kMap };
   Kind kind = Kind::kNull;
   int line = 1;                 // 1-based line of the node's first character
+  int column = 1;               // 1-based column of that character
   size_t offset = 0;            // byte offset of that character in the text
   std::string scalar;           // kScalar: the value
   bool plain = false;           // kScalar: unquoted, untagged (numbers and booleans must be)
@@ -127,6 +138,7 @@ class TreeBuilder : public YAML::EventHandler {
     YamlNode node;
     node.kind = kind;
     node.line = std::max(1, mark.line + 1);
+    node.column = std::max(1, mark.column + 1);
     node.offset = static_cast<size_t>(std::max(0, mark.pos));
     return node;
   }
@@ -163,6 +175,29 @@ class TreeBuilder : public YAML::EventHandler {
   std::optional<YamlNode> root_;
 };
 
+// A length or time for a message: up to 6 significant digits.
+std::string Metres(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+// The smallest axis-aligned box around a shape.
+Box Extent(const Shape& shape) {
+  if (const auto* box = std::get_if<Box>(&shape)) return *box;
+  if (const auto* circle = std::get_if<Circle>(&shape)) {
+    const Vec2 r{circle->radius, circle->radius};
+    return {circle->center - r, circle->center + r};
+  }
+  const auto& vertices = std::get<Polygon>(shape).vertices;
+  Box extent{vertices.front(), vertices.front()};
+  for (const Vec2& v : vertices) {
+    extent.min = {std::min(extent.min.x, v.x), std::min(extent.min.y, v.y)};
+    extent.max = {std::max(extent.max.x, v.x), std::max(extent.max.y, v.y)};
+  }
+  return extent;
+}
+
 std::string ListOf(const std::set<std::string>& names) {
   std::string list;
   for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
@@ -173,7 +208,10 @@ class Parser {
  public:
   explicit Parser(std::filesystem::path file) : file_(std::move(file)) {}
 
+  // Messages name the line, and the column too in the continuous sections
+  // (the older sections keep "file:line: message", which scripts rely on).
   [[noreturn]] void Fail(const YamlNode& node, const std::string& message) const {
+    if (columns_) throw WorldError(file_, node.line, node.column, message);
     throw WorldError(file_, node.line, message);
   }
   [[noreturn]] void FailAt(int line, const std::string& message) const {
@@ -491,6 +529,373 @@ class Parser {
     }
   }
 
+  // --- Continuous worlds (docs/world-format.md).
+
+  // A real in (0, max]: sizes, radii, speeds.
+  double Positive(const YamlNode& node, const std::string& what, double max) const {
+    const double value = Real(node, what, -max, max);
+    if (!(value > 0.0)) Fail(node, what + " must be > 0, not " + Quoted(node.scalar));
+    return value;
+  }
+  // A node that must be there: `key` of mapping `map`.
+  const YamlNode& Required(const YamlNode& map, const char* key, const std::string& what) const {
+    const YamlNode* value = map.Find(key);
+    if (!value) Fail(map, what + ": missing `" + key + "`");
+    return *value;
+  }
+  Vec2 Point(const YamlNode& node, const std::string& what) const {
+    if (node.kind != YamlNode::Kind::kSequence || node.items.size() != 2) {
+      Fail(node, what + " must be a point [x, y] in metres");
+    }
+    return {Real(node.items[0], what + " x", -limits::kCoordinate, limits::kCoordinate),
+            Real(node.items[1], what + " y", -limits::kCoordinate, limits::kCoordinate)};
+  }
+  Box BoxOf(const YamlNode& node, const std::string& what) const {
+    ExpectMap(node, what, {"min", "max"});
+    const Box box{Point(Required(node, "min", what), what + ".min"),
+                  Point(Required(node, "max", what), what + ".max")};
+    if (const auto reason = ValidateBox(box)) {
+      Fail(node, what + ": " + *reason + " (min is the lower-left corner, max the upper-right)");
+    }
+    return box;
+  }
+  Circle CircleOf(const YamlNode& node, const std::string& what) const {
+    ExpectMap(node, what, {"center", "radius"});
+    return {Point(Required(node, "center", what), what + ".center"),
+            Positive(Required(node, "radius", what), what + ".radius", limits::kCoordinate)};
+  }
+  Polygon PolygonOf(const YamlNode& node, const std::string& what) const {
+    if (node.kind != YamlNode::Kind::kSequence) {
+      Fail(node, what + " must be a list of vertices [[x, y], ...]");
+    }
+    if (node.items.size() < 3) {
+      Fail(node, what + " has " + std::to_string(node.items.size()) +
+                     " vertices; a polygon needs at least 3");
+    }
+    if (node.items.size() > static_cast<size_t>(limits::kPolygonVertices)) {
+      Fail(node, what + " has more than " + std::to_string(limits::kPolygonVertices) +
+                     " vertices (split it into several polygons)");
+    }
+    Polygon polygon;
+    for (size_t k = 0; k < node.items.size(); ++k) {
+      polygon.vertices.push_back(Point(node.items[k], what + "[" + std::to_string(k) + "]"));
+    }
+    if (const auto reason = ValidatePolygon(polygon)) {
+      Fail(node, what + ": " + *reason +
+                     " (list the vertices in order around a simple polygon, without holes)");
+    }
+    return polygon;
+  }
+  // The one shape key of `item` among `keys` (polygon, box, circle).
+  Shape ShapeOf(const YamlNode& item, const std::string& what,
+                const std::vector<std::string>& keys) const {
+    const YamlNode* found = nullptr;
+    std::string key;
+    for (const std::string& k : keys) {
+      if (const YamlNode* value = item.Find(k)) {
+        if (found) Fail(*item.FindKey(k), what + " has both `" + key + "` and `" + k + "`");
+        found = value;
+        key = k;
+      }
+    }
+    std::string list;
+    for (const std::string& k : keys) list += (list.empty() ? "`" : " or `") + k + "`";
+    if (!found) Fail(item, what + ": missing the shape (" + list + ")");
+    if (key == "polygon") return PolygonOf(*found, what + ".polygon");
+    if (key == "box") return BoxOf(*found, what + ".box");
+    return CircleOf(*found, what + ".circle");
+  }
+  void CheckInBounds(const Shape& shape, const Box& bounds, const YamlNode& node,
+                     const std::string& what) const {
+    const Box extent = Extent(shape);
+    if (extent.min.x < bounds.min.x || extent.min.y < bounds.min.y || extent.max.x > bounds.max.x ||
+        extent.max.y > bounds.max.y) {
+      Fail(node, what + " reaches outside the bounds [" + Metres(bounds.min.x) + ", " +
+                     Metres(bounds.max.x) + "] x [" + Metres(bounds.min.y) + ", " +
+                     Metres(bounds.max.y) + "] m (move it inside or widen `bounds`)");
+    }
+  }
+
+  Box ParseBounds(const YamlNode& node) const { return BoxOf(node, "bounds"); }
+
+  void ParseTerrain(const YamlNode& node, ContinuousSpec& world) const {
+    if (node.kind != YamlNode::Kind::kSequence) Fail(node, "terrain must be a list");
+    if (node.items.size() > static_cast<size_t>(limits::kTerrainItems)) {
+      Fail(node, "terrain has more than " + std::to_string(limits::kTerrainItems) + " items");
+    }
+    for (size_t k = 0; k < node.items.size(); ++k) {
+      const YamlNode& item = node.items[k];
+      const std::string what = "terrain[" + std::to_string(k) + "]";
+      ExpectMap(item, what, {"kind", "polygon", "box", "circle"});
+      TerrainSpec terrain;
+      terrain.kind = OneOf(Required(item, "kind", what), what + ".kind", kTerrainKindNames);
+      terrain.shape = ShapeOf(item, what, {"polygon", "box", "circle"});
+      CheckInBounds(terrain.shape, world.physics.bounds, item, what);
+      world.physics.terrain.push_back(std::move(terrain));
+    }
+  }
+
+  void ParseDisturbances(const YamlNode& node, DisturbanceOptions& out) const {
+    ExpectMap(node, "physics.disturbances",
+              {"velocity_noise", "slip_probability", "slip_distance", "slip_directions",
+               "push_probability", "push_speed"});
+    const std::string what = "physics.disturbances.";
+    constexpr double kSpeed = 100.0;  // m/s
+    if (auto* v = node.Find("velocity_noise")) {
+      out.velocity_noise = Real(*v, what + "velocity_noise", 0.0, kSpeed);
+    }
+    if (auto* v = node.Find("slip_probability")) {
+      out.slip_probability = Probability(*v, what + "slip_probability");
+    }
+    if (auto* v = node.Find("slip_distance")) {
+      out.slip_distance = Real(*v, what + "slip_distance", 0.0, limits::kCoordinate);
+    }
+    if (auto* v = node.Find("slip_directions")) {
+      out.slip_directions = Integer(*v, what + "slip_directions", 0, 360);
+    }
+    if (auto* v = node.Find("push_probability")) {
+      out.push_probability = Probability(*v, what + "push_probability");
+    }
+    if (auto* v = node.Find("push_speed"))
+      out.push_speed = Real(*v, what + "push_speed", 0, kSpeed);
+  }
+
+  void ParsePhysics(const YamlNode& node, ContinuousSpec& world) const {
+    ExpectMap(node, "physics", {"rate", "epoch", "min_separation", "seed", "disturbances"});
+    PhysicsSpec& physics = world.physics;
+    if (auto* v = node.Find("rate")) physics.rate = Real(*v, "physics.rate", 1.0, limits::kRate);
+    if (auto* v = node.Find("epoch")) {
+      world.epoch = Positive(*v, "physics.epoch", limits::kEpoch);
+      if (world.epoch * physics.rate < 1.0) {
+        Fail(*v, "physics.epoch " + Metres(world.epoch) + " s is shorter than one physics step (" +
+                     "1 / rate = " + Metres(1.0 / physics.rate) + " s)");
+      }
+    }
+    if (auto* v = node.Find("min_separation")) {
+      physics.min_separation = Real(*v, "physics.min_separation", 0.0, 100.0);
+    }
+    if (auto* v = node.Find("seed")) {
+      world.seed =
+          Integer(*v, "physics.seed", 0ULL, std::numeric_limits<unsigned long long>::max());
+    }
+    if (auto* v = node.Find("disturbances")) ParseDisturbances(*v, physics.disturbances);
+  }
+
+  // Number of cells of `size` along `extent`, which must be a whole number.
+  int CellCount(const YamlNode& node, double extent, double size, const char* axis) const {
+    const double count = std::round(extent / size);
+    if (std::abs(count * size - extent) > 1e-9 * std::max(1.0, extent) || count < 1.0 ||
+        count > limits::kCells) {
+      Fail(node, std::string("abstraction.cell_size ") + Metres(size) + " m does not divide the " +
+                     axis + " of the bounds (" + Metres(extent) + " m) into 1 to " +
+                     std::to_string(limits::kCells) + " whole cells (or give rows and cols)");
+    }
+    return static_cast<int>(count);
+  }
+  void ParseCells(const YamlNode& node, ContinuousSpec& world) const {
+    AbstractionSpec& out = world.abstraction;
+    const Box& b = world.physics.bounds;
+    const Vec2 extent = b.max - b.min;
+    const YamlNode* size = node.Find("cell_size");
+    const YamlNode* rows = node.Find("rows");
+    const YamlNode* cols = node.Find("cols");
+    if (size && (rows || cols)) {
+      Fail(*node.FindKey(rows ? "rows" : "cols"),
+           "abstraction: give cell_size or rows and cols, not both");
+    }
+    if (rows || cols) {
+      out.rows =
+          Integer(Required(node, "rows", "abstraction"), "abstraction.rows", 1, limits::kCells);
+      out.cols =
+          Integer(Required(node, "cols", "abstraction"), "abstraction.cols", 1, limits::kCells);
+      out.cell = {extent.x / out.cols, extent.y / out.rows};
+      return;
+    }
+    const double cell = size ? Positive(*size, "abstraction.cell_size", limits::kCoordinate) : 1.0;
+    const YamlNode& at = size ? *size : node;
+    out.cols = CellCount(at, extent.x, cell, "width");
+    out.rows = CellCount(at, extent.y, cell, "height");
+    out.cell = {cell, cell};
+  }
+
+  void ParseAbstraction(const YamlNode* node, ContinuousSpec& world) const {
+    static const YamlNode kEmpty = [] {
+      YamlNode empty;
+      empty.kind = YamlNode::Kind::kMap;
+      return empty;
+    }();
+    const YamlNode& a = node ? *node : kEmpty;
+    ExpectMap(
+        a, "abstraction",
+        {"cell_size", "rows", "cols", "coverage_threshold", "collision", "slip", "calibrate"});
+    ParseCells(a, world);
+    AbstractionSpec& out = world.abstraction;
+    if (auto* v = a.Find("coverage_threshold")) {
+      out.coverage_threshold = Positive(*v, "abstraction.coverage_threshold", 1.0);
+    }
+    if (auto* v = a.Find("collision")) {
+      out.collision = OneOf(*v, "abstraction.collision", kAbstractionCollisionNames);
+    }
+    if (a.Find("slip") && a.Find("calibrate")) {
+      Fail(*a.FindKey("calibrate"), "abstraction: give slip or calibrate, not both");
+    }
+    if (auto* v = a.Find("slip")) {
+      out.slip = Probability(*v, "abstraction.slip");
+      if (out.slip >= 1.0) Fail(*v, "abstraction.slip must be below 1");
+    }
+    if (auto* c = a.Find("calibrate")) {
+      ExpectMap(*c, "abstraction.calibrate", {"samples", "seed"});
+      SlipCalibration calibration;
+      if (auto* v = c->Find("samples")) {
+        calibration.samples =
+            Integer(*v, "abstraction.calibrate.samples", 1, limits::kCalibrationSamples);
+      }
+      if (auto* v = c->Find("seed")) {
+        calibration.seed = Integer(*v, "abstraction.calibrate.seed", 0ULL,
+                                   std::numeric_limits<unsigned long long>::max());
+      }
+      out.calibrate = calibration;
+    }
+  }
+
+  void ParseCommunication(const YamlNode& node, CommunicationSpec& out) const {
+    ExpectMap(node, "communication", {"model", "q", "p", "range"});
+    if (auto* v = node.Find("model")) {
+      out.model = OneOf(*v, "communication.model", kCommunicationNames);
+    }
+    // Each parameter belongs to one model.
+    const std::array<std::pair<const char*, CommunicationSetting>, 3> kOwners{
+        {{"q", CommunicationSetting::kBernoulli},
+         {"p", CommunicationSetting::kLoss},
+         {"range", CommunicationSetting::kLineOfSight}}};
+    for (const auto& [key, model] : kOwners) {
+      if (node.Find(key) && out.model != model) {
+        Fail(*node.FindKey(key), std::string("communication.") + key + " applies to model " +
+                                     std::string(SettingNameOf(kCommunicationNames, model)) +
+                                     " only");
+      }
+    }
+    if (auto* v = node.Find("q")) out.q = Probability(*v, "communication.q");
+    if (auto* v = node.Find("p")) out.p = Probability(*v, "communication.p");
+    if (auto* v = node.Find("range")) {
+      out.range = Positive(*v, "communication.range", 2.0 * limits::kCoordinate);
+    }
+  }
+
+  // One robot, checked against the bounds, the terrain and the cells.
+  void ParseRobot(const YamlNode& item, const std::string& what, ContinuousSpec& world) const {
+    ExpectMap(item, what, {"name", "radius", "start", "goal", "max_speed", "max_acceleration"});
+    RobotSpec robot;
+    robot.name = Text(Required(item, "name", what), what + ".name", false);
+    if (robot.name.empty()) Fail(item, what + ".name is empty");
+    const YamlNode* radius = item.Find("radius");
+    if (radius) robot.radius = Positive(*radius, what + ".radius", limits::kCoordinate);
+    const YamlNode& start = Required(item, "start", what);
+    robot.start = Point(start, what + ".start");
+    constexpr double kLimit = 1000.0;  // m/s and m/s^2
+    const YamlNode* speed = item.Find("max_speed");
+    if (speed) robot.limits.max_speed = Positive(*speed, what + ".max_speed", kLimit);
+    if (auto* v = item.Find("max_acceleration")) {
+      robot.limits.max_acceleration = Positive(*v, what + ".max_acceleration", kLimit);
+    }
+    const YamlNode& goal = Required(item, "goal", what);
+    ExpectMap(goal, what + ".goal", {"box", "circle"});
+    const Shape region = ShapeOf(goal, what + ".goal", {"box", "circle"});
+    CheckRobotSize(robot, world, radius ? *radius : item, speed ? *speed : item, what);
+    CheckStart(robot, world, start, what);
+    CheckGoal(region, world, goal, what);
+    world.physics.robots.push_back(std::move(robot));
+    world.goals.push_back(region);
+    world.robot_marks.push_back({item.line, item.column});
+  }
+  void CheckRobotSize(const RobotSpec& robot, const ContinuousSpec& world, const YamlNode& radius,
+                      const YamlNode& speed, const std::string& what) const {
+    const Vec2 cell = world.abstraction.cell;
+    if (2.0 * robot.radius > std::min(cell.x, cell.y)) {
+      Fail(radius, what + " is " + Metres(2.0 * robot.radius) +
+                       " m across, larger than a cell of the abstraction (" + Metres(cell.x) +
+                       " x " + Metres(cell.y) + " m); use a smaller radius or larger cells");
+    }
+    const double step = robot.limits.max_speed / world.physics.rate;
+    if (!(step < robot.radius)) {
+      Fail(speed, what + ": max_speed / physics.rate = " + Metres(step) +
+                      " m per step is not below the radius " + Metres(robot.radius) +
+                      " m (a step may not jump a robot's size); lower max_speed or raise the rate");
+    }
+  }
+  void CheckStart(const RobotSpec& robot, const ContinuousSpec& world, const YamlNode& start,
+                  const std::string& what) const {
+    const Circle disc{robot.start, robot.radius};
+    CheckInBounds(disc, world.physics.bounds, start, what + " (its disc at the start)");
+    const auto& terrain = world.physics.terrain;
+    for (size_t t = 0; t < terrain.size(); ++t) {
+      if (Contains(terrain[t].shape, robot.start) ||
+          BoundaryDistance(terrain[t].shape, robot.start) < robot.radius) {
+        Fail(start, what + " starts on terrain[" + std::to_string(t) + "] (a " +
+                        std::string(SettingNameOf(kTerrainKindNames, terrain[t].kind)) +
+                        "); its disc must start clear of mountains and water");
+      }
+    }
+    const auto& robots = world.physics.robots;
+    for (size_t r = 0; r < robots.size(); ++r) {
+      if (Distance(robot.start, robots[r].start) < robot.radius + robots[r].radius) {
+        Fail(start, what + " overlaps robot " + Quoted(robots[r].name) +
+                        " at the start (their discs intersect); move them apart");
+      }
+    }
+  }
+  void CheckGoal(const Shape& region, const ContinuousSpec& world, const YamlNode& goal,
+                 const std::string& what) const {
+    CheckInBounds(region, world.physics.bounds, goal, what + ".goal");
+    const Box extent = Extent(region);
+    const Vec2 centre = 0.5 * (extent.min + extent.max);
+    for (size_t t = 0; t < world.physics.terrain.size(); ++t) {
+      const TerrainSpec& terrain = world.physics.terrain[t];
+      if (terrain.kind == TerrainKind::kMountain && Contains(terrain.shape, centre)) {
+        Fail(goal, what + ".goal has its centre inside the mountain terrain[" + std::to_string(t) +
+                       "]; put the goal where the robot can stand");
+      }
+    }
+  }
+
+  void ParseRobots(const YamlNode& node, ContinuousSpec& world) const {
+    if (node.kind != YamlNode::Kind::kSequence || node.items.empty()) {
+      Fail(node, "robots must be a non-empty list");
+    }
+    if (node.items.size() > static_cast<size_t>(limits::kAgents)) {
+      Fail(node.items[limits::kAgents],
+           "robots: at most " + std::to_string(limits::kAgents) + " robots are supported");
+    }
+    for (size_t k = 0; k < node.items.size(); ++k) {
+      const std::string what = "robots[" + std::to_string(k) + "]";
+      ParseRobot(node.items[k], what, world);
+      const auto& robots = world.physics.robots;
+      for (size_t r = 0; r + 1 < robots.size(); ++r) {
+        if (robots[r].name == robots.back().name) {
+          Fail(*node.items[k].Find("name"), what + ".name " + Quoted(robots.back().name) +
+                                                " is already the name of robots[" +
+                                                std::to_string(r) + "]");
+        }
+      }
+    }
+  }
+
+  // The continuous sections; bounds and robots are required, the rest optional.
+  ContinuousSpec ParseContinuous(const YamlNode& root) const {
+    ContinuousSpec world;
+    world.physics.min_separation = kDefaultMinSeparation;
+    world.physics.bounds = ParseBounds(Required(root, "bounds", "a continuous world"));
+    if (auto* v = root.Find("terrain")) ParseTerrain(*v, world);
+    if (auto* v = root.Find("physics")) ParsePhysics(*v, world);
+    ParseAbstraction(root.Find("abstraction"), world);
+    if (auto* v = root.Find("communication")) ParseCommunication(*v, world.communication);
+    const YamlNode* robots = root.FindKey("robots");
+    if (!robots) Fail(root, "a continuous world: missing `robots`");
+    world.line = robots->line;
+    ParseRobots(robots[1], world);
+    return world;
+  }
+
   // The text as a whole: its size, UTF-8, no control characters.
   void CheckText(std::string_view text) const {
     if (text.size() > limits::kFileBytes) {
@@ -543,21 +948,43 @@ class Parser {
     const YamlNode root = ReadTree(text);
     WorldSpec world;
     world.source = file_;
-    ExpectMap(root, "the world", {"name", "description", "grid", "synthesis", "evaluation"});
+    ExpectMap(root, "the world",
+              {"name", "description", "grid", "synthesis", "evaluation", "bounds", "terrain",
+               "robots", "physics", "abstraction", "communication"});
     if (auto* v = root.Find("name")) world.name = Text(*v, "name", false);
     if (world.name.empty()) world.name = file_.stem().string();
     if (auto* v = root.Find("description")) world.description = Text(*v, "description", true);
     const YamlNode* grid = root.FindKey("grid");
-    if (!grid) FailAt(1, "missing `grid:` section");
-    ParseGrid(grid[0], grid[1], world);
+    const YamlNode* continuous = FirstContinuousKey(root);
+    if (grid && continuous) {
+      FailAt(continuous->line, "`" + continuous->scalar +
+                                   ":` belongs to a continuous world, but this world has a "
+                                   "`grid:` (line " +
+                                   std::to_string(grid->line) + "); keep one of the two forms");
+    }
+    if (!grid && !continuous) FailAt(1, "missing `grid:` section (or the continuous `bounds:`)");
+    if (grid) ParseGrid(grid[0], grid[1], world);
     if (auto* s = root.Find("synthesis")) ParseSynthesis(*s, world.synthesis);
     if (auto* e = root.Find("evaluation")) ParseEvaluation(*e, world.evaluation);
+    columns_ = true;
+    if (continuous) world.continuous = ParseContinuous(root);
     return world;
+  }
+
+  // The first key of a continuous section in the world, or nullptr.
+  static const YamlNode* FirstContinuousKey(const YamlNode& root) {
+    for (size_t k = 0; k < root.items.size(); k += 2) {
+      static const std::set<std::string> kContinuous = {"bounds",  "terrain",     "robots",
+                                                        "physics", "abstraction", "communication"};
+      if (kContinuous.count(root.items[k].scalar)) return &root.items[k];
+    }
+    return nullptr;
   }
 
  private:
   std::filesystem::path file_;
   std::string_view text_;  // the document, for the style of block scalars
+  bool columns_ = false;   // whether messages name the column (continuous sections)
 };
 
 // The bytes of a world file, at most one more than limits::kFileBytes.
@@ -585,6 +1012,55 @@ WorldSpec ParseWorld(std::string_view text, const std::filesystem::path& name) {
 
 WorldSpec LoadWorld(const std::filesystem::path& path) {
   return ParseWorld(ReadWorldFile(path), path);
+}
+
+namespace {
+
+// The 1 m box of grid cell (row, col) of a grid with `rows` rows, row 0 at the top.
+Box CellBox(int rows, int row, int col) {
+  const double top = rows - row;
+  return {{static_cast<double>(col), top - 1.0}, {col + 1.0, top}};
+}
+
+Vec2 Centre(const Box& box) { return 0.5 * (box.min + box.max); }
+
+}  // namespace
+
+ContinuousSpec ExpandGridShorthand(const GridSpec& grid) {
+  ContinuousSpec world;
+  world.physics.bounds = {{0.0, 0.0},
+                          {static_cast<double>(grid.cols), static_cast<double>(grid.rows)}};
+  world.physics.min_separation = kDefaultMinSeparation;
+  for (int row = 0; row < grid.rows; ++row) {
+    for (int col = 0; col < grid.cols; ++col) {
+      const char cell = grid.terrain[static_cast<size_t>(row * grid.cols + col)];
+      if (cell == '.') continue;
+      const TerrainKind kind = cell == 'M' ? TerrainKind::kMountain : TerrainKind::kWater;
+      world.physics.terrain.push_back({kind, CellBox(grid.rows, row, col)});
+    }
+  }
+  for (size_t a = 0; a < grid.agents.size(); ++a) {
+    const GridAgentSpec& agent = grid.agents[a];
+    RobotSpec robot;
+    robot.name = "robot" + std::to_string(a + 1);
+    robot.radius = kGridRobotRadius;
+    robot.start = Centre(CellBox(grid.rows, agent.start_row, agent.start_col));
+    world.physics.robots.push_back(robot);
+    world.goals.push_back(CellBox(grid.rows, agent.goal_row, agent.goal_col));
+    world.robot_marks.push_back({agent.start_line, 0});
+  }
+  AbstractionSpec& cells = world.abstraction;
+  cells.rows = grid.rows;
+  cells.cols = grid.cols;
+  cells.slip = grid.slip;
+  cells.collision = grid.collision == CollisionSetting::kAdjacent
+                        ? AbstractionCollisionSetting::kAdjacent
+                        : AbstractionCollisionSetting::kSameCell;
+  return world;
+}
+
+ContinuousSpec ContinuousForm(const WorldSpec& world) {
+  return world.continuous ? *world.continuous : ExpandGridShorthand(world.grid);
 }
 
 }  // namespace hush

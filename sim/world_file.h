@@ -1,7 +1,8 @@
-// WorldSpec: the plain description of a world, parsed from a YAML world file.
-// In this version the grid part is complete (layout, slip, collision rule) with
-// the synthesis and evaluation settings; continuous geometry comes later and
-// will sit beside `grid:` without changing it.
+// WorldSpec: the plain description of a world, parsed from a YAML world file
+// (docs/world-format.md): either a grid (`grid:`, a text layout) or continuous
+// geometry (`bounds:`, `terrain:`, `robots:` with `physics:`, `abstraction:`,
+// `communication:`), with the synthesis and evaluation settings. A grid world
+// also has a continuous form (ExpandGridShorthand).
 #pragma once
 
 #include <array>
@@ -12,6 +13,9 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "sim/geometry.h"
+#include "sim/physics_world.h"
 
 namespace hush {
 
@@ -27,22 +31,34 @@ inline constexpr int kThreads = 1024;                  // --threads
 inline constexpr int kQValues = 1000;                  // entries of evaluation.q, --betas
 inline constexpr double kMinWeight = 1e-6;             // every objective weight and beta
 inline constexpr double kMaxWeight = 1e6;
-inline constexpr double kMaxLength = 1e9;           // max_length caps (>= 1)
-inline constexpr std::size_t kFileBytes = 1 << 20;  // size of a world file
-inline constexpr int kNesting = 32;                 // YAML nesting depth
+inline constexpr double kMaxLength = 1e9;               // max_length caps (>= 1)
+inline constexpr std::size_t kFileBytes = 1 << 20;      // size of a world file
+inline constexpr int kNesting = 32;                     // YAML nesting depth
+inline constexpr double kCoordinate = 1e5;              // m, |x| and |y| of every point (100 km)
+inline constexpr int kTerrainItems = 1024;              // items of terrain:
+inline constexpr int kPolygonVertices = 256;            // vertices of one terrain polygon
+inline constexpr int kCells = 10'000;                   // abstraction rows and columns, each
+inline constexpr double kRate = 10'000.0;               // Hz, physics.rate
+inline constexpr double kEpoch = 3600.0;                // s, physics.epoch
+inline constexpr int kCalibrationSamples = 10'000'000;  // abstraction.calibrate.samples
 }  // namespace limits
 
-// A problem in a world file: what and where. what() reads "file:line: message";
-// problems of the whole file (it cannot be read, it is too large) are on line 1.
+// A problem in a world file: what and where. what() reads "file:line: message",
+// or "file:line:column: message" where the column is known (1-based; 0 when
+// not); problems of the whole file (it cannot be read, it is too large) are
+// on line 1.
 class WorldError : public std::runtime_error {
  public:
   WorldError(const std::filesystem::path& file, int line, const std::string& message);
+  WorldError(const std::filesystem::path& file, int line, int column, const std::string& message);
   const std::filesystem::path& file() const { return file_; }
   int line() const { return line_; }
+  int column() const { return column_; }
 
  private:
   std::filesystem::path file_;
   int line_;
+  int column_ = 0;
 };
 
 // Settings that are names in a world file, parsed once into enums. Each has
@@ -67,6 +83,24 @@ inline constexpr std::array<SettingName<BelievedEndSetting>, 3> kBelievedEndName
     {{"uniform", BelievedEndSetting::kUniform},
      {"stay", BelievedEndSetting::kStay},
      {"resample", BelievedEndSetting::kResample}}};
+
+// Continuous worlds: the collision rule of the abstraction (same cell,
+// 4-adjacent cells, or centres closer than the sum of the radii plus
+// physics.min_separation) and the communication model.
+enum class AbstractionCollisionSetting { kSameCell, kAdjacent, kCentreDistance };
+enum class CommunicationSetting { kFull, kNone, kBernoulli, kLoss, kLineOfSight };
+inline constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
+    {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
+inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 3> kAbstractionCollisionNames{
+    {{"same_cell", AbstractionCollisionSetting::kSameCell},
+     {"adjacent", AbstractionCollisionSetting::kAdjacent},
+     {"centre_distance", AbstractionCollisionSetting::kCentreDistance}}};
+inline constexpr std::array<SettingName<CommunicationSetting>, 5> kCommunicationNames{
+    {{"full", CommunicationSetting::kFull},
+     {"none", CommunicationSetting::kNone},
+     {"bernoulli", CommunicationSetting::kBernoulli},
+     {"loss", CommunicationSetting::kLoss},
+     {"line_of_sight", CommunicationSetting::kLineOfSight}}};
 
 // The value named `text` in `names`, or nothing.
 template <typename Enum, std::size_t N>
@@ -136,14 +170,75 @@ struct EvaluationSpec {
   BelievedEndSetting believed_end = BelievedEndSetting::kResample;
 };
 
+// Where an item of a world file is, for messages of later checks.
+struct SourceMark {
+  int line = 0;
+  int column = 0;  // 1-based
+};
+
+// Slip probability estimated from physics rollouts instead of given.
+struct SlipCalibration {
+  int samples = 1000;           // rollouts per estimate
+  unsigned long long seed = 1;  // seed of those rollouts
+};
+
+// How the continuous world is cut into the grid game. The parser resolves
+// `cell_size` or `rows`/`cols` into all four of rows, cols and the cell's
+// width and height (m); the cells tile the bounds exactly.
+struct AbstractionSpec {
+  int rows = 0;
+  int cols = 0;
+  Vec2 cell{1.0, 1.0};              // m, width (x) and height (y) of a cell
+  double coverage_threshold = 0.5;  // a cell whose area is covered more than this is terrain
+  AbstractionCollisionSetting collision = AbstractionCollisionSetting::kSameCell;
+  double slip = 0.05;                        // given slip probability, when not calibrated
+  std::optional<SlipCalibration> calibrate;  // set: estimate slip from the physics instead
+};
+
+struct CommunicationSpec {
+  CommunicationSetting model = CommunicationSetting::kFull;
+  double q = 0.5;       // bernoulli: probability that a link is up at an epoch
+  double p = 0.1;       // loss: probability that a link is lost at an epoch (geometric)
+  double range = 10.0;  // m, line_of_sight: largest centre distance of a link
+};
+
+// A continuous world: the PhysicsSpec plus what the abstraction and the
+// closed loop need. goals[i], robot_marks[i] belong to physics.robots[i].
+struct ContinuousSpec {
+  PhysicsSpec physics;
+  std::vector<Shape> goals;     // each a Box or a Circle, m
+  double epoch = 1.0;           // s, length of a decision epoch
+  unsigned long long seed = 1;  // seed of the physics disturbances and calibration rollouts
+  AbstractionSpec abstraction;
+  CommunicationSpec communication;
+  std::vector<SourceMark> robot_marks;  // where each robot is written; zeros when expanded
+  int line = 0;                         // line of `robots:` (0 when expanded from a grid)
+};
+
 struct WorldSpec {
   std::filesystem::path source;
   std::string name;
   std::string description;
-  GridSpec grid;
+  GridSpec grid;  // rows == 0 when the world is continuous only
+  std::optional<ContinuousSpec> continuous;
   SynthesisSpec synthesis;
   EvaluationSpec evaluation;
 };
+
+// Radius (m) of the robots of a grid world's continuous form.
+inline constexpr double kGridRobotRadius = 0.25;
+// physics.min_separation (m) of a continuous world when not given.
+inline constexpr double kDefaultMinSeparation = 0.05;
+
+// The continuous form of a grid: bounds [0, cols] x [0, rows] (1 m cells,
+// row 0 at the top, i.e. at y in [rows - 1, rows]); each `M` or `W` cell a
+// cell-sized Box of that kind; robot k ("robot<k>", radius kGridRobotRadius,
+// default MotionLimits) at the centre of its start cell with its goal cell
+// as a Box goal; the abstraction 1 m cells with the grid's slip and
+// collision rule; the other settings their defaults.
+ContinuousSpec ExpandGridShorthand(const GridSpec& grid);
+// world.continuous when given, else ExpandGridShorthand(world.grid).
+ContinuousSpec ContinuousForm(const WorldSpec& world);
 
 // Parses a world file. Throws WorldError (file, line, what is wrong) on a
 // missing or unreadable file, YAML syntax, unknown or duplicate keys, wrong
