@@ -817,6 +817,12 @@ class Parser {
                        " x " + Metres(cell.y) + " m); use a smaller radius or larger cells");
     }
     const double step = robot.limits.max_speed / world.physics.rate;
+    constexpr double kLongestStep = 2.0;  // m, Box2D's largest translation per step
+    if (!(step < kLongestStep)) {
+      Fail(speed, what + ": max_speed / physics.rate = " + Metres(step) +
+                      " m per step; Box2D moves a body less than 2 m per step; lower max_speed "
+                      "or raise the rate");
+    }
     if (!(step < robot.radius)) {
       Fail(speed, what + ": max_speed / physics.rate = " + Metres(step) +
                       " m per step is not below the radius " + Metres(robot.radius) +

@@ -54,6 +54,7 @@ hush_test(multistart_test SOURCES planning/multistart_test.cpp LIBS ${planning})
 hush_test(constrained_test SOURCES planning/constrained_test.cpp LIBS ${planning})
 
 hush_test(world_file_test SOURCES sim/world_file_test.cpp LIBS hush_sim)
+hush_test(world_file_continuous_test SOURCES sim/world_file_continuous_test.cpp LIBS hush_sim)
 hush_test(setting_text_test SOURCES sim/setting_text_test.cpp LIBS hush_sim)
 hush_test(world_file_errors_test SOURCES sim/world_file_errors_test.cpp LIBS hush_abstraction)
 hush_test(geometry_test SOURCES sim/geometry_test.cpp LIBS hush_sim)

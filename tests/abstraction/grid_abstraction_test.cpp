@@ -84,6 +84,7 @@ TEST(GridAbstraction, TooManyJointStatesAreRefused) {
 TEST(GridAbstraction, ShippedWorldsFitAndTheirTransientStatesAreBounded) {
   for (const auto& entry : std::filesystem::directory_iterator(testing::SourceDir() / "worlds")) {
     const WorldSpec world = LoadWorld(entry.path());
+    if (world.grid.rows == 0) continue;  // continuous only: abstracted from its geometry
     const GridAbstraction problem = BuildGridAbstraction(world);
     // The estimate counts at least the tables of the actual transient states.
     const double tables = 3.0 * 8.0 * static_cast<double>(problem.analysis.transient.size()) *

@@ -1,7 +1,8 @@
 // libFuzzer harness for world files: ParseWorld on arbitrary bytes, then, on
-// the small worlds that parse, the grid-abstraction checks (BuildGridAbstraction)
-// and the report's use of the world's text. The only exception allowed out
-// is WorldError, naming fuzz.yaml and a line of the input; anything else
+// the small grid worlds that parse, the grid-abstraction checks
+// (BuildGridAbstraction); on continuous worlds, the PhysicsWorld (which must
+// accept whatever the parser accepted); and the report's use of the world's text. The only
+// exception allowed out is WorldError, naming fuzz.yaml and a line of the input; anything else
 // aborts so that libFuzzer reports it.
 #include <algorithm>
 #include <cstddef>
@@ -13,6 +14,7 @@
 #include <string_view>
 
 #include "abstraction/grid_abstraction.h"
+#include "sim/physics_world.h"
 #include "sim/world_file.h"
 
 namespace {
@@ -43,7 +45,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // What the report writes of the world must be valid JSON text.
     nlohmann::json report{{"name", world.name}, {"description", world.description}};
     report.dump();
-    if (SmallEnough(world)) hush::BuildGridAbstraction(world);
+    if (world.continuous) {
+      const hush::PhysicsWorld physics(world.continuous->physics);
+    } else if (SmallEnough(world)) {
+      hush::BuildGridAbstraction(world);
+    }
   } catch (const hush::WorldError& e) {
     const long lines = 1 + static_cast<long>(std::count(text.begin(), text.end(), '\n'));
     if (std::string_view(e.what()).rfind("fuzz.yaml:", 0) != 0 || e.line() < 1 ||
