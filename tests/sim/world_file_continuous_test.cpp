@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <variant>
 #include <vector>
@@ -132,6 +134,21 @@ TEST(WorldFileContinuous, GoodWorldParsesIntoItsPhysicsSpec) {
   EXPECT_EQ(c.communication.model, CommunicationSetting::kLineOfSight);
   EXPECT_EQ(c.communication.range, 2.5);
   EXPECT_NO_THROW(PhysicsWorld{p});
+}
+
+TEST(WorldFileContinuous, TheDocumentedExampleParses) {
+  std::ifstream in(std::filesystem::path(HUSH_SOURCE_DIR) / "docs" / "world-format.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const std::string text = doc.str();
+  const size_t from = text.find("```yaml\nname: paper_two_agent_continuous");
+  ASSERT_NE(from, std::string::npos);
+  const size_t begin = text.find('\n', from) + 1;
+  const std::string example = text.substr(begin, text.find("```", begin) - begin);
+  const WorldSpec world = ParseWorld(example, "example.yaml");
+  ASSERT_TRUE(world.continuous.has_value());
+  EXPECT_EQ(world.continuous->physics.robots.size(), 2u);
+  EXPECT_NO_THROW(PhysicsWorld{world.continuous->physics});
 }
 
 TEST(WorldFileContinuous, DefaultsOfTheOptionalSections) {
