@@ -682,13 +682,15 @@ class Parser {
   }
 
   // Number of cells of `size` along `extent`, which must be a whole number.
-  int CellCount(const YamlNode& node, double extent, double size, const char* axis) const {
+  int CellCount(const YamlNode& node, double extent, double size, const char* axis,
+                bool given) const {
     const double count = std::round(extent / size);
     if (std::abs(count * size - extent) > 1e-9 * std::max(1.0, extent) || count < 1.0 ||
         count > limits::kCells) {
-      Fail(node, std::string("abstraction.cell_size ") + Metres(size) + " m does not divide the " +
-                     axis + " of the bounds (" + Metres(extent) + " m) into 1 to " +
-                     std::to_string(limits::kCells) + " whole cells (or give rows and cols)");
+      Fail(node, std::string(given ? "" : "the default ") + "abstraction.cell_size " +
+                     Metres(size) + " m does not divide the " + axis + " of the bounds (" +
+                     Metres(extent) + " m) into 1 to " + std::to_string(limits::kCells) +
+                     " whole cells (or give rows and cols)");
     }
     return static_cast<int>(count);
   }
@@ -713,18 +715,19 @@ class Parser {
     }
     const double cell = size ? Positive(*size, "abstraction.cell_size", limits::kCoordinate) : 1.0;
     const YamlNode& at = size ? *size : node;
-    out.cols = CellCount(at, extent.x, cell, "width");
-    out.rows = CellCount(at, extent.y, cell, "height");
+    out.cols = CellCount(at, extent.x, cell, "width", size != nullptr);
+    out.rows = CellCount(at, extent.y, cell, "height", size != nullptr);
     out.cell = {cell, cell};
   }
 
-  void ParseAbstraction(const YamlNode* node, ContinuousSpec& world) const {
-    static const YamlNode kEmpty = [] {
-      YamlNode empty;
-      empty.kind = YamlNode::Kind::kMap;
-      return empty;
-    }();
-    const YamlNode& a = node ? *node : kEmpty;
+  // Without the section, the default 1 m cells must still tile the bounds;
+  // a misfit is then reported at `bounds`.
+  void ParseAbstraction(const YamlNode* node, const YamlNode& bounds, ContinuousSpec& world) const {
+    YamlNode empty;
+    empty.kind = YamlNode::Kind::kMap;
+    empty.line = bounds.line;
+    empty.column = bounds.column;
+    const YamlNode& a = node ? *node : empty;
     ExpectMap(
         a, "abstraction",
         {"cell_size", "rows", "cols", "coverage_threshold", "collision", "slip", "calibrate"});
@@ -890,10 +893,11 @@ class Parser {
   ContinuousSpec ParseContinuous(const YamlNode& root) const {
     ContinuousSpec world;
     world.physics.min_separation = kDefaultMinSeparation;
-    world.physics.bounds = ParseBounds(Required(root, "bounds", "a continuous world"));
+    const YamlNode& bounds = Required(root, "bounds", "a continuous world");
+    world.physics.bounds = ParseBounds(bounds);
     if (auto* v = root.Find("terrain")) ParseTerrain(*v, world);
     if (auto* v = root.Find("physics")) ParsePhysics(*v, world);
-    ParseAbstraction(root.Find("abstraction"), world);
+    ParseAbstraction(root.Find("abstraction"), bounds, world);
     if (auto* v = root.Find("communication")) ParseCommunication(*v, world.communication);
     const YamlNode* robots = root.FindKey("robots");
     if (!robots) Fail(root, "a continuous world: missing `robots`");

@@ -291,6 +291,9 @@ TEST(WorldFileContinuous, NonPositiveSizes) {
   EXPECT_EQ(ErrorOf(WithLine(8, "abstraction: {cell_size: 0.7}")),
             "8:26: abstraction.cell_size 0.7 m does not divide the width of the bounds (4 m) "
             "into 1 to 10000 whole cells (or give rows and cols)");
+  EXPECT_EQ(ErrorOf(WithLine(1, "bounds: {min: [0, 0], max: [4.5, 3]}")),
+            "1:9: the default abstraction.cell_size 1 m does not divide the width of the bounds "
+            "(4.5 m) into 1 to 10000 whole cells (or give rows and cols)");
   EXPECT_EQ(ErrorOf("bounds: {min: [0, 0], max: [0, 3]}\nrobots: []\n"),
             "1:9: bounds: " + *ValidateBox({{0, 0}, {0, 3}}) +
                 " (min is the lower-left corner, max the upper-right)");
