@@ -88,12 +88,15 @@ class TreeBuilder : public YAML::EventHandler {
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     YamlNode node = Start(mark, "", anchor, YamlNode::Kind::kNull);
     // yaml-cpp marks an empty value at the next token: go back over the
-    // white space to the line of the `key:` or `-` that introduced it.
+    // white space to the `key:` or `-` that introduced it.
     const size_t next = std::min(node.offset, text_.size());
     size_t k = next;
     while (k > 0 && std::isspace(static_cast<unsigned char>(text_[k - 1]))) --k;
     node.line = std::max(
         1, node.line - static_cast<int>(std::count(text_.begin() + k, text_.begin() + next, '\n')));
+    // Its column: just after that `key:` or `-` (npos + 1 is 0: the first line).
+    const size_t line_start = k == 0 ? 0 : text_.find_last_of('\n', k - 1) + 1;
+    node.column = 1 + static_cast<int>(k - line_start);
     Add(std::move(node));
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
@@ -746,19 +749,20 @@ class Parser {
       out.slip = Probability(*v, "abstraction.slip");
       if (out.slip >= 1.0) Fail(*v, "abstraction.slip must be below 1");
     }
-    if (auto* c = a.Find("calibrate")) {
-      ExpectMap(*c, "abstraction.calibrate", {"samples", "seed"});
-      SlipCalibration calibration;
-      if (auto* v = c->Find("samples")) {
-        calibration.samples =
-            Integer(*v, "abstraction.calibrate.samples", 1, limits::kCalibrationSamples);
-      }
-      if (auto* v = c->Find("seed")) {
-        calibration.seed = Integer(*v, "abstraction.calibrate.seed", 0ULL,
-                                   std::numeric_limits<unsigned long long>::max());
-      }
-      out.calibrate = calibration;
+    if (auto* c = a.Find("calibrate")) out.calibrate = ParseCalibration(*c);
+  }
+  SlipCalibration ParseCalibration(const YamlNode& node) const {
+    ExpectMap(node, "abstraction.calibrate", {"samples", "seed"});
+    SlipCalibration calibration;
+    if (auto* v = node.Find("samples")) {
+      calibration.samples =
+          Integer(*v, "abstraction.calibrate.samples", 1, limits::kCalibrationSamples);
     }
+    if (auto* v = node.Find("seed")) {
+      calibration.seed = Integer(*v, "abstraction.calibrate.seed", 0ULL,
+                                 std::numeric_limits<unsigned long long>::max());
+    }
+    return calibration;
   }
 
   void ParseCommunication(const YamlNode& node, CommunicationSpec& out) const {

@@ -187,6 +187,8 @@ TEST(WorldFileContinuous, UnknownKeysAndMissingFields) {
   EXPECT_EQ(ErrorOf(WithLine(8, "physics: {rate: 60, gravity: 9.8}")),
             "8:21: unknown key `gravity` in physics (allowed: disturbances, epoch, "
             "min_separation, rate, seed)");
+  EXPECT_EQ(ErrorOf(WithLine(8, "physics:\n  rate:\n  epoch: 2")),
+            "9:8: physics.rate has no value");
   EXPECT_EQ(ErrorOf("robots:\n  - {name: a, start: [0.5, 0.5]}\n"),
             "1:1: a continuous world: missing `bounds`");
   EXPECT_EQ(ErrorOf(BaseLines()[0] + "\n"), "1:1: a continuous world: missing `robots`");
