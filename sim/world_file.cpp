@@ -751,9 +751,9 @@ class Parser {
     }
     if (auto* c = a.Find("calibrate")) out.calibrate = ParseCalibration(*c);
   }
-  SlipCalibration ParseCalibration(const YamlNode& node) const {
+  CalibrationSetting ParseCalibration(const YamlNode& node) const {
     ExpectMap(node, "abstraction.calibrate", {"samples", "seed"});
-    SlipCalibration calibration;
+    CalibrationSetting calibration;
     if (auto* v = node.Find("samples")) {
       calibration.samples =
           Integer(*v, "abstraction.calibrate.samples", 1, limits::kCalibrationSamples);

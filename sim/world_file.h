@@ -177,7 +177,7 @@ struct SourceMark {
 };
 
 // Slip probability estimated from physics rollouts instead of given.
-struct SlipCalibration {
+struct CalibrationSetting {
   int samples = 1000;           // rollouts per estimate
   unsigned long long seed = 1;  // seed of those rollouts
 };
@@ -191,8 +191,8 @@ struct AbstractionSpec {
   Vec2 cell{1.0, 1.0};              // m, width (x) and height (y) of a cell
   double coverage_threshold = 0.5;  // a cell whose area is covered more than this is terrain
   AbstractionCollisionSetting collision = AbstractionCollisionSetting::kSameCell;
-  double slip = 0.05;                        // given slip probability, when not calibrated
-  std::optional<SlipCalibration> calibrate;  // set: estimate slip from the physics instead
+  double slip = 0.05;                           // given slip probability, when not calibrated
+  std::optional<CalibrationSetting> calibrate;  // set: estimate slip from the physics instead
 };
 
 struct CommunicationSpec {
