@@ -8,6 +8,7 @@
 #include <memory>
 #include <string_view>
 
+#include "app/abstract.h"
 #include "app/errors.h"
 #include "app/output_directory.h"
 #include "app/synthesize.h"
@@ -145,6 +146,15 @@ int main(int argc, char** argv) {
   tradeoff->add_option("--threads", trade.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
 
+  hush::AbstractOptions abstract_options;
+  CLI::App* abstract = app.add_subcommand(
+      "abstract", "print the grid the planner sees for a world, as a grid world file");
+  abstract->add_option("world", abstract_options.world, "world file (YAML)")
+      ->required()
+      ->check(kUtf8Path);
+  abstract->add_flag("--coverage", abstract_options.coverage,
+                     "also print each cell's mountain and water coverage fractions");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -152,6 +162,7 @@ int main(int argc, char** argv) {
     return code == 0 ? hush::kExitDone : hush::kExitBadInput;
   }
   return hush::RunCommand([&] {
+    if (*abstract) return hush::RunAbstract(abstract_options);
     if (*synthesize) return hush::RunSynthesize(synth);
     return hush::RunTradeoff(trade);
   });

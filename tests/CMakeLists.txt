@@ -79,6 +79,7 @@ hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)
 hush_test(output_directory_test SOURCES app/output_directory_test.cpp LIBS hush_app CLI)
 hush_test(command_line_test SOURCES app/command_line_test.cpp LIBS hush_app CLI)
 hush_test(errors_test SOURCES app/errors_test.cpp LIBS hush_app)
+hush_test(abstract_test SOURCES app/abstract_test.cpp LIBS hush_app CLI)
 
 if(HUSH_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)

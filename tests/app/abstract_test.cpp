@@ -1,0 +1,68 @@
+#include "app/abstract.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+// The printed grid, parsed back as a world file.
+WorldSpec Reparsed(const std::string& world) {
+  const std::string text = AbstractGridText(LoadWorld(testing::WorldPath(world)), true);
+  return ParseWorld(text, "abstract.yaml");
+}
+
+void ExpectSameGrid(const GridSpec& a, const GridSpec& b) {
+  EXPECT_EQ(a.rows, b.rows);
+  EXPECT_EQ(a.cols, b.cols);
+  EXPECT_EQ(a.terrain, b.terrain);
+  ASSERT_EQ(a.agents.size(), b.agents.size());
+  for (size_t k = 0; k < a.agents.size(); ++k) {
+    EXPECT_EQ(a.agents[k].start_row, b.agents[k].start_row) << "agent " << k + 1;
+    EXPECT_EQ(a.agents[k].start_col, b.agents[k].start_col) << "agent " << k + 1;
+    EXPECT_EQ(a.agents[k].goal_row, b.agents[k].goal_row) << "agent " << k + 1;
+    EXPECT_EQ(a.agents[k].goal_col, b.agents[k].goal_col) << "agent " << k + 1;
+  }
+  EXPECT_EQ(a.slip, b.slip);
+}
+
+TEST(Abstract, ContinuousPaperWorldAbstractsToThePapersGrid) {
+  ExpectSameGrid(Reparsed("paper_two_agent_continuous").grid,
+                 LoadWorld(testing::WorldPath("paper_two_agent")).grid);
+}
+
+TEST(Abstract, GridWorldsRoundTrip) {
+  for (const char* name : {"paper_two_agent", "paper_three_agent", "long_valley"}) {
+    SCOPED_TRACE(name);
+    ExpectSameGrid(Reparsed(name).grid, LoadWorld(testing::WorldPath(name)).grid);
+  }
+}
+
+TEST(Abstract, CoverageFractionsArePrintedPerCell) {
+  const std::string text =
+      AbstractGridText(LoadWorld(testing::WorldPath("paper_two_agent_continuous")), true);
+  EXPECT_NE(text.find("# coverage per cell"), std::string::npos);
+  // Row 2's middle rock covers 65% of its cell: a mountain at threshold 0.5.
+  EXPECT_NE(text.find("0.65/0.00"), std::string::npos) << text;
+}
+
+TEST(Abstract, CommandPrintsTheGridAndRefusesABadWorld) {
+  testing::TempDir dir;
+  const auto out = dir.path() / "grid.yaml";
+  const std::string ok = std::string(HUSH_BINARY) + " abstract " +
+                         testing::WorldPath("lake_bridge").string() + " > " + out.string();
+  EXPECT_EQ(WEXITSTATUS(std::system(ok.c_str())), 0);
+  const WorldSpec printed = LoadWorld(out);
+  EXPECT_EQ(printed.grid.agents.size(), 3u);
+  const auto bad = dir.Write("bad.yaml", "bounds: {min: [0, 0], max: [1, 1]}\nrobots: []\n");
+  const std::string refused = std::string(HUSH_BINARY) + " abstract " + bad.string() +
+                              " > /dev/null 2> " + (dir.path() / "err").string();
+  EXPECT_EQ(WEXITSTATUS(std::system(refused.c_str())), 2);
+}
+
+}  // namespace
+}  // namespace hush
