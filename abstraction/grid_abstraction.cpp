@@ -134,6 +134,12 @@ GridAbstraction BuildGridAbstraction(const WorldSpec& world,
                                      const GridAbstractionOptions& options) {
   const GridSpec& grid = world.grid;
   const auto& file = world.source;
+  if (grid.rows == 0 && world.continuous) {
+    throw WorldError(file, world.continuous->line,
+                     "this world is continuous only, and grid games are built from `grid:` "
+                     "worlds in this version: `hush abstract` prints its grid as a grid world "
+                     "to synthesize on");
+  }
   GridMap map = MapOf(grid);
   std::vector<GridAgent> agents;
   for (size_t i = 0; i < grid.agents.size(); ++i) {

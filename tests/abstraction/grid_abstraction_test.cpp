@@ -157,5 +157,16 @@ TEST(GridAbstractionChecks, TwoAgentsWithOneGoal) {
             ":3: agent 2 has the same goal as agent 1");
 }
 
+TEST(GridAbstractionChecks, AContinuousOnlyWorldPointsToHushAbstract) {
+  const WorldSpec world = LoadWorld(testing::WorldPath("lake_bridge"));
+  try {
+    BuildGridAbstraction(world);
+    ADD_FAILURE() << "a continuous-only world built a grid game";
+  } catch (const WorldError& e) {
+    EXPECT_GT(e.line(), 0);
+    EXPECT_NE(std::string(e.what()).find("hush abstract"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace hush
