@@ -52,6 +52,7 @@ add_subdirectory(base)
 add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(abstraction)
+add_subdirectory(api)
 add_subdirectory(app)
 
 enable_testing()

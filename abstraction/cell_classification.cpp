@@ -164,11 +164,28 @@ int StartCell(const CellGrid& grid, const GridMap& map, Vec2 start) {
   return FreeCellAt(grid, map, start, "start");
 }
 
+std::vector<GoalRegion> GoalRegions(const std::vector<Shape>& goals) {
+  std::vector<GoalRegion> regions;
+  for (const Shape& goal : goals) {
+    if (const Box* box = std::get_if<Box>(&goal)) {
+      regions.emplace_back(*box);
+    } else if (const Circle* circle = std::get_if<Circle>(&goal)) {
+      regions.emplace_back(*circle);
+    } else {
+      throw std::invalid_argument("a goal region is a box or a circle, not a polygon");
+    }
+  }
+  return regions;
+}
+
+Vec2 GoalCentre(const GoalRegion& goal) {
+  return std::holds_alternative<Circle>(goal)
+             ? std::get<Circle>(goal).center
+             : 0.5 * (std::get<Box>(goal).min + std::get<Box>(goal).max);
+}
+
 int GoalCell(const CellGrid& grid, const GridMap& map, const GoalRegion& goal) {
-  const Vec2 centre = std::holds_alternative<Circle>(goal)
-                          ? std::get<Circle>(goal).center
-                          : 0.5 * (std::get<Box>(goal).min + std::get<Box>(goal).max);
-  return FreeCellAt(grid, map, centre, "goal region centre");
+  return FreeCellAt(grid, map, GoalCentre(goal), "goal region centre");
 }
 
 std::vector<GridAgent> AgentCells(const CellGrid& grid, const GridMap& map,
@@ -192,8 +209,9 @@ std::vector<GridAgent> AgentCells(const CellGrid& grid, const GridMap& map,
   return agents;
 }
 
-CollisionModel CentreDistanceCollisions(const CellGrid& grid, const PhysicsSpec& physics) {
-  CollisionModel model{.rule = CollisionRule::kCentreDistance,
+CollisionModel PhysicalCollisions(const CellGrid& grid, const PhysicsSpec& physics,
+                                  CollisionRule rule) {
+  CollisionModel model{.rule = rule,
                        .cell_width = grid.cell_width(),
                        .cell_height = grid.cell_height(),
                        .radius = {},

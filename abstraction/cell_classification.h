@@ -47,6 +47,13 @@ CellCoverage ClassifyCells(const CellGrid& grid, const std::vector<TerrainSpec>&
 // A robot's goal region (m).
 using GoalRegion = std::variant<Box, Circle>;
 
+// The goal regions of a world file's goal shapes (each a Box or a Circle;
+// throws std::invalid_argument for a polygon).
+std::vector<GoalRegion> GoalRegions(const std::vector<Shape>& goals);
+
+// The centre of a goal region: the box's middle or the circle's centre.
+Vec2 GoalCentre(const GoalRegion& goal);
+
 // The cell of a robot's start (its centre, CellGrid::CellOf), and the goal
 // cell of a region: the cell containing the region's centre. Throw
 // std::invalid_argument, naming the point and the cell, when that cell is
@@ -60,11 +67,13 @@ std::vector<GridAgent> AgentCells(const CellGrid& grid, const GridMap& map,
                                   const std::vector<RobotSpec>& robots,
                                   const std::vector<GoalRegion>& goals);
 
-// The grid collision model that punishes what the physics punishes:
-// kCentreDistance with the grid's cell sizes, each robot's radius and the
-// world's min_separation (planning/gridworld.h). Swaps stay unseen (see
-// ClosedLoopEpisode::swap_contact).
-CollisionModel CentreDistanceCollisions(const CellGrid& grid, const PhysicsSpec& physics);
+// The grid collision model with the geometry of the world: `rule` (a
+// geometric one, kCentreDistance or kNoSwap, or any other) with the grid's
+// cell sizes, each robot's radius and the world's min_separation
+// (planning/gridworld.h). kNoSwap punishes what the physics punishes;
+// kCentreDistance leaves swaps unseen (see ClosedLoopEpisode::swap_contact).
+CollisionModel PhysicalCollisions(const CellGrid& grid, const PhysicsSpec& physics,
+                                  CollisionRule rule = CollisionRule::kCentreDistance);
 
 // The grid as the text a world file's `grid.layout` accepts (README "World
 // files"): one line per row, row 0 first, cells `.` free, `M` mountain, `W`

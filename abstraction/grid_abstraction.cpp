@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "abstraction/cell_classification.h"
 #include "planning/memory_estimate.h"
 
 namespace hush {
@@ -48,33 +49,63 @@ bool Connected(const GridMap& map, GridCell from, GridCell to) {
 
 const char* TerrainName(Terrain t) { return t == Terrain::kMountain ? "a mountain" : "water"; }
 
+// Where in the world file a check points: line, and column when known (0: none).
+struct Place {
+  int line = 0;
+  int column = 0;
+};
+
+[[noreturn]] void Fail(const WorldSpec& world, Place place, const std::string& message) {
+  if (place.column > 0) throw WorldError(world.source, place.line, place.column, message);
+  throw WorldError(world.source, place.line, message);
+}
+
+// The cells of a world with their terrain and coverage fractions.
+struct CellLayout {
+  CellGrid cells;
+  GridMap map;
+  std::vector<double> mountain;
+  std::vector<double> water;
+};
+
+CellLayout LayoutOf(const WorldSpec& world, const ContinuousSpec& physics) {
+  const AbstractionSpec& a = physics.abstraction;
+  CellLayout layout{CellGrid{physics.physics.bounds, a.rows, a.cols}, {}, {}, {}};
+  if (world.grid.rows > 0) {
+    layout.map = MapOf(world.grid);
+    for (Terrain t : layout.map.terrain) {
+      layout.mountain.push_back(t == Terrain::kMountain ? 1.0 : 0.0);
+      layout.water.push_back(t == Terrain::kWater ? 1.0 : 0.0);
+    }
+    return layout;
+  }
+  CoverageOptions options;
+  options.mountain_threshold = options.water_threshold = a.coverage_threshold;
+  CellCoverage coverage = ClassifyCells(layout.cells, physics.physics.terrain, options);
+  layout.map = std::move(coverage.map);
+  layout.mountain = std::move(coverage.mountain);
+  layout.water = std::move(coverage.water);
+  return layout;
+}
+
 // The grid game's dimensions from the map: joint states, a bound on the
 // transient ones (agents on distinct free cells), and the mean joint
 // successors (each agent's mean count of valid moves, stay included).
-GameDimensions DimensionsOf(const GridSpec& grid) {
-  const double agents = static_cast<double>(grid.agents.size());
-  const double cells = static_cast<double>(grid.rows) * grid.cols;
+GameDimensions DimensionsOf(const GridMap& map, int agents) {
+  const double cells = static_cast<double>(map.rows) * map.cols;
   double free = 0.0;
   double moves = 0.0;
-  const int dr[4] = {0, -1, 0, 1}, dc[4] = {1, 0, -1, 0};
-  for (int r = 0; r < grid.rows; ++r) {
-    for (int c = 0; c < grid.cols; ++c) {
-      if (grid.terrain[r * grid.cols + c] != '.') continue;
-      free += 1.0;
-      moves += 1.0;
-      for (int k = 0; k < 4; ++k) {
-        const int nr = r + dr[k], nc = c + dc[k];
-        const bool inside = nr >= 0 && nr < grid.rows && nc >= 0 && nc < grid.cols;
-        if (inside && grid.terrain[nr * grid.cols + nc] != 'M') moves += 1.0;
-      }
+  for (int cell = 0; cell < map.rows * map.cols; ++cell) {
+    if (map.terrain[cell] != Terrain::kFree) continue;
+    free += 1.0;
+    for (int action = 0; action < kNumGridActions; ++action) {
+      if (GridDestination(map, cell, action) >= 0) moves += 1.0;
     }
   }
   GameDimensions game;
   game.joint_states = std::pow(cells, agents);
   game.transient_states = 1.0;
-  for (int k = 0; k < static_cast<int>(grid.agents.size()); ++k) {
-    game.transient_states *= std::max(0.0, free - k);
-  }
+  for (int k = 0; k < agents; ++k) game.transient_states *= std::max(0.0, free - k);
   game.joint_actions = std::pow(static_cast<double>(kNumGridActions), agents);
   game.successors = free > 0.0 ? std::pow(moves / free, agents) : 1.0;
   return game;
@@ -86,110 +117,253 @@ std::string Gigabytes(double bytes) {
   return text;
 }
 
-// Refuses a game with more than 5e7 joint states, or whose synthesis would
-// not fit in memory or in int indices.
-void CheckGameSize(const WorldSpec& world, const GridAbstractionOptions& options) {
-  const GameDimensions game = DimensionsOf(world.grid);
-  if (game.joint_states > 5e7) {
-    char states[64];
-    std::snprintf(states, sizeof states, "%.4g", game.joint_states);
-    throw WorldError(
-        world.source, world.grid.line,
-        std::string("the joint state space has ") + states + " states; at most 5e7 are supported");
-  }
-  const double pairs = game.transient_states * game.joint_actions;
-  char size[160];
-  std::snprintf(size, sizeof size,
-                "%zu agents: up to %.0f transient joint states x %.0f joint actions",
-                world.grid.agents.size(), game.transient_states, game.joint_actions);
-  constexpr double kLargestIndex = std::numeric_limits<int>::max();
-  if (pairs > kLargestIndex || game.transient_states * (game.successors + 1.0) > kLargestIndex) {
-    throw WorldError(world.source, world.grid.line,
-                     std::string("the grid game is too large for 32-bit indices (") + size + ")");
-  }
-  const double needed = EstimateSynthesisBytes(world);
-  const bool default_limit = !(options.memory_limit > 0.0);
-  const double limit = default_limit ? DefaultMemoryLimit() : options.memory_limit;
-  if (needed > limit) {
-    throw WorldError(world.source, world.grid.line,
-                     "the synthesis on this grid game would need about " + Gigabytes(needed) +
-                         " of memory (" + size + "); the limit is " + Gigabytes(limit) +
-                         (default_limit ? " (3/4 of this machine's memory)" : ""));
-  }
-}
-
-}  // namespace
-
-double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
+double SynthesisBytes(const WorldSpec& world, const GameDimensions& game, int threads) {
   SynthesisFootprint synthesis;
   synthesis.threads = threads;
   synthesis.ccp_runs = world.synthesis.multistart ? 3 + world.synthesis.starts : 1;
   synthesis.capped = world.synthesis.max_length.has_value();
   synthesis.ipopt = world.synthesis.solver == SolverSetting::kIpopt;
   synthesis.lp_baseline = world.synthesis.baseline == BaselineSetting::kLp;
-  return EstimatePeakBytes(DimensionsOf(world.grid), synthesis);
+  return EstimatePeakBytes(game, synthesis);
+}
+
+// Refuses a game with more than 5e7 joint states, or whose synthesis would
+// not fit in memory or in int indices.
+void CheckGameSize(const WorldSpec& world, const GridMap& map, int agents, Place place,
+                   const GridAbstractionOptions& options) {
+  const GameDimensions game = DimensionsOf(map, agents);
+  if (game.joint_states > 5e7) {
+    char states[64];
+    std::snprintf(states, sizeof states, "%.4g", game.joint_states);
+    Fail(world, place,
+         std::string("the joint state space has ") + states + " states; at most 5e7 are supported");
+  }
+  const double pairs = game.transient_states * game.joint_actions;
+  char size[160];
+  std::snprintf(size, sizeof size,
+                "%d agents: up to %.0f transient joint states x %.0f joint actions", agents,
+                game.transient_states, game.joint_actions);
+  constexpr double kLargestIndex = std::numeric_limits<int>::max();
+  if (pairs > kLargestIndex || game.transient_states * (game.successors + 1.0) > kLargestIndex) {
+    Fail(world, place, std::string("the grid game is too large for 32-bit indices (") + size + ")");
+  }
+  const double needed = SynthesisBytes(world, game, 0);
+  const bool default_limit = !(options.memory_limit > 0.0);
+  const double limit = default_limit ? DefaultMemoryLimit() : options.memory_limit;
+  if (needed > limit) {
+    Fail(world, place,
+         "the synthesis on this grid game would need about " + Gigabytes(needed) + " of memory (" +
+             size + "); the limit is " + Gigabytes(limit) +
+             (default_limit ? " (3/4 of this machine's memory)" : ""));
+  }
+}
+
+// An agent's cells with where the file gives them, and how messages name it.
+struct AgentPlaces {
+  std::string who;
+  std::string in;  // "in " a grid world's cell, "in a cell of " a continuous world's
+  Place start;
+  Place goal;
+};
+
+std::vector<AgentPlaces> PlacesOf(const WorldSpec& world, const ContinuousSpec& physics) {
+  std::vector<AgentPlaces> places;
+  if (world.grid.rows > 0) {
+    for (size_t i = 0; i < world.grid.agents.size(); ++i) {
+      const GridAgentSpec& spec = world.grid.agents[i];
+      places.push_back(
+          {"agent " + std::to_string(i + 1), "in ", {spec.start_line}, {spec.goal_line}});
+    }
+    return places;
+  }
+  for (size_t i = 0; i < physics.physics.robots.size(); ++i) {
+    const SourceMark mark = physics.robot_marks[i];
+    const Place place{mark.line, mark.column};
+    places.push_back(
+        {"robot '" + physics.physics.robots[i].name + "'", "in a cell of ", place, place});
+  }
+  return places;
+}
+
+std::vector<GridAgent> AgentsOf(const WorldSpec& world, const ContinuousSpec& physics,
+                                const CellLayout& layout) {
+  if (world.grid.rows > 0) {
+    std::vector<GridAgent> agents;
+    for (const GridAgentSpec& spec : world.grid.agents) {
+      agents.push_back({{spec.start_row, spec.start_col}, {spec.goal_row, spec.goal_col}});
+    }
+    return agents;
+  }
+  // The cells holding each robot's centre and its goal region's centre;
+  // CheckAgents judges their terrain.
+  const std::vector<GoalRegion> goals = GoalRegions(physics.goals);
+  std::vector<GridAgent> agents;
+  for (size_t i = 0; i < physics.physics.robots.size(); ++i) {
+    const int start = layout.cells.CellOf(physics.physics.robots[i].start);
+    const int end = layout.cells.CellOf(GoalCentre(goals[i]));
+    const int cols = layout.cells.cols;
+    agents.push_back({{start / cols, start % cols}, {end / cols, end % cols}});
+  }
+  return agents;
+}
+
+// Starts and goals on free cells, distinct, each goal reachable from its start.
+void CheckAgents(const WorldSpec& world, const GridMap& map, const std::vector<GridAgent>& agents,
+                 const std::vector<AgentPlaces>& places) {
+  for (size_t i = 0; i < agents.size(); ++i) {
+    const GridAgent& agent = agents[i];
+    const AgentPlaces& at = places[i];
+    const Terrain start = map.at(agent.start.row, agent.start.col);
+    const Terrain goal = map.at(agent.goal.row, agent.goal.col);
+    if (start != Terrain::kFree) {
+      Fail(world, at.start, at.who + " starts " + at.in + TerrainName(start));
+    }
+    if (goal != Terrain::kFree) {
+      Fail(world, at.goal, at.who + " has its goal " + at.in + TerrainName(goal));
+    }
+    if (!Connected(map, agent.start, agent.goal)) {
+      Fail(world, at.goal,
+           at.who + "'s goal is unreachable from its start (mountains and water block it)");
+    }
+    for (size_t j = 0; j < i; ++j) {
+      if (map.index(agents[j].start) == map.index(agent.start)) {
+        Fail(world, at.start, at.who + " starts in the same cell as " + places[j].who);
+      }
+      if (map.index(agents[j].goal) == map.index(agent.goal)) {
+        Fail(world, at.goal, at.who + " has the same goal as " + places[j].who);
+      }
+    }
+  }
+}
+
+// The calibration options of the world (abstraction.calibrate) or of the caller.
+std::optional<CalibrationOptions> CalibrationOf(const ContinuousSpec& physics,
+                                                const GridAbstractionOptions& options) {
+  if (options.calibrate) return options.calibrate;
+  const std::optional<CalibrationSetting>& setting = physics.abstraction.calibrate;
+  if (!setting) return std::nullopt;
+  CalibrationOptions calibration;
+  calibration.trials = setting->samples;
+  calibration.seed = setting->seed;
+  calibration.epoch_duration = physics.epoch;
+  calibration.threads = options.threads;
+  return calibration;
+}
+
+bool SameBody(const RobotSpec& a, const RobotSpec& b) {
+  return a.radius == b.radius && a.density == b.density &&
+         a.limits.max_speed == b.limits.max_speed &&
+         a.limits.max_acceleration == b.limits.max_acceleration;
+}
+
+// One calibration per distinct robot body, shared by the robots with it.
+std::vector<SlipCalibration> Calibrate(const WorldSpec& world, const ContinuousSpec& physics,
+                                       const CellLayout& layout, const CalibrationOptions& options,
+                                       const std::vector<AgentPlaces>& places) {
+  const std::vector<RobotSpec>& robots = physics.physics.robots;
+  std::vector<SlipCalibration> calibration;
+  for (size_t i = 0; i < robots.size(); ++i) {
+    size_t same = 0;
+    while (same < i && !SameBody(robots[same], robots[i])) ++same;
+    if (same < i) {
+      calibration.push_back(calibration[same]);
+      continue;
+    }
+    try {
+      calibration.push_back(
+          CalibrateSlip(physics.physics, static_cast<int>(i), layout.cells, layout.map, options));
+    } catch (const std::invalid_argument& error) {
+      Fail(world, places[i].start, places[i].who + ": slip calibration: " + error.what());
+    }
+  }
+  return calibration;
+}
+
+CollisionModel CollisionOf(const WorldSpec& world, const ContinuousSpec& physics,
+                           const CellGrid& cells) {
+  const CollisionRule rule = ToCollisionRule(physics.abstraction.collision);
+  if (world.grid.rows > 0) return CollisionModel{.rule = rule};
+  return PhysicalCollisions(cells, physics.physics, rule);
+}
+
+// The starts must not collide, and some joint policy must reach the target.
+void CheckInitialState(const WorldSpec& world, const ContinuousSpec& physics,
+                       const MarkovGame& game, const ReachAvoidAnalysis& analysis, Place place) {
+  if (game.IsAvoid(game.initial_state())) {
+    const std::string_view rule =
+        SettingNameOf(kAbstractionCollisionNames, physics.abstraction.collision);
+    Fail(world, place,
+         "the agents' starts already collide (collision rule " + std::string(rule) + ")");
+  }
+  if (analysis.state_class[game.initial_state()] == StateClass::kDeadEnd) {
+    Fail(world, place, "no joint policy can bring all agents to their goals without a collision");
+  }
+}
+
+}  // namespace
+
+CollisionRule ToCollisionRule(AbstractionCollisionSetting setting) {
+  switch (setting) {
+    case AbstractionCollisionSetting::kSameCell:
+      return CollisionRule::kSameCell;
+    case AbstractionCollisionSetting::kAdjacent:
+      return CollisionRule::kAdjacent;
+    case AbstractionCollisionSetting::kCentreDistance:
+      return CollisionRule::kCentreDistance;
+    case AbstractionCollisionSetting::kNoSwap:
+      return CollisionRule::kNoSwap;
+  }
+  return CollisionRule::kSameCell;
+}
+
+double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
+  const ContinuousSpec physics = ContinuousForm(world);
+  const CellLayout layout = LayoutOf(world, physics);
+  return SynthesisBytes(world, DimensionsOf(layout.map, physics.physics.robots.size()), threads);
 }
 
 GridAbstraction BuildGridAbstraction(const WorldSpec& world,
                                      const GridAbstractionOptions& options) {
-  const GridSpec& grid = world.grid;
-  const auto& file = world.source;
-  if (grid.rows == 0 && world.continuous) {
-    throw WorldError(file, world.continuous->line,
-                     "this world is continuous only, and grid games are built from `grid:` "
-                     "worlds in this version: `hush abstract` prints its grid as a grid world "
-                     "to synthesize on");
+  const bool grid = world.grid.rows > 0;
+  ContinuousSpec physics = ContinuousForm(world);
+  const Place whole = grid ? Place{world.grid.line} : Place{physics.line};
+  const Place layout_place = grid ? Place{world.grid.layout_line} : whole;
+  const int robots = static_cast<int>(physics.physics.robots.size());
+  if (robots > limits::kAgents) {
+    Fail(world, whole, "at most " + std::to_string(limits::kAgents) + " agents are supported");
   }
-  GridMap map = MapOf(grid);
-  std::vector<GridAgent> agents;
-  for (size_t i = 0; i < grid.agents.size(); ++i) {
-    const GridAgentSpec& spec = grid.agents[i];
-    const std::string who = "agent " + std::to_string(i + 1);
-    GridAgent agent{{spec.start_row, spec.start_col}, {spec.goal_row, spec.goal_col}};
-    const Terrain start = map.at(spec.start_row, spec.start_col);
-    const Terrain goal = map.at(spec.goal_row, spec.goal_col);
-    if (start != Terrain::kFree) {
-      throw WorldError(file, spec.start_line, who + " starts in " + TerrainName(start));
-    }
-    if (goal != Terrain::kFree) {
-      throw WorldError(file, spec.goal_line, who + " has its goal in " + TerrainName(goal));
-    }
-    if (!Connected(map, agent.start, agent.goal)) {
-      throw WorldError(
-          file, spec.goal_line,
-          who + "'s goal is unreachable from its start (mountains and water block it)");
-    }
-    for (size_t j = 0; j < i; ++j) {
-      if (map.index(agents[j].start) == map.index(agent.start)) {
-        throw WorldError(file, spec.start_line,
-                         who + " starts in the same cell as agent " + std::to_string(j + 1));
-      }
-      if (map.index(agents[j].goal) == map.index(agent.goal)) {
-        throw WorldError(file, spec.goal_line,
-                         who + " has the same goal as agent " + std::to_string(j + 1));
-      }
-    }
-    agents.push_back(agent);
+  CellLayout layout = LayoutOf(world, physics);
+  const std::vector<AgentPlaces> places = PlacesOf(world, physics);
+  std::vector<GridAgent> agents = AgentsOf(world, physics, layout);
+  CheckAgents(world, layout.map, agents, places);
+  CheckGameSize(world, layout.map, robots, whole, options);
+
+  const std::optional<CalibrationOptions> calibrate = CalibrationOf(physics, options);
+  std::vector<SlipCalibration> calibration;
+  std::vector<LocalMdp> mdps;
+  double slip = std::numeric_limits<double>::quiet_NaN();
+  if (calibrate) {
+    calibration = Calibrate(world, physics, layout, *calibrate, places);
+    for (const SlipCalibration& c : calibration) mdps.push_back(c.mdp);
+  } else {
+    slip = physics.abstraction.slip;
+    mdps.assign(robots, MakeGridMdp(layout.map, slip));
   }
-  if (agents.size() > static_cast<size_t>(limits::kAgents)) {
-    throw WorldError(file, grid.line,
-                     "at most " + std::to_string(limits::kAgents) + " agents are supported");
-  }
-  CheckGameSize(world, options);
-  const CollisionRule rule = grid.collision == CollisionSetting::kAdjacent
-                                 ? CollisionRule::kAdjacent
-                                 : CollisionRule::kSameCell;
-  MarkovGame game = MakeGridGame(map, agents, grid.slip, rule);
+  CollisionModel collision = CollisionOf(world, physics, layout.cells);
+  MarkovGame game = MakeGridGame(layout.map, agents, std::move(mdps), collision);
   ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
-  if (game.IsAvoid(game.initial_state())) {
-    throw WorldError(file, grid.layout_line, "the agents' starts already collide");
-  }
-  if (analysis.state_class[game.initial_state()] == StateClass::kDeadEnd) {
-    throw WorldError(file, grid.layout_line,
-                     "no joint policy can bring all agents to their goals without a collision");
-  }
-  return GridAbstraction{std::move(map), std::move(agents), rule, std::move(game),
-                         std::move(analysis)};
+  CheckInitialState(world, physics, game, analysis, layout_place);
+  return GridAbstraction{.map = std::move(layout.map),
+                         .agents = std::move(agents),
+                         .collision = std::move(collision),
+                         .game = std::move(game),
+                         .analysis = std::move(analysis),
+                         .physics = std::move(physics),
+                         .cells = layout.cells,
+                         .mountain_coverage = std::move(layout.mountain),
+                         .water_coverage = std::move(layout.water),
+                         .calibration = std::move(calibration),
+                         .slip = slip};
 }
 
 }  // namespace hush

@@ -9,18 +9,6 @@
 namespace hush {
 namespace {
 
-std::vector<GoalRegion> GoalRegions(const ContinuousSpec& spec) {
-  std::vector<GoalRegion> goals;
-  for (const Shape& goal : spec.goals) {
-    if (const Box* box = std::get_if<Box>(&goal)) {
-      goals.emplace_back(*box);
-    } else {
-      goals.emplace_back(std::get<Circle>(goal));
-    }
-  }
-  return goals;
-}
-
 // The grid.collision of the printed file: the grid rule closest to the world's.
 const char* GridCollision(AbstractionCollisionSetting collision) {
   return collision == AbstractionCollisionSetting::kSameCell ? "same_cell" : "adjacent";
@@ -65,7 +53,7 @@ std::string AbstractGridText(const WorldSpec& world, bool coverage) {
   try {
     const CellCoverage classified = ClassifyCells(grid, spec.physics.terrain, options);
     const std::vector<GridAgent> agents =
-        AgentCells(grid, classified.map, spec.physics.robots, GoalRegions(spec));
+        AgentCells(grid, classified.map, spec.physics.robots, GoalRegions(spec.goals));
     char header[256];
     std::snprintf(header, sizeof header,
                   "# hush abstract %s: %d x %d cells of %g x %g m, coverage threshold %g\n",

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "api/policies.h"
 #include "app/output_directory.h"
 #include "sim/world_file.h"
 

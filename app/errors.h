@@ -20,12 +20,6 @@ inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitExpectationFailed = 3;
 inline constexpr int kExitInternalError = 70;
 
-// A solver failure that leaves nothing to report (e.g. the baseline LP).
-class SolverError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 // Runs `command` and returns its exit code; an exception it throws is printed
 // as one `hush: error: ...` line on stderr and mapped to its exit code.
 int RunCommand(const std::function<int()>& command);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "abstraction/grid_abstraction.h"
+#include "api/policies.h"
 #include "planning/baseline.h"
 #include "planning/evaluation.h"
 #include "planning/synthesis.h"
@@ -18,13 +19,6 @@
 namespace hush {
 
 using Json = nlohmann::ordered_json;
-
-// Where pi_base came from.
-struct BaselineSource {
-  std::string kind;             // greedy | lp | file
-  std::string file;             // kind file: the CSV as given
-  BaselineSynthesis synthesis;  // kinds greedy and lp
-};
 
 struct SynthesisReport {
   const WorldSpec* world = nullptr;

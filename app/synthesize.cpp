@@ -6,6 +6,7 @@
 
 #include "abstraction/grid_abstraction.h"
 #include "abstraction/world_settings.h"
+#include "api/policies.h"
 #include "app/errors.h"
 #include "app/output_directory.h"
 #include "app/prism_export.h"
@@ -16,39 +17,6 @@
 namespace hush {
 namespace {
 
-MaxReachAvoid SolveOptimum(const GridAbstraction& problem, const TransientTables& tables,
-                           int threads) {
-  const MarkovGame& game = problem.game;
-  spdlog::info("{} agents, {} joint states ({} transient), {} joint actions", game.num_agents(),
-               game.num_joint_states(), problem.analysis.transient.size(),
-               game.num_joint_actions());
-  ValueIterationOptions options;
-  options.threads = threads;
-  MaxReachAvoid optimum = SolveMaxReachAvoid(game, problem.analysis, tables, options);
-  spdlog::info("maximum reach-avoid probability {:.9f} ({} value-iteration sweeps)",
-               optimum.initial_value, optimum.sweeps);
-  return optimum;
-}
-
-// pi_base: imported from a CSV, or synthesized by the world's method.
-BaselineSource ChooseBaseline(const WorldSpec& world, const SynthesizeOptions& options,
-                              const GridAbstraction& problem, const TransientTables& tables,
-                              const MaxReachAvoid& optimum) {
-  BaselineSource source;
-  if (options.baseline_file) {
-    source.kind = "file";
-    source.file = options.baseline_file->string();
-    source.synthesis.ok = true;
-    source.synthesis.policy = ReadPolicyCsv(*options.baseline_file, problem.game);
-    return source;
-  }
-  const BaselineMethod method = ToBaselineMethod(world.synthesis.baseline);
-  source.kind = ToString(method);
-  source.synthesis = SynthesizeBaseline(problem.game, problem.analysis, tables, optimum, method);
-  if (!source.synthesis.ok) throw SolverError(source.synthesis.message);
-  return source;
-}
-
 // The pi_MD request: the world's, with the constraint of the flags.
 MinDependencyRequest RequestFor(const WorldSpec& world, const SynthesizeOptions& options,
                                 double max_reach_avoid) {
@@ -58,37 +26,6 @@ MinDependencyRequest RequestFor(const WorldSpec& world, const SynthesizeOptions&
     request.min_reach = *options.min_reach_fraction * max_reach_avoid;
   }
   return request;
-}
-
-void LogStarts(const MinDependencySynthesis& md) {
-  for (const StartOutcome& s : md.multistart.starts) {
-    spdlog::info("start {:10s}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}{}", s.name,
-                 s.objective, s.result.metrics.total_correlation_bound,
-                 s.result.metrics.reach_avoid,
-                 md.result.ok && s.name == md.start ? "  <- returned" : "");
-  }
-}
-
-MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const TransientTables& tables,
-                                      const MinDependencyRequest& request, const Policy& baseline,
-                                      double max_reach_avoid) {
-  const CcpOptions& ccp = request.ccp;
-  spdlog::info(
-      "synthesizing pi_MD: {} CCP iterations, {} solver, {}", ccp.iterations, ToString(ccp.solver),
-      !request.multistart ? "the paper's single start"
-      : request.min_reach ? "least C-bar with v_full >= " + std::to_string(*request.min_reach)
-                          : "multi-start");
-  MinDependencySynthesis md = SynthesizeMinDependencyPolicy(
-      problem.game, problem.analysis, tables, request, &baseline, max_reach_avoid,
-      [&](const CcpIterate& it) {
-        if (it.iteration % 10 == 0 || it.status != SolveStatus::kConverged) {
-          spdlog::info("CCP {:3d}/{}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}  ({})",
-                       it.iteration, ccp.iterations, it.objective, it.total_correlation_bound,
-                       it.reach_avoid, ToString(it.status));
-        }
-      });
-  LogStarts(md);
-  return md;
 }
 
 PolicyFigures Evaluate(const GridAbstraction& problem, const Policy& policy,
@@ -138,7 +75,8 @@ int RunSynthesize(const SynthesizeOptions& options) {
   report.problem = &problem;
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   report.optimum = SolveOptimum(problem, tables, options.threads);
-  report.baseline_source = ChooseBaseline(world, options, problem, tables, report.optimum);
+  report.baseline_source =
+      ChooseBaseline(world, options.baseline_file, problem, tables, report.optimum);
   const Policy& baseline = report.baseline_source.synthesis.policy;
   report.request = RequestFor(world, options, report.optimum.initial_value);
   report.min_dependency =

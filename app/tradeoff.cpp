@@ -7,6 +7,7 @@
 
 #include "abstraction/grid_abstraction.h"
 #include "abstraction/world_settings.h"
+#include "api/policies.h"
 #include "app/errors.h"
 #include "app/output_directory.h"
 #include "planning/execution.h"

@@ -131,8 +131,8 @@ int Main(int argc, char** argv) {
   const double calibration_seconds = Seconds(calibration_start);
   const std::vector<GridAgent> agents =
       AgentCells(grid, map, spec.robots, {Circle{At(1, 4), 0.3}, Circle{At(2, 0), 0.3}});
-  const MarkovGame game = MakeGridGame(map, agents, {calibration.mdp, calibration.mdp},
-                                       CentreDistanceCollisions(grid, spec));
+  const MarkovGame game =
+      MakeGridGame(map, agents, {calibration.mdp, calibration.mdp}, PhysicalCollisions(grid, spec));
   const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
   const TransientTables tables = BuildTransientTables(game, analysis);
   const Policy policy =

@@ -59,8 +59,16 @@ bool LinkUp(const CommunicationModel& comm, int t, int loss_time, std::span<cons
 }  // namespace
 
 PolicyExecutor::PolicyExecutor(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                               const Policy& policy)
-    : game_(game), analysis_(analysis), policy_(game, analysis, policy), transitions_(game) {}
+                               const Policy& policy, const MarkovGame* dynamics)
+    : game_(game), analysis_(analysis), policy_(game, analysis, policy), transitions_(game) {
+  if (dynamics == nullptr) return;
+  if (dynamics->num_joint_states() != game.num_joint_states() ||
+      dynamics->num_joint_actions() != game.num_joint_actions() ||
+      dynamics->initial_state() != game.initial_state()) {
+    throw std::invalid_argument("the true dynamics are of another game");
+  }
+  dynamics_.emplace(*dynamics);
+}
 
 std::optional<EpisodeOutcome> PolicyExecutor::Ended(int joint_state) const {
   if (game_.IsTarget(joint_state)) return EpisodeOutcome::kSuccess;
@@ -82,6 +90,7 @@ EpisodeOutcome PolicyExecutor::RunEpisode(const CommunicationModel& comm,
   const std::span<int> truth(truth_storage.data(), n), actions(action_storage.data(), n);
   std::copy_n(game_.initial_local_states().begin(), n, truth.begin());
   ImaginaryPlay play(game_, analysis_, policy_, transitions_, options.believed_end);
+  const LocalTransitionSampler& world = dynamics_ ? *dynamics_ : transitions_;
   play.Reset(truth);
   // Histories for a custom (history-dependent) availability only.
   const bool custom = comm.kind == CommunicationModel::Kind::kCustom;
@@ -97,7 +106,7 @@ EpisodeOutcome PolicyExecutor::RunEpisode(const CommunicationModel& comm,
     play.Step(truth, up, random, {stream_of.data(), n}, actions);
     if (custom) action_history.push_back(game_.EncodeAction(actions));
     for (size_t i = 0; i < n; ++i) {
-      truth[i] = transitions_.Sample(static_cast<int>(i), truth[i], actions[i], random);
+      truth[i] = world.Sample(static_cast<int>(i), truth[i], actions[i], random);
     }
   }
   return EpisodeOutcome::kTimeout;

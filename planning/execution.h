@@ -70,8 +70,14 @@ void WilsonInterval(long long successes, long long trials, double& low, double& 
 class PolicyExecutor {
  public:
   // The policy's rows are used on transient states; states without a row act
-  // uniformly (the paper's convention for unvisited states).
-  PolicyExecutor(const MarkovGame& game, const ReachAvoidAnalysis& analysis, const Policy& policy);
+  // uniformly (the paper's convention for unvisited states). The true joint
+  // state moves by `dynamics`' local transitions when given (e.g. calibrated
+  // in the physics: a game of the same agents, states and actions, with the
+  // same target and avoid sets), by the game's otherwise; the agents always
+  // imagine their teammates by the game's, the model they planned on. Keeps
+  // references: the arguments must outlive it.
+  PolicyExecutor(const MarkovGame& game, const ReachAvoidAnalysis& analysis, const Policy& policy,
+                 const MarkovGame* dynamics = nullptr);
 
   SuccessEstimate Estimate(const CommunicationModel& comm, const RolloutOptions& options) const;
   // One episode with the random stream of (options.seed, episode); steps taken.
@@ -85,7 +91,8 @@ class PolicyExecutor {
   const MarkovGame& game_;
   const ReachAvoidAnalysis& analysis_;
   JointPolicySampler policy_;
-  LocalTransitionSampler transitions_;
+  LocalTransitionSampler transitions_;              // the game's: imagination
+  std::optional<LocalTransitionSampler> dynamics_;  // the truth's, when they differ
 };
 
 }  // namespace hush

@@ -25,7 +25,7 @@ class CollisionTest {
  public:
   CollisionTest(const GridMap& map, const CollisionModel& model, int agents)
       : model_(model), cols_(map.cols), agents_(agents) {
-    if (model.rule != CollisionRule::kCentreDistance) return;
+    if (!Geometric(model.rule)) return;
     Check(model, agents);
     threshold2_.resize(static_cast<size_t>(agents) * agents);
     for (int i = 0; i < agents; ++i) {
@@ -45,15 +45,26 @@ class CollisionTest {
         return false;
       case CollisionRule::kAdjacent:
         return dr + dc == 1;
-      case CollisionRule::kCentreDistance: {
-        const double y = dr * model_.cell_height, x = dc * model_.cell_width;
-        return x * x + y * y < threshold2_[i * agents_ + j];
-      }
+      case CollisionRule::kCentreDistance:
+        return Closer(i, j, dr, dc);
+      case CollisionRule::kNoSwap:
+        return dr + dc == 1 || Closer(i, j, dr, dc);
     }
     return false;
   }
 
+  static bool Geometric(CollisionRule rule) {
+    return rule == CollisionRule::kCentreDistance || rule == CollisionRule::kNoSwap;
+  }
+
  private:
+  // Whether cell centres dr rows and dc columns apart are closer than the
+  // pair's discs plus the margin.
+  bool Closer(int i, int j, int dr, int dc) const {
+    const double y = dr * model_.cell_height, x = dc * model_.cell_width;
+    return x * x + y * y < threshold2_[i * agents_ + j];
+  }
+
   static void Check(const CollisionModel& model, int agents) {
     if (static_cast<int>(model.radius.size()) != agents) {
       throw std::invalid_argument("centre-distance collisions need one radius per agent");
@@ -127,8 +138,8 @@ LocalMdp MakeGridMdp(const GridMap& map, double slip) {
 
 MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents, double slip,
                         CollisionRule rule) {
-  if (rule == CollisionRule::kCentreDistance) {
-    throw std::invalid_argument("centre-distance collisions need a CollisionModel");
+  if (CollisionTest::Geometric(rule)) {
+    throw std::invalid_argument("centre-distance and no-swap collisions need a CollisionModel");
   }
   if (agents.empty()) throw std::invalid_argument("a grid game needs at least one agent");
   const LocalMdp local = MakeGridMdp(map, slip);

@@ -34,6 +34,7 @@ enum class CollisionRule : std::uint8_t {
   kSameCell,        // two agents in one cell (the paper's rule)
   kAdjacent,        // two agents in one cell or in 4-neighbouring cells
   kCentreDistance,  // agents whose cell centres are closer than their discs plus a margin
+  kNoSwap,          // kCentreDistance, and also 4-neighbouring cells (see CollisionModel)
 };
 
 // The collision rule of a grid game, with the geometry kCentreDistance needs:
@@ -43,13 +44,16 @@ enum class CollisionRule : std::uint8_t {
 // centres would touch or violate the physics' minimum separation. Same cell
 // always collides then; adjacent cells when the threshold exceeds the cell size.
 // Swaps (two agents exchanging cells in one step) are transitions, not
-// states: no rule here sees them.
+// states: no rule sees them as such. A swap can only begin from 4-neighbouring
+// cells, so kNoSwap, which adds those to kCentreDistance, rules every swap
+// out (and with it every plan that passes a teammate at one cell's distance).
+// kCentreDistance and kNoSwap take the geometry below.
 struct CollisionModel {
   CollisionRule rule = CollisionRule::kSameCell;
-  double cell_width = 1.0;          // m, kCentreDistance only: extent of a column
-  double cell_height = 1.0;         // m, kCentreDistance only: extent of a row
-  std::vector<double> radius = {};  // m, kCentreDistance only: one disc radius per agent
-  double min_separation = 0.0;      // m, kCentreDistance only: required surface gap
+  double cell_width = 1.0;          // m, geometric rules only: extent of a column
+  double cell_height = 1.0;         // m, geometric rules only: extent of a row
+  std::vector<double> radius = {};  // m, geometric rules only: one disc radius per agent
+  double min_separation = 0.0;      // m, geometric rules only: required surface gap
 };
 
 struct GridAgent {
@@ -72,8 +76,8 @@ LocalMdp MakeGridMdp(const GridMap& map, double slip);
 
 // The reach-avoid game: target = every agent at its goal; avoid = collision
 // under `rule` or any agent in water. Every agent moves by MakeGridMdp(map,
-// slip). Throws std::invalid_argument for kCentreDistance (it needs the
-// geometry of CollisionModel: use the overload below).
+// slip). Throws std::invalid_argument for kCentreDistance and kNoSwap (they
+// need the geometry of CollisionModel: use the overload below).
 MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents, double slip,
                         CollisionRule rule);
 
@@ -81,7 +85,7 @@ MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents
 // states each, e.g. calibrated from a simulator) and any collision model.
 // Throws std::invalid_argument when the MDP count or sizes do not match, or a
 // kCentreDistance model lacks a finite, non-negative radius per agent, positive
-// cell sizes or a finite, non-negative min_separation.
+// cell sizes or a finite, non-negative min_separation (kCentreDistance, kNoSwap).
 MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents,
                         std::vector<LocalMdp> local_mdps, const CollisionModel& collision);
 

@@ -85,16 +85,18 @@ inline constexpr std::array<SettingName<BelievedEndSetting>, 3> kBelievedEndName
      {"resample", BelievedEndSetting::kResample}}};
 
 // Continuous worlds: the collision rule of the abstraction (same cell,
-// 4-adjacent cells, or centres closer than the sum of the radii plus
-// physics.min_separation) and the communication model.
-enum class AbstractionCollisionSetting { kSameCell, kAdjacent, kCentreDistance };
+// 4-adjacent cells, centres closer than the sum of the radii plus
+// physics.min_separation, or that and 4-adjacent cells: no swaps; see
+// planning/gridworld.h) and the communication model.
+enum class AbstractionCollisionSetting { kSameCell, kAdjacent, kCentreDistance, kNoSwap };
 enum class CommunicationSetting { kFull, kNone, kBernoulli, kLoss, kLineOfSight };
 inline constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
     {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
-inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 3> kAbstractionCollisionNames{
+inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 4> kAbstractionCollisionNames{
     {{"same_cell", AbstractionCollisionSetting::kSameCell},
      {"adjacent", AbstractionCollisionSetting::kAdjacent},
-     {"centre_distance", AbstractionCollisionSetting::kCentreDistance}}};
+     {"centre_distance", AbstractionCollisionSetting::kCentreDistance},
+     {"no_swap", AbstractionCollisionSetting::kNoSwap}}};
 inline constexpr std::array<SettingName<CommunicationSetting>, 5> kCommunicationNames{
     {{"full", CommunicationSetting::kFull},
      {"none", CommunicationSetting::kNone},
@@ -190,14 +192,16 @@ struct AbstractionSpec {
   int cols = 0;
   Vec2 cell{1.0, 1.0};              // m, width (x) and height (y) of a cell
   double coverage_threshold = 0.5;  // a cell whose area is covered more than this is terrain
-  AbstractionCollisionSetting collision = AbstractionCollisionSetting::kSameCell;
+  // Continuous worlds default to the rule that punishes what the physics
+  // punishes; the grid shorthand keeps its grid's rule.
+  AbstractionCollisionSetting collision = AbstractionCollisionSetting::kNoSwap;
   double slip = 0.05;                           // given slip probability, when not calibrated
   std::optional<CalibrationSetting> calibrate;  // set: estimate slip from the physics instead
 };
 
 struct CommunicationSpec {
   CommunicationSetting model = CommunicationSetting::kFull;
-  double q = 0.5;       // bernoulli: probability that a link is up at an epoch
+  double q = 0.5;       // bernoulli: probability that the link is DOWN at an epoch (the paper's q)
   double p = 0.1;       // loss: probability that a link is lost at an epoch (geometric)
   double range = 10.0;  // m, line_of_sight: largest centre distance of a link
 };

@@ -22,8 +22,8 @@ terrain:
               [2.9, 3.05]]
   - kind: mountain
     box: {min: [0, 4], max: [1, 5]}
-  - kind: mountain  # a boulder: 0.18 of its cell, so the abstraction calls the cell free
-    circle: {center: [4.5, 3.9], radius: 0.3}
+  - kind: mountain  # a boulder in a corner: 0.09 of its cell, so the abstraction calls it free
+    circle: {center: [4.82, 3.82], radius: 0.17}
 robots:
   - name: north_west
     radius: 0.25
@@ -49,7 +49,7 @@ physics:
   disturbances:
     velocity_noise: 0.02     # m/s per axis, every step
     slip_probability: 0.05   # per epoch
-    slip_distance: 0.3       # m
+    slip_distance: 1.0       # m: a cell
     slip_directions: 4       # along the axes
     push_probability: 0.001  # per step
     push_speed: 0.1          # m/s
@@ -57,7 +57,7 @@ abstraction:
   cell_size: 1.0
   coverage_threshold: 0.5
   collision: centre_distance
-  calibrate: {samples: 2000, seed: 3}
+  calibrate: {samples: 200, seed: 3}
 communication:
   model: line_of_sight
   range: 4.0   # m

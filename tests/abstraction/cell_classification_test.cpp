@@ -125,7 +125,7 @@ TEST(StartAndGoalCells, CentresOfRegionsAndChecksThatTheCellIsFree) {
   EXPECT_THROW(AgentCells(kGrid, map, {robot}, {}), std::invalid_argument);
 }
 
-TEST(CentreDistanceCollisions, TakesTheGeometryOfTheGridAndTheRobots) {
+TEST(PhysicalCollisions, TakesTheGeometryOfTheGridAndTheRobots) {
   PhysicsSpec physics;
   physics.min_separation = 0.15;
   RobotSpec small, large;
@@ -133,7 +133,7 @@ TEST(CentreDistanceCollisions, TakesTheGeometryOfTheGridAndTheRobots) {
   large.radius = 0.4;
   physics.robots = {small, large};
   const CellGrid grid{{{0, 0}, {6, 2}}, 2, 4};  // 1.5 m x 1 m cells
-  const CollisionModel model = CentreDistanceCollisions(grid, physics);
+  const CollisionModel model = PhysicalCollisions(grid, physics);
   EXPECT_EQ(model.rule, CollisionRule::kCentreDistance);
   EXPECT_DOUBLE_EQ(model.cell_width, 1.5);
   EXPECT_DOUBLE_EQ(model.cell_height, 1.0);

@@ -61,8 +61,7 @@ Problem MakeProblem(PhysicsSpec physics, int rows, int cols, const std::vector<G
   GridMap map = ClassifyCells(grid, physics.terrain).map;
   std::vector<GridAgent> agents = AgentCells(grid, map, physics.robots, goals);
   if (mdps.empty()) mdps.assign(agents.size(), MakeGridMdp(map, 0.0));
-  MarkovGame game =
-      MakeGridGame(map, agents, std::move(mdps), CentreDistanceCollisions(grid, physics));
+  MarkovGame game = MakeGridGame(map, agents, std::move(mdps), PhysicalCollisions(grid, physics));
   ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
   return Problem{std::move(physics),  grid,    std::move(map), std::move(agents), std::move(game),
                  std::move(analysis), Policy()};

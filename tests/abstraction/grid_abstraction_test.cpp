@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <regex>
 #include <string>
 
@@ -157,14 +158,72 @@ TEST(GridAbstractionChecks, TwoAgentsWithOneGoal) {
             ":3: agent 2 has the same goal as agent 1");
 }
 
-TEST(GridAbstractionChecks, AContinuousOnlyWorldPointsToHushAbstract) {
-  const WorldSpec world = LoadWorld(testing::WorldPath("lake_bridge"));
+TEST(GridAbstractionChecks, AContinuousWorldOfThePaperMapGivesThePaperGame) {
+  // paper_two_agent_continuous: the paper's map as polygons, same cells,
+  // slip and rule; its game is the grid world's, state for state.
+  const GridAbstraction grid = testing::LoadAbstraction("paper_two_agent");
+  const GridAbstraction drawn =
+      BuildGridAbstraction(LoadWorld(testing::WorldPath("paper_two_agent_continuous")));
+  ASSERT_EQ(drawn.game.num_joint_states(), grid.game.num_joint_states());
+  EXPECT_EQ(drawn.map.terrain, grid.map.terrain);
+  EXPECT_EQ(drawn.game.initial_state(), grid.game.initial_state());
+  for (int s = 0; s < grid.game.num_joint_states(); ++s) {
+    ASSERT_EQ(drawn.game.IsTarget(s), grid.game.IsTarget(s)) << s;
+    ASSERT_EQ(drawn.game.avoid_cause(s), grid.game.avoid_cause(s)) << s;
+  }
+  EXPECT_EQ(drawn.analysis.state_class, grid.analysis.state_class);
+  // The coverage behind the classes: every cell on its side of 0.5.
+  for (size_t c = 0; c < drawn.map.terrain.size(); ++c) {
+    EXPECT_EQ(drawn.map.terrain[c] == Terrain::kMountain, drawn.mountain_coverage[c] >= 0.5) << c;
+  }
+}
+
+TEST(GridAbstractionChecks, CalibratedSlipGivesEachBodyItsOwnMatrix) {
+  // lake_bridge: three robots, three bodies (radius and limits differ).
+  WorldSpec world = LoadWorld(testing::WorldPath("lake_bridge"));
+  GridAbstractionOptions options;
+  options.calibrate = CalibrationOptions{.trials = 8, .seed = 3};
+  const GridAbstraction problem = BuildGridAbstraction(world, options);
+  ASSERT_EQ(problem.calibration.size(), 3u);
+  EXPECT_TRUE(std::isnan(problem.slip));
+  EXPECT_EQ(problem.calibration[0].trials, 8);
+  EXPECT_EQ(problem.collision.rule, CollisionRule::kCentreDistance);
+  EXPECT_EQ(problem.collision.radius, (std::vector<double>{0.25, 0.25, 0.2}));
+  // The game's local transitions are the calibrated ones.
+  for (int i = 0; i < 3; ++i) {
+    const LocalMdp& mdp = problem.game.agent(i);
+    const LocalMdp& calibrated = problem.calibration[i].mdp;
+    for (int cell = 0; cell < mdp.num_states(); ++cell) {
+      for (int a = 0; a < kNumGridActions; ++a) {
+        const auto x = mdp.Successors(cell, a), y = calibrated.Successors(cell, a);
+        ASSERT_EQ(x.size(), y.size());
+        for (size_t k = 0; k < x.size(); ++k) {
+          EXPECT_EQ(x[k].state, y[k].state);
+          EXPECT_EQ(x[k].probability, y[k].probability);
+        }
+      }
+    }
+  }
+}
+
+TEST(GridAbstractionChecks, ContinuousWorldErrorsPointAtTheRobot) {
+  // A goal region centred in the lake: the robot's line and column.
+  const char* text =
+      "name: t\n"
+      "bounds: {min: [0, 0], max: [3, 1]}\n"
+      "terrain:\n"
+      "  - {kind: water, box: {min: [2, 0], max: [3, 1]}}\n"
+      "robots:\n"
+      "  - {name: a, start: [0.5, 0.5], goal: {box: {min: [2, 0], max: [3, 1]}}}\n";
   try {
-    BuildGridAbstraction(world);
-    ADD_FAILURE() << "a continuous-only world built a grid game";
+    BuildGridAbstraction(ParseWorld(text, "t.yaml"));
+    ADD_FAILURE() << "a goal in water was accepted";
   } catch (const WorldError& e) {
-    EXPECT_GT(e.line(), 0);
-    EXPECT_NE(std::string(e.what()).find("hush abstract"), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_GT(e.column(), 0);
+    EXPECT_NE(std::string(e.what()).find("robot 'a' has its goal in a cell of water"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -5,6 +5,7 @@
 #include <new>
 #include <stdexcept>
 
+#include "api/policies.h"
 #include "app/output_directory.h"
 #include "sim/world_file.h"
 

@@ -120,6 +120,35 @@ TEST(GridGame, CentreDistanceRuleFollowsTheDiscs) {
   EXPECT_TRUE(loose.IsAvoid(loose.EncodeState(same_cell)));
 }
 
+TEST(GridGame, NoSwapRuleAddsTheNeighboursWhereASwapBegins) {
+  // The geometry of CentreDistanceRuleFollowsTheDiscs with the 0.2 m margin,
+  // under which centre distance alone sees the same cell only.
+  const GridMap map{3, 3, std::vector<Terrain>(9, Terrain::kFree)};
+  const std::vector<GridAgent> agents = {{{0, 0}, {2, 2}}, {{2, 2}, {0, 0}}};
+  CollisionModel model{.rule = CollisionRule::kNoSwap,
+                       .cell_width = 1.0,
+                       .cell_height = 2.0,
+                       .radius = {0.3, 0.45},
+                       .min_separation = 0.2};
+  const LocalMdp mdp = MakeGridMdp(map, 0.1);
+  const MarkovGame game = MakeGridGame(map, agents, {mdp, mdp}, model);
+  auto collide = [&](int a, int b) {
+    const int locals[2] = {a, b};
+    return game.avoid_cause(game.EncodeState(locals)) == AvoidCause::kCollision;
+  };
+  EXPECT_TRUE(collide(4, 4));
+  EXPECT_TRUE(collide(4, 5));   // next column
+  EXPECT_TRUE(collide(4, 1));   // next row, 2 m away: a swap could begin here
+  EXPECT_FALSE(collide(4, 8));  // diagonal: no single step swaps it
+  EXPECT_FALSE(collide(0, 2));  // two columns apart
+  // A margin that reaches two columns (2 m): centre distance adds what it adds.
+  model.min_separation = 1.3;
+  const MarkovGame wide = MakeGridGame(map, agents, {mdp, mdp}, model);
+  const int two_columns[2] = {0, 2};
+  EXPECT_TRUE(wide.IsAvoid(wide.EncodeState(two_columns)));
+  EXPECT_THROW(MakeGridGame(map, agents, 0.1, CollisionRule::kNoSwap), std::invalid_argument);
+}
+
 TEST(GridGame, CentreDistanceRuleNeedsItsGeometry) {
   const GridMap map{1, 3, std::vector<Terrain>(3, Terrain::kFree)};
   const std::vector<GridAgent> agents = {{{0, 0}, {0, 2}}, {{0, 2}, {0, 0}}};

@@ -1,0 +1,51 @@
+// The policies of a world: the maximum reach-avoid probability, the baseline
+// pi_base and the minimum-dependency policy pi_MD on its grid game, as the
+// world file's synthesis section asks for them. `hush synthesize`, `hush
+// evaluate` and EvaluateWorld (api/hush.h) all obtain their policies here.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "abstraction/grid_abstraction.h"
+#include "planning/baseline.h"
+#include "planning/policy.h"
+#include "planning/reach_avoid.h"
+#include "planning/synthesis.h"
+#include "planning/transient_program.h"
+
+namespace hush {
+
+// A solver failure that leaves nothing to report (e.g. the baseline LP);
+// the commands exit with 1 (app/errors.h).
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Where pi_base came from.
+struct BaselineSource {
+  std::string kind;             // greedy | lp | file
+  std::string file;             // kind file: the CSV as given
+  BaselineSynthesis synthesis;  // kinds greedy and lp
+};
+
+// The exact maximum reach-avoid probability (value iteration), logged.
+MaxReachAvoid SolveOptimum(const GridAbstraction& problem, const TransientTables& tables,
+                           int threads);
+
+// pi_base: read from `file` (a policy CSV) when given, else synthesized by
+// the world's method. Throws SolverError when the method fails.
+BaselineSource ChooseBaseline(const WorldSpec& world,
+                              const std::optional<std::filesystem::path>& file,
+                              const GridAbstraction& problem, const TransientTables& tables,
+                              const MaxReachAvoid& optimum);
+
+// pi_MD by the request's CCP, logging every tenth iteration and every start.
+MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const TransientTables& tables,
+                                      const MinDependencyRequest& request, const Policy& baseline,
+                                      double max_reach_avoid);
+
+}  // namespace hush
