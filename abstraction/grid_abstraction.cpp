@@ -245,7 +245,7 @@ std::optional<CalibrationOptions> CalibrationOf(const ContinuousSpec& physics,
   CalibrationOptions calibration;
   calibration.trials = setting->samples;
   calibration.seed = setting->seed;
-  calibration.epoch_duration = physics.epoch;
+  calibration.epoch_duration = physics.epoch;  // 0: DecisionEpoch
   calibration.threads = options.threads;
   return calibration;
 }

@@ -10,6 +10,7 @@
 
 #include "app/abstract.h"
 #include "app/errors.h"
+#include "app/evaluate.h"
 #include "app/output_directory.h"
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
@@ -155,6 +156,40 @@ int main(int argc, char** argv) {
   abstract->add_flag("--coverage", abstract_options.coverage,
                      "also print each cell's mountain and water coverage fractions");
 
+  hush::EvaluateOptions eval;
+  CLI::App* evaluate = app.add_subcommand(
+      "evaluate",
+      "run one policy in the Box2D physics and on the grid: success, collisions, closest approach");
+  evaluate->add_option("world", eval.world, "world file (YAML)")->required()->check(kUtf8Path);
+  evaluate
+      ->add_option("--policy", eval.request.policy,
+                   "baseline | min_dependency | a policy CSV (state,action,probability)")
+      ->capture_default_str();
+  evaluate->add_option(
+      "--comm", eval.request.comm,
+      "link: full | none | bernoulli:Q (down with probability Q per epoch) | loss:P (lost for "
+      "good with probability P per epoch) | los[:RANGE] (line of sight, m); default: the "
+      "world's communication section (grid worlds: full)");
+  evaluate
+      ->add_option("--calibrate", eval.request.calibrate,
+                   "calibrate the grid figure's transitions in the physics, with this many "
+                   "trials per cell and action")
+      ->transform(IntegerIn(1, hush::limits::kCalibrationSamples));
+  evaluate
+      ->add_option("--max-epochs", eval.request.max_epochs,
+                   "decision epochs before an episode is a timeout (default: "
+                   "evaluation.max_steps)")
+      ->transform(IntegerIn(1, hush::limits::kMaxSteps));
+  evaluate->add_option(
+      "--expect", eval.expectations,
+      "METRIC OP VALUE, e.g. \"success>=0.9\" or \"collision_rate<=0.02\" (repeatable): exit "
+      "3 unless the figure's whole Wilson 95% interval lies on the expected side");
+  evaluate->add_option("--out", eval.out, kOutHelp);
+  evaluate->add_flag("--force", eval.force, kForceHelp);
+  AddOverrides(evaluate, eval.overrides, true);
+  evaluate->add_option("--threads", eval.request.threads, "threads (0: all cores)")
+      ->transform(IntegerIn(0, hush::limits::kThreads));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -164,6 +199,7 @@ int main(int argc, char** argv) {
   return hush::RunCommand([&] {
     if (*abstract) return hush::RunAbstract(abstract_options);
     if (*synthesize) return hush::RunSynthesize(synth);
+    if (*evaluate) return hush::RunEvaluate(eval);
     return hush::RunTradeoff(trade);
   });
 }

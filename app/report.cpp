@@ -1,5 +1,7 @@
 #include "app/report.h"
 
+#include "abstraction/cell_classification.h"
+
 namespace hush {
 namespace {
 
@@ -149,7 +151,100 @@ Json GameJson(const GridAbstraction& problem, double max_reach_avoid) {
           {"max_reach_avoid", max_reach_avoid}};
 }
 
+// Per row of the grid, one value per cell.
+Json RowsJson(const std::vector<double>& values, int rows, int cols) {
+  Json grid = Json::array();
+  for (int r = 0; r < rows; ++r) {
+    grid.push_back(std::vector<double>(values.begin() + r * cols, values.begin() + (r + 1) * cols));
+  }
+  return grid;
+}
+
+// The rows (cell, action) of the free cells: successors, and the trials' counts.
+Json TransitionRowsJson(const GridAbstraction& problem, int agent) {
+  const LocalMdp& mdp = problem.game.agent(agent);
+  const SlipCalibration* calibration =
+      problem.calibration.empty() ? nullptr : &problem.calibration[agent];
+  Json rows = Json::array();
+  for (int cell = 0; cell < mdp.num_states(); ++cell) {
+    if (problem.map.terrain[cell] != Terrain::kFree) continue;
+    for (int action = 0; action < mdp.num_actions(); ++action) {
+      Json next = Json::array();
+      for (const Successor& s : mdp.Successors(cell, action))
+        next.push_back({s.state, s.probability});
+      Json row = {{"cell", cell}, {"action", action}, {"next", next}};
+      if (calibration) {
+        Json counts = Json::array();
+        for (const CellCount& c : calibration->counts[cell * mdp.num_actions() + action]) {
+          counts.push_back({c.cell, c.count});
+        }
+        row["counts"] = counts;
+        row["water_entries"] = calibration->water_entries[cell * mdp.num_actions() + action];
+      }
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
+Json LocalTransitionsJson(const GridAbstraction& problem) {
+  const std::vector<RobotSpec>& robots = problem.physics.physics.robots;
+  Json json = {{"actions", {"right", "up", "left", "down", "stay"}},
+               {"model", problem.calibration.empty() ? "slip" : "calibrated"}};
+  if (problem.calibration.empty()) {
+    json["slip"] = problem.slip;
+    json["rows"] = TransitionRowsJson(problem, 0);  // every agent's: MakeGridMdp(map, slip)
+    return json;
+  }
+  Json agents = Json::array();
+  for (int i = 0; i < problem.game.num_agents(); ++i) {
+    const SlipCalibration& c = problem.calibration[i];
+    agents.push_back({{"robot", robots[i].name},
+                      {"trials", c.trials},
+                      {"epoch_s", c.epoch_duration},
+                      {"rows", TransitionRowsJson(problem, i)}});
+  }
+  json["agents"] = agents;
+  return json;
+}
+
 }  // namespace
+
+Json AbstractionJson(const GridAbstraction& problem) {
+  const CellGrid& cells = problem.cells;
+  const AbstractionSpec& spec = problem.physics.abstraction;
+  std::string layout = FormatLayout(problem.map, problem.agents);
+  Json classes = Json::array();
+  for (size_t begin = 0; begin < layout.size();) {
+    const size_t end = layout.find('\n', begin);
+    classes.push_back(layout.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  Json agents = Json::array();
+  for (size_t i = 0; i < problem.agents.size(); ++i) {
+    const GridAgent& a = problem.agents[i];
+    agents.push_back({{"robot", problem.physics.physics.robots[i].name},
+                      {"start", {a.start.row, a.start.col}},
+                      {"goal", {a.goal.row, a.goal.col}}});
+  }
+  const CollisionModel& collision = problem.collision;
+  return {{"rows", cells.rows},
+          {"cols", cells.cols},
+          {"bounds",
+           {{cells.bounds.min.x, cells.bounds.min.y}, {cells.bounds.max.x, cells.bounds.max.y}}},
+          {"cell_size", {cells.cell_width(), cells.cell_height()}},
+          {"coverage_threshold", spec.coverage_threshold},
+          {"classes", classes},
+          {"coverage",
+           {{"mountain", RowsJson(problem.mountain_coverage, cells.rows, cells.cols)},
+            {"water", RowsJson(problem.water_coverage, cells.rows, cells.cols)}}},
+          {"agents", agents},
+          {"collision",
+           {{"rule", SettingNameOf(kAbstractionCollisionNames, spec.collision)},
+            {"radius", collision.radius},
+            {"min_separation", collision.min_separation}}},
+          {"local_transitions", LocalTransitionsJson(problem)}};
+}
 
 Json EstimateJson(const SuccessEstimate& e) {
   return Json{{"rate", e.rate},
@@ -166,12 +261,14 @@ Json ReportJson(const SynthesisReport& report) {
   const RolloutOptions& rollouts = report.evaluation.rollouts;
   Json json;
   json["hush_version"] = HUSH_VERSION;
+  const GridAbstraction& problem = *report.problem;
   json["world"] = {{"name", world.name},
                    {"file", world.source.string()},
-                   {"rows", world.grid.rows},
-                   {"cols", world.grid.cols},
-                   {"slip", world.grid.slip},
-                   {"collision", SettingNameOf(kCollisionNames, world.grid.collision)}};
+                   {"rows", problem.cells.rows},
+                   {"cols", problem.cells.cols},
+                   {"slip", problem.slip},  // null when calibrated
+                   {"collision", SettingNameOf(kAbstractionCollisionNames,
+                                               problem.physics.abstraction.collision)}};
   json["game"] = GameJson(*report.problem, report.optimum.initial_value);
   json["evaluation"] = {{"episodes", rollouts.episodes},
                         {"max_steps", rollouts.max_steps},
@@ -181,6 +278,7 @@ Json ReportJson(const SynthesisReport& report) {
   json["policies"]["baseline"] = FiguresJson(report.baseline, report.evaluation);
   json["policies"]["baseline"]["policy"] = BaselinePolicyJson(report.baseline_source);
   json["policies"]["min_dependency"] = MinDependencyJson(report);
+  if (world.continuous) json["abstraction"] = AbstractionJson(*report.problem);
   json["warnings"] = report.warnings;
   return json;
 }

@@ -43,4 +43,9 @@ Json TimingsJson(const SynthesisReport& report, double total_seconds);
 // The JSON of one Monte Carlo estimate (also used by other commands' reports).
 Json EstimateJson(const SuccessEstimate& estimate);
 
+// The grid the planner sees: size and bounds, each cell's class and coverage
+// fractions, the agents' cells, the collision rule, and the local transition
+// matrices of the free cells (given slip, or calibrated with their counts).
+Json AbstractionJson(const GridAbstraction& problem);
+
 }  // namespace hush

@@ -56,6 +56,16 @@ bool LinkUp(const CommunicationModel& comm, int t, int loss_time, std::span<cons
   return true;
 }
 
+// Whether two agents exchanged their states between `before` and `after`.
+bool Swapped(std::span<const int> before, std::span<const int> after) {
+  for (size_t i = 0; i < before.size(); ++i) {
+    for (size_t j = i + 1; j < before.size(); ++j) {
+      if (before[i] != before[j] && after[i] == before[j] && after[j] == before[i]) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 PolicyExecutor::PolicyExecutor(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -105,8 +115,14 @@ EpisodeOutcome PolicyExecutor::RunEpisode(const CommunicationModel& comm,
     const bool up = LinkUp(comm, t, loss_time, state_history, action_history, random);
     play.Step(truth, up, random, {stream_of.data(), n}, actions);
     if (custom) action_history.push_back(game_.EncodeAction(actions));
+    std::array<int, kMaxAgents> before_storage;
+    std::copy_n(truth.begin(), n, before_storage.begin());
     for (size_t i = 0; i < n; ++i) {
       truth[i] = world.Sample(static_cast<int>(i), truth[i], actions[i], random);
+    }
+    if (options.swaps_collide && Swapped({before_storage.data(), n}, truth)) {
+      if (steps) *steps = t + 1;
+      return EpisodeOutcome::kSwap;
     }
   }
   return EpisodeOutcome::kTimeout;
@@ -130,6 +146,10 @@ SuccessEstimate PolicyExecutor::Estimate(const CommunicationModel& comm,
             case EpisodeOutcome::kCollision:
               ++part.collisions;
               break;
+            case EpisodeOutcome::kSwap:
+              ++part.collisions;
+              ++part.swaps;
+              break;
             case EpisodeOutcome::kWater:
               ++part.water;
               break;
@@ -142,6 +162,7 @@ SuccessEstimate PolicyExecutor::Estimate(const CommunicationModel& comm,
         std::lock_guard<std::mutex> lock(merge);
         total.successes += part.successes;
         total.collisions += part.collisions;
+        total.swaps += part.swaps;
         total.water += part.water;
         total.timeouts += part.timeouts;
         step_sum += part_steps;

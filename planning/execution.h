@@ -45,14 +45,20 @@ struct RolloutOptions {
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all hardware threads; results do not depend on it
   BelievedEnd believed_end = BelievedEnd::kResample;
+  // Count a step in which two agents exchange cells (each moves to the other's
+  // state) as a collision, as bodies in the physics that pass through each
+  // other would be. The game's avoid set is of states and cannot see it; off
+  // by default (the paper's rule).
+  bool swaps_collide = false;
 };
 
-enum class EpisodeOutcome : std::uint8_t { kSuccess, kCollision, kWater, kTimeout };
+enum class EpisodeOutcome : std::uint8_t { kSuccess, kCollision, kWater, kTimeout, kSwap };
 
 struct SuccessEstimate {
   long long episodes = 0;
   long long successes = 0;
-  long long collisions = 0;
+  long long collisions = 0;  // swaps included
+  long long swaps = 0;       // collisions by a swap (RolloutOptions::swaps_collide)
   long long water = 0;
   long long timeouts = 0;
   double rate = 0.0;

@@ -1045,6 +1045,11 @@ ContinuousSpec ExpandGridShorthand(const GridSpec& grid) {
   world.physics.bounds = {{0.0, 0.0},
                           {static_cast<double>(grid.cols), static_cast<double>(grid.rows)}};
   world.physics.min_separation = kDefaultMinSeparation;
+  // The grid's slip as the physics' own: with probability slip an epoch's
+  // target moves one cell along an axis, so the robot ends in another cell.
+  world.physics.disturbances = {.slip_probability = grid.slip,
+                                .slip_distance = 1.0,
+                                .slip_directions = grid.slip > 0.0 ? 4 : 0};
   for (int row = 0; row < grid.rows; ++row) {
     for (int col = 0; col < grid.cols; ++col) {
       const char cell = grid.terrain[static_cast<size_t>(row * grid.cols + col)];

@@ -210,8 +210,10 @@ struct CommunicationSpec {
 // closed loop need. goals[i], robot_marks[i] belong to physics.robots[i].
 struct ContinuousSpec {
   PhysicsSpec physics;
-  std::vector<Shape> goals;     // each a Box or a Circle, m
-  double epoch = 1.0;           // s, length of a decision epoch
+  std::vector<Shape> goals;  // each a Box or a Circle, m
+  // s, length of a decision epoch; 0 (not given): the time the slowest robot
+  // needs for a move of one cell and its slip (abstraction's DecisionEpoch)
+  double epoch = 0.0;
   unsigned long long seed = 1;  // seed of the physics disturbances and calibration rollouts
   AbstractionSpec abstraction;
   CommunicationSpec communication;

@@ -80,7 +80,12 @@ hush_test(output_directory_test SOURCES app/output_directory_test.cpp LIBS hush_
 hush_test(command_line_test SOURCES app/command_line_test.cpp LIBS hush_app CLI)
 hush_test(errors_test SOURCES app/errors_test.cpp LIBS hush_app)
 hush_test(abstract_test SOURCES app/abstract_test.cpp LIBS hush_app CLI)
+hush_test(evaluate_test SOURCES app/evaluate_test.cpp LIBS hush_app CLI)
 
 if(HUSH_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)
 endif()
+
+hush_test(expectation_test SOURCES api/expectation_test.cpp LIBS hush_api)
+hush_test(collision_statistics_test SOURCES api/collision_statistics_test.cpp LIBS hush_api
+          GROUP physics "PaperTwoAgent.*")

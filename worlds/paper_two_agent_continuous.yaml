@@ -35,7 +35,6 @@ robots:
      max_speed: 1.0, max_acceleration: 2.0}
 physics:
   rate: 60              # Hz
-  epoch: 1.0            # s per decision epoch
   min_separation: 0.05  # m
   seed: 1
 abstraction:

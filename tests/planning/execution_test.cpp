@@ -129,5 +129,57 @@ TEST(PaperReproduction, ReferenceBaselineSuccessVersusQ) {
   }
 }
 
+// Two agents in a 1 x 2 corridor, each with its goal in the other's cell: the
+// one-step plan swaps them. Policy: agent 0 moves right, agent 1 left.
+struct Corridor {
+  GridMap map{1, 2, {Terrain::kFree, Terrain::kFree}};
+  std::vector<GridAgent> agents{{{0, 0}, {0, 1}}, {{0, 1}, {0, 0}}};
+  Policy SwapPolicy(const MarkovGame& game) const {
+    std::vector<std::vector<PolicyEntry>> rows(game.num_joint_states());
+    const int locals[2] = {0, 1}, actions[2] = {kRight, kLeft};
+    rows[game.EncodeState(locals)] = {{game.EncodeAction(actions), 1.0}};
+    return Policy(game.num_joint_actions(), std::move(rows));
+  }
+};
+
+TEST(PolicyExecutor, ASwapIsACollisionOnlyWhenAskedFor) {
+  const Corridor c;
+  const MarkovGame game = MakeGridGame(c.map, c.agents, 0.0, CollisionRule::kSameCell);
+  const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
+  const PolicyExecutor executor(game, analysis, c.SwapPolicy(game));
+  RolloutOptions options;
+  options.episodes = 50;
+  const SuccessEstimate paper = executor.Estimate(CommunicationModel::Full(), options);
+  EXPECT_EQ(paper.successes, 50);
+  options.swaps_collide = true;
+  const SuccessEstimate physical = executor.Estimate(CommunicationModel::Full(), options);
+  EXPECT_EQ(physical.successes, 0);
+  EXPECT_EQ(physical.collisions, 50);
+  EXPECT_EQ(physical.swaps, 50);
+}
+
+TEST(PolicyExecutor, TheTruthMovesByTheDynamicsTheAgentsImagineByTheGame) {
+  // Planned with slip 0.5, executed without slip: the swap policy never
+  // slips, so with swaps allowed every episode succeeds in one step.
+  const Corridor c;
+  const MarkovGame planned = MakeGridGame(c.map, c.agents, 0.5, CollisionRule::kSameCell);
+  const MarkovGame exact = MakeGridGame(c.map, c.agents, 0.0, CollisionRule::kSameCell);
+  const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(planned);
+  const Policy policy = c.SwapPolicy(planned);
+  RolloutOptions options;
+  options.episodes = 2000;
+  const SuccessEstimate slipping =
+      PolicyExecutor(planned, analysis, policy).Estimate(CommunicationModel::Full(), options);
+  const SuccessEstimate deterministic = PolicyExecutor(planned, analysis, policy, &exact)
+                                            .Estimate(CommunicationModel::Full(), options);
+  EXPECT_EQ(deterministic.successes, 2000);
+  EXPECT_DOUBLE_EQ(deterministic.mean_steps, 1.0);
+  // With slip 0.5 each agent moves as told with probability 1/2 per step.
+  EXPECT_LT(slipping.successes, 1900);
+  const MarkovGame other = MakeGridGame(GridMap{1, 3, std::vector<Terrain>(3, Terrain::kFree)},
+                                        c.agents, 0.0, CollisionRule::kSameCell);
+  EXPECT_THROW(PolicyExecutor(planned, analysis, policy, &other), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace hush

@@ -154,7 +154,7 @@ TEST(WorldFileContinuous, TheDocumentedExampleParses) {
 TEST(WorldFileContinuous, DefaultsOfTheOptionalSections) {
   const ContinuousSpec c = *ParseWorld(Join(BaseLines()), "w.yaml").continuous;
   EXPECT_EQ(c.physics.rate, 60.0);
-  EXPECT_EQ(c.epoch, 1.0);
+  EXPECT_EQ(c.epoch, 0.0);  // not given: the abstraction's DecisionEpoch
   EXPECT_EQ(c.physics.min_separation, kDefaultMinSeparation);
   EXPECT_EQ(c.seed, 1u);
   EXPECT_EQ(c.abstraction.rows, 3);  // 1 m cells over 4 m x 3 m

@@ -1,0 +1,142 @@
+// hush's public API for collision-statistics tests: a world file in, the
+// statistics of a policy executed in the physics and on the grid out, and
+// expectations on them. A user's own GoogleTest needs only this header (see
+// tests/api/collision_statistics_test.cpp):
+//
+//   hush::EvaluationRequest request;
+//   request.policy = "min_dependency";
+//   request.comm = "none";
+//   request.episodes = 2000;
+//   const hush::WorldStatistics stats = hush::EvaluateWorld("worlds/paper_two_agent.yaml",
+//   request); EXPECT_TRUE(hush::Check(hush::ParseExpectation("success>=0.9"), stats).holds);
+//
+// `hush evaluate` is this API on the command line.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "abstraction/closed_loop.h"
+#include "abstraction/grid_abstraction.h"
+#include "abstraction/link_model.h"
+#include "planning/execution.h"
+#include "planning/policy.h"
+
+namespace hush {
+
+// A communication setting as text:
+//   full          the link is always up
+//   none          never up (imaginary play from the start, Algorithm 1)
+//   bernoulli:Q   down with probability Q at each decision epoch (the paper's q;
+//                 Algorithm 2), Q in [0, 1]
+//   loss:P        lost for good with probability P per epoch (geometric), P in [0, 1]
+//   los[:RANGE]   line of sight: up for a pair within RANGE m (default: the
+//                 world's communication.range, else 10) with no mountain on the
+//                 segment between the robots' centres (on the grid: between the
+//                 centres of their cells)
+struct CommSetting {
+  std::string text;  // as given
+  LinkModel link;    // the physics' model; the grid's is derived from it
+};
+
+// Throws std::invalid_argument naming the text and what is wrong.
+CommSetting ParseComm(std::string_view text, double default_range = 10.0);
+
+// The world file's communication section as a setting ("full" for grid worlds).
+CommSetting WorldComm(const WorldSpec& world);
+
+struct EvaluationRequest {
+  // baseline | min_dependency | a policy CSV (as `hush synthesize` writes)
+  std::string policy = "min_dependency";
+  std::string comm;                   // empty: the world's communication section
+  long long episodes = 1000;          // physics episodes, and as many on the grid
+  std::optional<std::uint64_t> seed;  // empty: the world's evaluation.seed
+  int threads = 0;                    // 0: all cores; the figures do not depend on it
+  // Calibrate the grid figure's transitions in the physics with this many
+  // trials per (cell, action) (CalibrateSlip, seed physics.seed). The policy
+  // is still synthesized on the world's own game, which is also what the
+  // robots imagine their teammates by.
+  std::optional<int> calibrate;
+  std::optional<int> max_epochs;  // empty: the world's evaluation.max_steps
+};
+
+// Everything EvaluateWorld measured, with what it ran on.
+struct WorldStatistics {
+  std::string world;   // the world's name
+  std::string policy;  // baseline | min_dependency | the CSV path
+  CommSetting comm;
+  long long episodes = 0;
+  std::uint64_t seed = 0;
+  int max_epochs = 0;
+  ClosedLoopStatistics physics;  // the Box2D closed loop
+  // The same policy and link on the grid game, a step that swaps two agents
+  // counted as a collision (RolloutOptions::swaps_collide), as in the physics.
+  SuccessEstimate grid;
+  // The game the policy was synthesized on, and the grid figure's (the same
+  // unless calibrated).
+  std::shared_ptr<const GridAbstraction> planning;
+  std::shared_ptr<const GridAbstraction> dynamics;
+  Policy joint_policy;
+};
+
+// Loads the world, obtains the policy, and runs request.episodes episodes in
+// the physics and on the grid. Throws WorldError on a bad world (file:line),
+// std::invalid_argument on a bad request (policy file, comm text, numbers),
+// SolverError when the policy cannot be synthesized.
+WorldStatistics EvaluateWorld(const std::filesystem::path& world, const EvaluationRequest& request);
+// The same for a loaded (and possibly edited) world.
+WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request);
+
+// An expectation on the statistics: "METRIC OP THRESHOLD", OP one of >= > <= <,
+// e.g. "success>=0.9", "collision_rate <= 0.02". Every metric is a fraction
+// of the episodes, with its Wilson 95% interval (ExpectationMetrics lists them).
+struct Expectation {
+  enum class Op { kAtLeast, kAbove, kAtMost, kBelow };
+  std::string text;  // as given
+  std::string metric;
+  Op op = Op::kAtLeast;
+  double threshold = 0.0;
+};
+
+// Throws std::invalid_argument naming the text, the metric names or the operators.
+Expectation ParseExpectation(std::string_view text);
+
+// The metric names ParseExpectation accepts, with what each counts.
+struct MetricInfo {
+  const char* name;
+  const char* meaning;
+};
+const std::vector<MetricInfo>& ExpectationMetrics();
+
+// A fraction of the episodes with its Wilson 95% interval.
+struct Fraction {
+  long long count = 0;
+  long long episodes = 0;
+  double value = 0.0;
+  double low = 0.0;
+  double high = 0.0;
+};
+
+// The figure of `metric` (a name of ExpectationMetrics; std::invalid_argument otherwise).
+Fraction FigureOf(const WorldStatistics& statistics, std::string_view metric);
+
+struct ExpectationResult {
+  Expectation expectation;
+  Fraction figure;
+  // Whether the whole 95% interval lies on the expected side: a lower bound
+  // (>=, >) holds when the interval's low end meets it, an upper bound
+  // (<=, <) when its high end does. Too few episodes to tell is a failure.
+  bool holds = false;
+};
+
+ExpectationResult Check(const Expectation& expectation, const WorldStatistics& statistics);
+
+// "success >= 0.9: 0.9570 [0.9472, 0.9651] of 2000 episodes: holds"
+std::string Describe(const ExpectationResult& result);
+
+}  // namespace hush
