@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -319,14 +320,16 @@ ClosedLoopEpisode ClosedLoop::RunEpisode(const LinkModel& link, const ClosedLoop
   return Episode(setting, link, options, episode, record).Run();
 }
 
-ClosedLoopStatistics ClosedLoop::Estimate(const LinkModel& link,
-                                          const ClosedLoopOptions& options) const {
+ClosedLoopStatistics ClosedLoop::Estimate(const LinkModel& link, const ClosedLoopOptions& options,
+                                          const std::function<void(long long)>& progress) const {
   CheckOptions(options);
   CheckLinkModel(link);
   std::vector<ClosedLoopEpisode> episodes(static_cast<std::size_t>(options.episodes));
+  std::atomic<long long> done{0};
   internal::ParallelFor(options.episodes, options.threads, 1, [&](long long begin, long long end) {
     for (long long e = begin; e < end; ++e) {
       episodes[e] = RunEpisode(link, options, static_cast<std::uint64_t>(e));
+      if (progress) progress(done.fetch_add(1, std::memory_order_relaxed) + 1);
     }
   });
   return Summarize(episodes);

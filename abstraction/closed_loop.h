@@ -37,6 +37,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 
 #include "abstraction/cell_grid.h"
@@ -137,8 +138,11 @@ class ClosedLoop {
   ClosedLoopEpisode RunEpisode(const LinkModel& link, const ClosedLoopOptions& options,
                                std::uint64_t episode, EpisodeRecord* record = nullptr) const;
 
-  // options.episodes episodes 0, 1, ..., in parallel.
-  ClosedLoopStatistics Estimate(const LinkModel& link, const ClosedLoopOptions& options) const;
+  // options.episodes episodes 0, 1, ..., in parallel. `progress`, when set,
+  // is called after every episode with the count done so far, from the
+  // worker threads (it must be thread-safe).
+  ClosedLoopStatistics Estimate(const LinkModel& link, const ClosedLoopOptions& options,
+                                const std::function<void(long long done)>& progress = {}) const;
 
  private:
   const PhysicsSpec& physics_;

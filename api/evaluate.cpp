@@ -182,15 +182,21 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
   stats.joint_policy = ObtainPolicy(world, problem, request.policy, request.threads);
   const BelievedEnd believed_end = ToBelievedEnd(world.evaluation.believed_end);
 
+  std::function<void(long long)> progress;
+  if (request.progress) {
+    progress = [&](long long done) { request.progress("physics episodes", done, stats.episodes); };
+  }
   spdlog::info("physics: {} episodes, comm {}", stats.episodes, stats.comm.text);
   const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
                         problem.analysis, stats.joint_policy);
-  stats.physics = loop.Estimate(stats.comm.link, {.episodes = stats.episodes,
-                                                  .max_epochs = stats.max_epochs,
-                                                  .epoch_duration = problem.physics.epoch,
-                                                  .seed = stats.seed,
-                                                  .threads = request.threads,
-                                                  .believed_end = believed_end});
+  stats.physics = loop.Estimate(stats.comm.link,
+                                {.episodes = stats.episodes,
+                                 .max_epochs = stats.max_epochs,
+                                 .epoch_duration = problem.physics.epoch,
+                                 .seed = stats.seed,
+                                 .threads = request.threads,
+                                 .believed_end = believed_end},
+                                progress);
 
   spdlog::info("grid: {} episodes", stats.episodes);
   const PhysicsWorld terrain(TerrainOnly(problem.physics.physics));

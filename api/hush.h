@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -63,6 +64,8 @@ struct EvaluationRequest {
   // robots imagine their teammates by.
   std::optional<int> calibrate;
   std::optional<int> max_epochs;  // empty: the world's evaluation.max_steps
+  // Called as episodes finish (stage "physics episodes"), from worker threads.
+  std::function<void(const std::string& stage, long long done, long long total)> progress;
 };
 
 // Everything EvaluateWorld measured, with what it ran on.

@@ -3,9 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <memory>
+#include <mutex>
 
 #include "app/errors.h"
 #include "app/output_directory.h"
+#include "app/progress.h"
 #include "app/report.h"
 #include "planning/policy.h"
 
@@ -158,8 +161,15 @@ int RunEvaluate(const EvaluateOptions& options) {
   ApplyOverrides(options.overrides, world);
   EvaluationRequest request = options.request;
   if (options.overrides.episodes) request.episodes = *options.overrides.episodes;
+  std::optional<Progress> bar;
+  request.progress = [&, once = std::make_shared<std::once_flag>()](
+                         const std::string& stage, long long done, long long total) {
+    std::call_once(*once, [&] { bar.emplace(stage, total, options.quiet); });
+    bar->Update(done);
+  };
 
   const WorldStatistics stats = EvaluateWorld(world, request);
+  if (bar) bar->Finish();
   std::vector<ExpectationResult> checks;
   for (const Expectation& e : expectations) checks.push_back(Check(e, stats));
   std::fputs(TableText(stats).c_str(), stdout);

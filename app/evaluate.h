@@ -22,6 +22,7 @@ struct EvaluateOptions {
   // (default 1000), the seed the world's evaluation.seed (--seed)
   EvaluationRequest request;
   std::vector<std::string> expectations;  // --expect texts
+  bool quiet = false;                     // --quiet: no progress bar
 };
 
 // Runs the command; returns 0, or kExitExpectationFailed when an expectation

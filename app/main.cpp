@@ -185,6 +185,7 @@ int main(int argc, char** argv) {
       "METRIC OP VALUE, e.g. \"success>=0.9\" or \"collision_rate<=0.02\" (repeatable): exit "
       "3 unless the figure's whole Wilson 95% interval lies on the expected side");
   evaluate->add_option("--out", eval.out, kOutHelp);
+  evaluate->add_flag("--quiet", eval.quiet, "no progress bar on stderr");
   evaluate->add_flag("--force", eval.force, kForceHelp);
   AddOverrides(evaluate, eval.overrides, true);
   evaluate->add_option("--threads", eval.request.threads, "threads (0: all cores)")
