@@ -37,14 +37,12 @@ PolicyFigures Evaluate(const GridAbstraction& problem, const Policy& policy,
                               });
 }
 
-// Every file of the output directory; the directory is committed by the caller.
-void WriteOutputs(const OutputDirectory& output, const SynthesisReport& report,
-                  const Policy& min_dependency, double seconds) {
+}  // namespace
+
+void WritePolicyFiles(const OutputDirectory& output, const SynthesisReport& report,
+                      const Policy& min_dependency) {
   const MarkovGame& game = report.problem->game;
   const ReachAvoidAnalysis& analysis = report.problem->analysis;
-  output.Write("report.json", ReportJson(report).dump(2) + "\n");
-  output.Write("timings.json", TimingsJson(report, seconds).dump(2) + "\n");
-  output.Write("summary.md", SummaryMarkdown(report));
   const Policy& baseline = report.baseline_source.synthesis.policy;
   WritePolicyCsv(baseline, output.path() / "policy_baseline.csv");
   WritePrismChain(game, analysis, baseline, output.path() / "chain_baseline.tra",
@@ -56,20 +54,8 @@ void WriteOutputs(const OutputDirectory& output, const SynthesisReport& report,
   }
 }
 
-}  // namespace
-
-int RunSynthesize(const SynthesizeOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
-  // Everything that can be wrong with the input is checked before any work.
-  OutputDirectory output(options.out, {"synthesize", options.force});
-  WorldSpec world = LoadWorld(options.world);
-  ApplyOverrides(options.overrides, world);
-  if ((options.min_reach || options.min_reach_fraction) && !world.synthesis.multistart) {
-    throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
-  }
-  const GridAbstraction problem = BuildGridAbstraction(world);
-  spdlog::info("world {}", world.name);
-
+SynthesisReport SynthesizeAndEvaluate(const WorldSpec& world, const GridAbstraction& problem,
+                                      const SynthesizeOptions& options, Policy& min_dependency) {
   SynthesisReport report;
   report.world = &world;
   report.problem = &problem;
@@ -87,7 +73,6 @@ int RunSynthesize(const SynthesizeOptions& options) {
   // Both policies' figures.
   report.evaluation = EvaluationOptionsFromWorld(world, options.threads);
   report.baseline = Evaluate(problem, baseline, report.evaluation, "baseline");
-  Policy min_dependency;
   if (report.min_dependency.result.ok) {
     min_dependency =
         PolicyFromDense(problem.game, problem.analysis, report.min_dependency.result.policy);
@@ -95,10 +80,29 @@ int RunSynthesize(const SynthesizeOptions& options) {
   } else {
     spdlog::error("pi_MD synthesis failed: {}", report.min_dependency.result.failure);
   }
+  return report;
+}
+
+int RunSynthesize(const SynthesizeOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  // Everything that can be wrong with the input is checked before any work.
+  OutputDirectory output(options.out, {"synthesize", options.force});
+  WorldSpec world = LoadWorld(options.world);
+  ApplyOverrides(options.overrides, world);
+  if ((options.min_reach || options.min_reach_fraction) && !world.synthesis.multistart) {
+    throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
+  }
+  const GridAbstraction problem = BuildGridAbstraction(world);
+  spdlog::info("world {}", world.name);
+  Policy min_dependency;
+  const SynthesisReport report = SynthesizeAndEvaluate(world, problem, options, min_dependency);
 
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  WriteOutputs(output, report, min_dependency, seconds);
+  output.Write("report.json", ReportJson(report).dump(2) + "\n");
+  output.Write("timings.json", TimingsJson(report, seconds).dump(2) + "\n");
+  output.Write("summary.md", SummaryMarkdown(report));
+  WritePolicyFiles(output, report, min_dependency);
   output.Commit();
   spdlog::info("wrote {}", options.out.string());
   return report.min_dependency.result.ok ? kExitDone : kExitRunFailed;

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "app/output_directory.h"
+#include "app/report.h"
 #include "app/settings.h"
 
 namespace hush {
@@ -20,6 +22,17 @@ struct SynthesizeOptions {
   std::optional<double> min_reach_fraction;            // ... >= this times the maximum
   int threads = 0;                                     // 0: all cores
 };
+
+// The synthesis of `problem` (the world's grid game) and both policies' grid
+// figures, as the command computes them; pi_MD as a sparse policy in
+// `min_dependency` when found. Throws SolverError when the baseline fails.
+SynthesisReport SynthesizeAndEvaluate(const WorldSpec& world, const GridAbstraction& problem,
+                                      const SynthesizeOptions& options, Policy& min_dependency);
+
+// policy_baseline.csv, policy_min_dependency.csv (when found) and the PRISM
+// chains of both into `output`.
+void WritePolicyFiles(const OutputDirectory& output, const SynthesisReport& report,
+                      const Policy& min_dependency);
 
 // Runs the command; returns the process exit code (0, or 1 when no pi_MD was
 // found, reported in the output). Throws WorldError / std::invalid_argument

@@ -1,0 +1,149 @@
+#include "app/run.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+
+#include "abstraction/closed_loop.h"
+#include "app/errors.h"
+#include "app/output_directory.h"
+#include "app/progress.h"
+#include "app/record_file.h"
+#include "app/report.h"
+#include "app/run_page.h"
+#include "app/synthesize.h"
+#include "planning/occupancy.h"
+#include "render/heatmap.h"
+#include "render/plot.h"
+#include "render/scene.h"
+#include "render/video.h"
+
+namespace hush {
+namespace {
+
+double Since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// runs/<world>-<YYYYmmdd-HHMMSS>, creating runs/ (hush's own) when missing.
+std::filesystem::path DefaultOut(const WorldSpec& world) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  std::filesystem::create_directories("runs");
+  return std::filesystem::path("runs") / (world.name + "-" + stamp);
+}
+
+// The links of the physics sweep: full, none, and each q of the world's list
+// strictly between them (q = 0 is full, q = 1 none).
+std::vector<RunLink> SweepLinks(const WorldSpec& world) {
+  std::vector<RunLink> links = {{"full", 0.0, LinkModel::Perfect()},
+                                {"none", 1.0, LinkModel::Never()}};
+  for (double q : world.evaluation.q) {
+    if (q <= 0.0 || q >= 1.0) continue;
+    char name[48];
+    std::snprintf(name, sizeof name, "q = %g", q);
+    links.push_back({name, q, LinkModel::Bernoulli(q)});
+  }
+  return links;
+}
+
+ClosedLoopOptions LoopOptions(const WorldSpec& world, const GridAbstraction& problem,
+                              const RunOptions& options, long long episodes) {
+  ClosedLoopOptions loop;
+  loop.episodes = episodes;
+  loop.max_epochs = world.evaluation.max_steps;
+  loop.epoch_duration = problem.physics.epoch;
+  loop.seed = world.evaluation.seed;
+  loop.threads = options.threads;
+  loop.believed_end = ToBelievedEnd(world.evaluation.believed_end);
+  return loop;
+}
+
+// Every policy under every link, options.physics_episodes episodes each.
+void SweepPhysics(const WorldSpec& world, const GridAbstraction& problem,
+                  const RunOptions& options, RunPhysics& physics) {
+  const ClosedLoopOptions loop = LoopOptions(world, problem, options, options.physics_episodes);
+  const long long total =
+      static_cast<long long>(physics.policies.size() * physics.links.size()) * loop.episodes;
+  Progress bar("physics episodes", total, options.quiet);
+  long long before = 0;
+  for (RunPolicy& policy : physics.policies) {
+    const ClosedLoop closed(problem.physics.physics, problem.cells, problem.map, problem.game,
+                            problem.analysis, *policy.policy);
+    for (const RunLink& link : physics.links) {
+      policy.physics.push_back(
+          closed.Estimate(link.model, loop, [&](long long done) { bar.Update(before + done); }));
+      before += loop.episodes;
+    }
+  }
+}
+
+// Episode 0 of each policy with full and with no communication, recorded for
+// the videos; and records of more episodes without communication, for the
+// physics heatmaps (epochs only: one frame in 10^6 steps).
+void RecordEpisodes(const WorldSpec& world, const GridAbstraction& problem,
+                    const RunOptions& options, RunPhysics& physics) {
+  ClosedLoopOptions loop = LoopOptions(world, problem, options, 1);
+  for (RunPolicy& policy : physics.policies) {
+    const ClosedLoop closed(problem.physics.physics, problem.cells, problem.map, problem.game,
+                            problem.analysis, *policy.policy);
+    for (const RunLink& link : {physics.links[0], physics.links[1]}) {
+      SavedEpisode saved{policy.name, link.name, "", {}};
+      const ClosedLoopEpisode e = closed.RunEpisode(link.model, loop, 0, &saved.record);
+      saved.outcome = ToString(e.outcome);
+      physics.episodes.push_back(std::move(saved));
+    }
+    loop.frame_every = 1'000'000;
+    for (int e = 0; e < kHeatmapEpisodes; ++e) {
+      EpisodeRecord record;
+      closed.RunEpisode(LinkModel::Never(), loop, e, &record);
+      policy.visits.push_back(std::move(record));
+    }
+    loop.frame_every = 1;
+  }
+}
+
+}  // namespace
+
+int RunRun(const RunOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  WorldSpec world = LoadWorld(options.world);
+  ApplyOverrides(options.overrides, world);
+  const std::filesystem::path out = options.out ? *options.out : DefaultOut(world);
+  OutputDirectory output(out, {"run", options.force});
+  const GridAbstraction problem = BuildGridAbstraction(world);
+  spdlog::info("world {}", world.name);
+
+  SynthesizeOptions synthesis;
+  synthesis.world = options.world;
+  synthesis.threads = options.threads;
+  Policy min_dependency;
+  const SynthesisReport report = SynthesizeAndEvaluate(world, problem, synthesis, min_dependency);
+  RunPhysics physics;
+  physics.links = SweepLinks(world);
+  physics.policies.push_back({"pi_base", &report.baseline_source.synthesis.policy, {}, {}});
+  if (report.min_dependency.result.ok) {
+    physics.policies.push_back({"pi_MD", &min_dependency, {}, {}});
+  }
+  physics.synthesis_seconds = Since(started);
+  SweepPhysics(world, problem, options, physics);
+  RecordEpisodes(world, problem, options, physics);
+  physics.physics_seconds = Since(started) - physics.synthesis_seconds;
+
+  WritePolicyFiles(output, report, min_dependency);
+  WriteRunMedia(output, world, problem, report, physics, options);
+  physics.total_seconds = Since(started);
+  WriteRunPages(output, world, problem, report, physics);
+  output.Commit();
+  spdlog::info("wrote {} in {:.1f} s: open {}", out.string(), physics.total_seconds,
+               (out / "index.html").string());
+  return report.min_dependency.result.ok ? kExitDone : kExitRunFailed;
+}
+
+}  // namespace hush

@@ -1,0 +1,65 @@
+// What `hush run` measured and the files it writes from it: heatmaps, plots,
+// videos and saved records (media), and report.json, timings.json,
+// summary.md and index.html (pages).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "abstraction/closed_loop.h"
+#include "abstraction/grid_abstraction.h"
+#include "abstraction/link_model.h"
+#include "app/output_directory.h"
+#include "app/record_file.h"
+#include "app/report.h"
+#include "app/run.h"
+#include "planning/policy.h"
+
+namespace hush {
+
+inline constexpr int kHeatmapEpisodes = 50;  // recorded episodes per policy for the physics heatmaps
+
+struct RunLink {
+  std::string name;  // full | none | q = 0.3
+  double q = 0.0;    // probability that the link is down at an epoch
+  LinkModel model;
+};
+
+struct RunPolicy {
+  std::string name;                         // pi_base | pi_MD
+  const Policy* policy = nullptr;
+  std::vector<ClosedLoopStatistics> physics;  // per RunPhysics::links
+  std::vector<EpisodeRecord> visits;          // no-communication episodes, for heatmaps
+};
+
+// A file of the run with its caption.
+struct RunFile {
+  std::string caption;
+  std::string path;  // relative to the run directory
+};
+
+struct RunPhysics {
+  std::vector<RunLink> links;
+  std::vector<RunPolicy> policies;
+  std::vector<SavedEpisode> episodes;  // recorded for the videos
+  std::vector<RunFile> heatmaps, plots, videos, stills, records;
+  std::string codec;  // of the videos
+  double synthesis_seconds = 0.0;
+  double physics_seconds = 0.0;
+  double total_seconds = 0.0;
+};
+
+// heatmaps/, plots/, videos/, records/ and world.yaml; fills the file lists.
+void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
+                   const GridAbstraction& problem, const SynthesisReport& report,
+                   RunPhysics& physics, const RunOptions& options);
+
+// report.json, timings.json, summary.md and index.html.
+void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
+                   const GridAbstraction& problem, const SynthesisReport& report,
+                   const RunPhysics& physics);
+
+// The version of hush and the source commit it was built from.
+std::string VersionText();
+
+}  // namespace hush
