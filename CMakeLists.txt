@@ -53,6 +53,7 @@ add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(abstraction)
 add_subdirectory(api)
+add_subdirectory(render)
 add_subdirectory(app)
 
 enable_testing()

@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libbox2d-dev libopencv-dev libosmesa6-dev
+  libopencv-contrib-dev fonts-dejavu-core    # render/: cv::freetype text with DejaVu Sans
+  libplplot-dev plplot-driver-cairo          # render/: plots as PNG (PLplot's pngcairo device)
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
 )
 

@@ -1,0 +1,171 @@
+// Frames per second of hush_render at 1280x720 (or another size) on a real
+// world: one episode of the world's greedy baseline in the physics, the link
+// a Bernoulli(0.5) draw per epoch (so ghosts and broken links show), every
+// physics step recorded. Then
+//   (a) render alone: SceneRenderer::Render into one reused image, every
+//       recorded frame in turn;
+//   (b) render + encode: the same frames through VideoEncoder (H.264 when
+//       available) into a temporary MP4.
+// Prints the median over repetitions of each.
+//
+//   ./build/bench/render_bench [WORLD] [FRAMES] [REPETITIONS] [--size WxH] [--samples S]
+//                              [--out DIR]
+// --out DIR also writes DIR/frame.png (the middle frame) and DIR/episode.mp4.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "abstraction/cell_classification.h"
+#include "abstraction/closed_loop.h"
+#include "planning/baseline.h"
+#include "planning/transient_program.h"
+#include "render/scene.h"
+#include "render/video.h"
+#include "sim/world_file.h"
+
+namespace hush {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+std::vector<GoalRegion> GoalRegions(const ContinuousSpec& spec) {
+  std::vector<GoalRegion> goals;
+  for (const Shape& goal : spec.goals) {
+    if (const Box* box = std::get_if<Box>(&goal)) {
+      goals.emplace_back(*box);
+    } else {
+      goals.emplace_back(std::get<Circle>(goal));
+    }
+  }
+  return goals;
+}
+
+// One recorded episode of the world's greedy baseline under Bernoulli(0.5) links.
+EpisodeRecord RecordEpisode(const ContinuousSpec& spec, std::uint64_t episode) {
+  const CellGrid grid{spec.physics.bounds, spec.abstraction.rows, spec.abstraction.cols};
+  CoverageOptions coverage;
+  coverage.mountain_threshold = coverage.water_threshold = spec.abstraction.coverage_threshold;
+  const GridMap map = ClassifyCells(grid, spec.physics.terrain, coverage).map;
+  const std::vector<GridAgent> agents =
+      AgentCells(grid, map, spec.physics.robots, GoalRegions(spec));
+  const std::vector<LocalMdp> mdps(agents.size(), MakeGridMdp(map, spec.abstraction.slip));
+  const MarkovGame game =
+      MakeGridGame(map, agents, mdps, CentreDistanceCollisions(grid, spec.physics));
+  const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
+  const TransientTables tables = BuildTransientTables(game, analysis);
+  const Policy policy =
+      GreedyBaseline(game, analysis, tables, SolveMaxReachAvoid(game, analysis, tables));
+  const ClosedLoop loop(spec.physics, grid, map, game, analysis, policy);
+  EpisodeRecord record;
+  loop.RunEpisode(LinkModel::Bernoulli(0.5), {.epoch_duration = spec.epoch, .frame_every = 1},
+                  episode, &record);
+  return record;
+}
+
+struct Arguments {
+  std::filesystem::path world = "worlds/paper_two_agent_continuous.yaml";
+  int frames = 600;
+  int repetitions = 5;
+  FrameOptions frame;
+  std::filesystem::path out;
+};
+
+bool Parse(int argc, char** argv, Arguments& arguments) {
+  int positional = 0;
+  for (int k = 1; k < argc; ++k) {
+    const std::string arg = argv[k];
+    if (arg == "--size" && k + 1 < argc) {
+      if (std::sscanf(argv[++k], "%dx%d", &arguments.frame.width, &arguments.frame.height) != 2) {
+        return false;
+      }
+    } else if (arg == "--samples" && k + 1 < argc) {
+      arguments.frame.samples = std::atoi(argv[++k]);
+    } else if (arg == "--out" && k + 1 < argc) {
+      arguments.out = argv[++k];
+    } else if (positional == 0 && arg.rfind("--", 0) != 0) {
+      arguments.world = arg;
+      ++positional;
+    } else if (positional == 1) {
+      arguments.frames = std::atoi(arg.c_str());
+      ++positional;
+    } else if (positional == 2) {
+      arguments.repetitions = std::atoi(arg.c_str());
+      ++positional;
+    } else {
+      return false;
+    }
+  }
+  return arguments.frames >= 1 && arguments.repetitions >= 1;
+}
+
+int Main(int argc, char** argv) {
+  Arguments arguments;
+  if (!Parse(argc, argv, arguments)) {
+    std::fprintf(stderr,
+                 "usage: render_bench [WORLD] [FRAMES >= 1] [REPETITIONS >= 1] [--size WxH] "
+                 "[--samples S] [--out DIR]\n");
+    return 2;
+  }
+  const WorldSpec world = LoadWorld(arguments.world);
+  const ContinuousSpec spec = ContinuousForm(world);
+  const EpisodeRecord record = RecordEpisode(spec, 3);
+  SceneRenderer renderer(MakeScene(spec), arguments.frame);
+  const Caption caption{world.name, "pi_base", "bernoulli q = 0.5", "benchmark"};
+  const std::filesystem::path video =
+      std::filesystem::temp_directory_path() / "hush-render-bench.mp4";
+  cv::Mat image;
+  std::vector<double> alone, encoded;
+  VideoCodec codec = VideoCodec::kH264;
+  for (int r = 0; r < arguments.repetitions; ++r) {
+    auto start = std::chrono::steady_clock::now();
+    for (int f = 0; f < arguments.frames; ++f) {
+      renderer.Render(record, f % record.frame_count, caption, image);
+    }
+    alone.push_back(arguments.frames / Seconds(start));
+    start = std::chrono::steady_clock::now();
+    VideoEncoder encoder(video, image.size(), 30.0);
+    for (int f = 0; f < arguments.frames; ++f) {
+      renderer.Render(record, f % record.frame_count, caption, image);
+      encoder.Write(image);
+    }
+    encoder.Finish();
+    codec = encoder.codec();
+    encoded.push_back(arguments.frames / Seconds(start));
+    std::printf("repetition %d: (a) %.0f frames/s  (b) %.0f frames/s\n", r, alone.back(),
+                encoded.back());
+  }
+  std::filesystem::remove(video);
+  std::printf("world %s, %d robots, episode of %d frames (%.1f s), %dx%d px, %d samples/px\n",
+              world.name.c_str(), record.robot_count, record.frame_count,
+              (record.frame_count - 1) * record.step_duration, arguments.frame.width,
+              arguments.frame.height, arguments.frame.samples);
+  std::printf("%d frames x %d repetitions; codec %s\n", arguments.frames, arguments.repetitions,
+              ToString(codec));
+  std::printf("(a) render alone    : median %.0f frames/s (target >= 200)\n", Median(alone));
+  std::printf("(b) render + encode : median %.0f frames/s\n", Median(encoded));
+  if (!arguments.out.empty()) {
+    std::filesystem::create_directories(arguments.out);
+    WriteFramePng(arguments.out / "frame.png", renderer, record, record.frame_count / 2, caption);
+    const VideoResult result =
+        WriteEpisodeVideo(arguments.out / "episode.mp4", renderer, {{&record, caption}});
+    std::printf("wrote %s/frame.png and episode.mp4 (%d frames)\n", arguments.out.c_str(),
+                result.frames);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace hush
+
+int main(int argc, char** argv) { return hush::Main(argc, argv); }

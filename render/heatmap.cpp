@@ -1,0 +1,241 @@
+#include "render/heatmap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "render/internal/gl_canvas.h"
+#include "render/internal/map_layers.h"
+#include "render/offscreen_context.h"
+#include "render/output_file.h"
+#include "render/text.h"
+
+namespace hush {
+namespace {
+
+using internal::MapTransform;
+using internal::Pixel;
+using internal::PixelRect;
+
+constexpr Rgb kPaper{255, 255, 255};
+constexpr Rgb kInk{25, 25, 25};
+
+// Where the title, the map and the colour bar go.
+struct HeatmapLayout {
+  int title_height = 0;
+  PixelRect map_area;
+  PixelRect bar;  // the colour gradient itself
+  int font = 0;
+
+  explicit HeatmapLayout(const HeatmapOptions& options) {
+    const double w = options.width, h = options.height;
+    font = std::max(10, static_cast<int>(std::lround(h * 0.026)));
+    title_height = static_cast<int>(font * 2.6);
+    const double margin = std::max(6.0, h * 0.03);
+    const double bar_room = std::max(110.0, w * 0.2);
+    map_area = {margin, title_height + 0.0, w - bar_room - margin, h - margin};
+    const double bar_width = std::max(14.0, w * 0.03);
+    bar = {w - bar_room + margin, title_height + h * 0.06, w - bar_room + margin + bar_width,
+           h - margin - h * 0.06};
+  }
+};
+
+void CheckHeatmapInput(const SceneSpec& scene, const std::vector<double>& occupancy,
+                       const HeatmapOptions& options) {
+  if (!scene.grid) throw std::invalid_argument("heatmap: the scene has no grid");
+  CheckCellGrid(*scene.grid);
+  if (static_cast<int>(occupancy.size()) != scene.grid->cell_count()) {
+    throw std::invalid_argument("heatmap: " + std::to_string(occupancy.size()) +
+                                " occupancy values for " +
+                                std::to_string(scene.grid->cell_count()) + " cells");
+  }
+  for (std::size_t c = 0; c < occupancy.size(); ++c) {
+    if (!std::isfinite(occupancy[c]) || occupancy[c] < 0.0) {
+      throw std::invalid_argument("heatmap: occupancy of cell " + std::to_string(c) + " is " +
+                                  std::to_string(occupancy[c]) + ", not a finite value >= 0");
+    }
+  }
+  if (options.width < 160 || options.width > 8192 || options.height < 120 ||
+      options.height > 8192) {
+    throw std::invalid_argument("heatmap size outside 160..8192 x 120..8192 px");
+  }
+  if (!std::isfinite(options.max_value) || options.max_value < 0.0) {
+    throw std::invalid_argument("heatmap max_value must be finite and >= 0");
+  }
+  if (options.robot < -1 || options.robot >= static_cast<int>(scene.physics.robots.size())) {
+    throw std::invalid_argument("heatmap robot " + std::to_string(options.robot) +
+                                " is not a robot of the scene");
+  }
+}
+
+double ScaleTop(const std::vector<double>& occupancy, double max_value) {
+  if (max_value > 0.0) return max_value;
+  const double largest = *std::max_element(occupancy.begin(), occupancy.end());
+  return largest > 0.0 ? largest : 1.0;
+}
+
+std::string FormatValue(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+void DrawCells(const CellGrid& grid, const std::vector<double>& occupancy, double top,
+               const MapTransform& map) {
+  for (int cell = 0; cell < grid.cell_count(); ++cell) {
+    if (occupancy[cell] <= 0.0) continue;
+    const Box box = grid.CellBox(cell);
+    const Pixel a = map.ToPixel({box.min.x, box.max.y}), b = map.ToPixel({box.max.x, box.min.y});
+    internal::FillRect({a.x, a.y, b.x, b.y}, Viridis(occupancy[cell] / top), 0.88);
+  }
+}
+
+void DrawRobotMarks(const SceneSpec& scene, int robot, const MapTransform& map) {
+  if (robot < 0) return;
+  const RobotSpec& spec = scene.physics.robots[robot];
+  const Pixel start = map.ToPixel(spec.start);
+  const double width = std::max(2.0, map.scale() * 0.03);
+  internal::StrokeCircle(start, spec.radius * map.scale(), width * 2.0, kPaper);
+  internal::StrokeCircle(start, spec.radius * map.scale(), width, RobotColour(robot));
+  if (robot < static_cast<int>(scene.goals.size())) {
+    const std::vector<Pixel> outline = internal::ShapeOutline(scene.goals[robot], map);
+    internal::StrokePath(outline, true, width * 2.0, kPaper);
+    internal::StrokePath(outline, true, width, RobotColour(robot));
+  }
+}
+
+void DrawBar(const PixelRect& bar) {
+  constexpr int kSteps = 128;
+  for (int k = 0; k < kSteps; ++k) {
+    const double y0 = bar.bottom - bar.height() * (k + 1) / kSteps;
+    const double y1 = bar.bottom - bar.height() * k / kSteps;
+    internal::FillRect({bar.left, y0, bar.right, y1}, Viridis((k + 0.5) / kSteps));
+  }
+  internal::StrokePath(
+      {{bar.left, bar.top}, {bar.right, bar.top}, {bar.right, bar.bottom}, {bar.left, bar.bottom}},
+      true, 1.0, kInk);
+}
+
+void DrawBarTicks(const PixelRect& bar, double top) {
+  for (const double tick : RoundTicks(top)) {
+    const double y = bar.bottom - bar.height() * tick / top;
+    internal::StrokePath({{bar.right, y}, {bar.right + 6.0, y}}, false, 1.5, kInk);
+  }
+}
+
+void BarText(cv::Mat& image, const HeatmapLayout& layout, double top, const std::string& label,
+             const TextPainter& text) {
+  const PixelRect& bar = layout.bar;
+  for (const double tick : RoundTicks(top)) {
+    const double y = bar.bottom - bar.height() * tick / top;
+    text.Draw(image, FormatValue(tick),
+              {static_cast<int>(bar.right + 10), static_cast<int>(y + 0.36 * layout.font)},
+              layout.font, kInk);
+  }
+  // The label, rotated to run up beside the bar.
+  const int label_font = layout.font;
+  int descent = 0;
+  const cv::Size size = text.Measure(label, label_font, &descent);
+  cv::Mat strip(size.height + descent + 4, size.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+  text.Draw(strip, label, {2, size.height + 1}, label_font, kInk);
+  cv::Mat rotated;
+  cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int x = static_cast<int>(bar.right + 14 + layout.font * 3.2);
+  const int y = static_cast<int>(0.5 * (bar.top + bar.bottom) - 0.5 * rotated.rows);
+  const cv::Rect where(x, std::max(0, y), rotated.cols, rotated.rows);
+  const cv::Rect inside = where & cv::Rect(0, 0, image.cols, image.rows);
+  rotated(cv::Rect(0, 0, inside.width, inside.height)).copyTo(image(inside));
+}
+
+void CellText(cv::Mat& image, const CellGrid& grid, const std::vector<double>& occupancy,
+              double top, const MapTransform& map, const TextPainter& text) {
+  const double cell_px = std::min(grid.cell_width(), grid.cell_height()) * map.scale();
+  const int font = static_cast<int>(cell_px * 0.2);
+  if (font < 10 || grid.cell_count() > 400) return;
+  for (int cell = 0; cell < grid.cell_count(); ++cell) {
+    if (occupancy[cell] <= 0.0) continue;
+    const std::string value = FormatValue(occupancy[cell]);
+    const Pixel centre = map.ToPixel(grid.Centre(cell));
+    const cv::Size size = text.Measure(value, font);
+    // Dark text on the bright end of the map, light on the dark end.
+    const Rgb colour = occupancy[cell] / top > 0.55 ? kInk : Rgb{245, 245, 245};
+    text.Draw(
+        image, value,
+        {static_cast<int>(centre.x - 0.5 * size.width), static_cast<int>(centre.y + 0.36 * font)},
+        font, colour);
+  }
+}
+
+}  // namespace
+
+std::vector<double> RoundTicks(double top, int count) {
+  if (!(top > 0.0) || !std::isfinite(top) || count < 1) return {0.0};
+  const double raw = top / count;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * power;
+  for (const double factor : {1.0, 2.0, 2.5, 5.0}) {
+    if (factor * power >= raw) {
+      step = factor * power;
+      break;
+    }
+  }
+  std::vector<double> ticks;
+  for (int k = 0; k * step <= top * (1.0 + 1e-9); ++k) ticks.push_back(k * step);
+  return ticks;
+}
+
+cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>& occupancy,
+                               const HeatmapOptions& options) {
+  CheckHeatmapInput(scene, occupancy, options);
+  const CellGrid& grid = *scene.grid;
+  const HeatmapLayout layout(options);
+  const MapTransform map(scene.physics.bounds, layout.map_area);
+  const double top = ScaleTop(occupancy, options.max_value);
+  // The picture: terrain, cells, grid, the robot's start and goal, the bar.
+  OffscreenContext context(options.width, options.height, options.samples);
+  context.Begin(Sampling::kMultisampled);
+  internal::BeginCanvas(options.width, options.height, &kPaper);
+  internal::DrawTerrain(scene.physics.bounds, scene.physics.terrain, map);
+  DrawCells(grid, occupancy, top, map);
+  internal::DrawGridLines(grid, map);
+  DrawRobotMarks(scene, options.robot, map);
+  DrawBar(layout.bar);
+  DrawBarTicks(layout.bar, top);
+  cv::Mat image;
+  context.ReadBgr(image);
+  // The words: title, bar values and label, cell values.
+  const TextPainter regular(FontWeight::kRegular), bold(FontWeight::kBold);
+  bold.Draw(image, options.title, {static_cast<int>(layout.map_area.left), layout.font * 17 / 10},
+            layout.font * 6 / 5, kInk);
+  BarText(image, layout, top, options.bar_label, regular);
+  if (options.cell_values) CellText(image, grid, occupancy, top, map, regular);
+  return image;
+}
+
+void WriteOccupancyHeatmap(const std::filesystem::path& path, const SceneSpec& scene,
+                           const std::vector<double>& occupancy, const HeatmapOptions& options) {
+  WritePng(path, RenderOccupancyHeatmap(scene, occupancy, options));
+}
+
+std::vector<double> VisitedOccupancy(const CellGrid& grid, std::span<const EpisodeRecord> records,
+                                     int robot) {
+  CheckCellGrid(grid);
+  if (records.empty()) throw std::invalid_argument("VisitedOccupancy: no records");
+  std::vector<double> visits(static_cast<std::size_t>(grid.cell_count()), 0.0);
+  for (const EpisodeRecord& record : records) {
+    CheckRecord(record, record.robot_count);
+    if (robot < 0 || robot >= record.robot_count) {
+      throw std::invalid_argument("VisitedOccupancy: robot " + std::to_string(robot) +
+                                  " of a record with " + std::to_string(record.robot_count));
+    }
+    const int n = record.robot_count;
+    for (const EpochEntry& entry : record.epochs) {
+      visits[grid.CellOf(entry.believed[static_cast<std::size_t>(robot * n + robot)])] += 1.0;
+    }
+  }
+  for (double& value : visits) value /= static_cast<double>(records.size());
+  return visits;
+}
+
+}  // namespace hush
