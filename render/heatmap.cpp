@@ -180,8 +180,12 @@ std::vector<double> RoundTicks(double top, int count) {
       break;
     }
   }
+  // k * step as a quotient by a power of ten where one divides: 3 * 0.2 is 0.6, not
+  // 0.6000000000000001.
+  const double divisor = power < 1.0 ? std::round(1.0 / power) : 1.0;
+  const double multiple = step * divisor;
   std::vector<double> ticks;
-  for (int k = 0; k * step <= top * (1.0 + 1e-9); ++k) ticks.push_back(k * step);
+  for (int k = 0; k * step <= top * (1.0 + 1e-9); ++k) ticks.push_back(k * multiple / divisor);
   return ticks;
 }
 
@@ -211,6 +215,12 @@ cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>
   BarText(image, layout, top, options.bar_label, regular);
   if (options.cell_values) CellText(image, grid, occupancy, top, map, regular);
   return image;
+}
+
+cv::Point2d HeatmapPixelOf(const SceneSpec& scene, const HeatmapOptions& options, Vec2 point) {
+  const Pixel pixel =
+      MapTransform(scene.physics.bounds, HeatmapLayout(options).map_area).ToPixel(point);
+  return {pixel.x, pixel.y};
 }
 
 void WriteOccupancyHeatmap(const std::filesystem::path& path, const SceneSpec& scene,

@@ -19,7 +19,7 @@ struct HeatmapOptions {
   int width = 960;                                 // px, 160..8192
   int height = 760;                                // px, 120..8192
   int samples = 4;                                 // anti-aliasing samples per pixel, 1..16
-  std::string title;                               // e.g. "pi_MD, robot1"
+  std::string title{};                             // e.g. "pi_MD, robot1"
   std::string bar_label = "expected visits x(s)";  // colour-bar label
   double max_value = 0.0;   // top of the colour scale (>= 0); 0: the largest value
   int robot = -1;           // robot whose start and goal are outlined; -1: none
@@ -33,6 +33,9 @@ struct HeatmapOptions {
 // options are out of range, or options.robot is not a robot of the scene.
 cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>& occupancy,
                                const HeatmapOptions& options = {});
+
+// Where a world point (m) lands in that heatmap (px, x right, y down).
+cv::Point2d HeatmapPixelOf(const SceneSpec& scene, const HeatmapOptions& options, Vec2 point);
 
 // The same written as a PNG (temp + rename); throws also what WritePng throws.
 void WriteOccupancyHeatmap(const std::filesystem::path& path, const SceneSpec& scene,

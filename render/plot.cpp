@@ -31,6 +31,7 @@ constexpr std::array<Rgb, 10> kPalette{{{31, 119, 180},
                                         {188, 189, 34},
                                         {23, 190, 207}}};
 // PLplot colour map 0: 0 background, 1 ink, 2 grid, 3.. series, 13.. bands.
+constexpr const char* kMarker = "•";  // a dot at each point, in the current font
 constexpr int kInk = 1, kGridColour = 2, kSeriesColour = 3, kBandColour = 13, kLegendBand = 23;
 
 std::string Where(std::size_t panel, const PlotSeries* series) {
@@ -145,8 +146,9 @@ void DrawSeries(const PlotSeries& series, int colour) {
   plwidth(2.4);
   plline(static_cast<PLINT>(series.x.size()), series.x.data(), series.y.data());
   pllsty(1);
-  if (series.markers)
-    plstring(static_cast<PLINT>(series.x.size()), series.x.data(), series.y.data(), "●");
+  if (series.markers) {
+    plstring(static_cast<PLINT>(series.x.size()), series.x.data(), series.y.data(), kMarker);
+  }
 }
 
 PLINT LegendPosition(LegendPlace place) {
@@ -197,11 +199,11 @@ void DrawLegend(const PlotPanel& panel) {
   line_widths.assign(n, 2.4);
   symbol_scales.assign(n, 1.0);
   symbol_numbers.assign(n, 1);
-  symbols.assign(n, "●");
+  symbols.assign(n, kMarker);
   PLFLT width = 0, height = 0;
   pllegend(&width, &height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
            LegendPosition(panel.legend), 0.02, 0.03, 0.08, 0, kInk, 1, 0, 0, static_cast<PLINT>(n),
-           options.data(), 1.0, 0.9, 2.0, 0.0, text_colours.data(), texts.data(),
+           options.data(), 0.7, 0.9, 2.0, 0.0, text_colours.data(), texts.data(),
            box_colours.data(), box_patterns.data(), box_scales.data(), box_widths.data(),
            line_colours.data(), line_styles.data(), line_widths.data(), symbol_colours.data(),
            symbol_scales.data(), symbol_numbers.data(), symbols.data());
@@ -211,7 +213,7 @@ void DrawPanel(const PlotPanel& panel) {
   const Range x = AxisRange(panel.series, true, panel.x_min, panel.x_max);
   const Range y = AxisRange(panel.series, false, panel.y_min, panel.y_max);
   pladv(0);
-  plvpor(0.1, 0.96, 0.13, 0.9);
+  plvpor(0.1, 0.96, 0.15, 0.89);
   plwind(x.min, x.max, y.min, y.max);
   // Grid first, so the data lies over it; then bands, lines, frame, labels.
   plcol0(kGridColour);
@@ -301,7 +303,8 @@ void WritePlotPng(const std::filesystem::path& path, const PlotFigure& figure) {
   const int rows = (static_cast<int>(figure.panels.size()) + columns - 1) / columns;
   plssub(columns, rows);
   plinit();
-  plschr(0.0, 1.1);
+  // PLplot shrinks the text with the subpages; a little less here.
+  plschr(0.0, rows > 1 || columns > 1 ? 1.35 : 1.1);
   for (const PlotPanel& panel : figure.panels) DrawPanel(panel);
   plend1();
   if (!std::filesystem::exists(partial)) {

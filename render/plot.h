@@ -19,11 +19,11 @@ namespace hush {
 enum class LineStyle { kSolid, kDashed, kDotted };
 
 struct PlotSeries {
-  std::string label;        // legend entry; names the series' columns in the .dat table
-  std::vector<double> x;    // finite
-  std::vector<double> y;    // finite, one per x
-  std::vector<double> low;  // band under/over y: both empty, or one per x each
-  std::vector<double> high;
+  std::string label{};        // legend entry; names the series' columns in the .dat table
+  std::vector<double> x{};    // finite
+  std::vector<double> y{};    // finite, one per x
+  std::vector<double> low{};  // band under/over y: both empty, or one per x each
+  std::vector<double> high{};
   LineStyle style = LineStyle::kSolid;
   int colour = -1;      // palette index 0..9 (blue, orange, green, red, ...); -1: by position
   bool markers = true;  // a dot at every point
@@ -32,18 +32,18 @@ struct PlotSeries {
 enum class LegendPlace { kTopRight, kTopLeft, kBottomRight, kBottomLeft, kNone };
 
 struct PlotPanel {
-  std::string title;
-  std::string x_label;
-  std::string y_label;
-  std::vector<PlotSeries> series;
-  std::optional<double> x_min, x_max;  // axis range; unset: the data's, with 4% room
-  std::optional<double> y_min, y_max;
+  std::string title{};
+  std::string x_label{};
+  std::string y_label{};
+  std::vector<PlotSeries> series{};
+  std::optional<double> x_min{}, x_max{};  // axis range; unset: the data's, with 4% room
+  std::optional<double> y_min{}, y_max{};
   LegendPlace legend = LegendPlace::kTopRight;
   std::string band_label = "shaded: 95% interval";  // legend entry when a series has a band
 };
 
 struct PlotFigure {
-  std::vector<PlotPanel> panels;  // laid out in `columns` columns, row by row
+  std::vector<PlotPanel> panels{};  // laid out in `columns` columns, row by row
   int columns = 1;
   int width = 1000;  // px, 200..8192
   int height = 640;  // px, 150..8192

@@ -24,9 +24,9 @@ namespace hush {
 
 // What a picture of a world shows that does not move.
 struct SceneSpec {
-  PhysicsSpec physics;           // bounds, terrain, robots (names, radii)
-  std::vector<Shape> goals;      // goals[i]: robot i's goal region (Box or Circle); may be empty
-  std::optional<CellGrid> grid;  // the abstraction's cells; grid lines drawn when set
+  PhysicsSpec physics{};           // bounds, terrain, robots (names, radii)
+  std::vector<Shape> goals{};      // goals[i]: robot i's goal region (Box or Circle); may be empty
+  std::optional<CellGrid> grid{};  // the abstraction's cells; grid lines drawn when set
 };
 
 // The scene of a continuous world: its physics, goals and abstraction grid
@@ -46,10 +46,10 @@ struct FrameOptions {
 
 // The title of a frame; empty parts are left out.
 struct Caption {
-  std::string world;          // world name
-  std::string policy;         // e.g. "pi_base", "pi_MD"
-  std::string communication;  // e.g. "full", "none", "bernoulli q = 0.5"
-  std::string outcome;        // e.g. "success", "contact at 7.2 s"
+  std::string world{};          // world name
+  std::string policy{};         // e.g. "pi_base", "pi_MD"
+  std::string communication{};  // e.g. "full", "none", "bernoulli q = 0.5"
+  std::string outcome{};        // e.g. "success", "contact at 7.2 s"
   friend bool operator==(const Caption&, const Caption&) = default;
 };
 

@@ -49,6 +49,10 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, cv::Size size, dou
   if (size.width < 16 || size.height < 16) {
     throw std::invalid_argument("video frame size below 16x16 px");
   }
+  const std::filesystem::path directory = path.parent_path();
+  if (!directory.empty() && !std::filesystem::is_directory(directory)) {
+    throw std::runtime_error("video " + path.string() + ": no directory " + directory.string());
+  }
   impl_->path = path;
   impl_->partial = PartialPath(path);
   impl_->size = size;

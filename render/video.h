@@ -49,7 +49,7 @@ struct VideoOptions {
 // One episode of a video. `record` is not owned and must outlive the call.
 struct VideoEpisode {
   const EpisodeRecord* record = nullptr;
-  Caption caption;
+  Caption caption{};
 };
 
 // The record frames that video frames show, in order: video frame k shows

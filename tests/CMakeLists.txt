@@ -73,6 +73,13 @@ hush_test(slip_calibration_test SOURCES abstraction/slip_calibration_test.cpp
           LIBS hush_abstraction hush_sim)
 hush_test(closed_loop_test SOURCES abstraction/closed_loop_test.cpp LIBS hush_abstraction hush_sim)
 
+hush_test(offscreen_context_test SOURCES render/offscreen_context_test.cpp LIBS hush_render)
+hush_test(text_test SOURCES render/text_test.cpp LIBS hush_render)
+hush_test(scene_test SOURCES render/scene_test.cpp LIBS hush_render)
+hush_test(video_test SOURCES render/video_test.cpp LIBS hush_render)
+hush_test(heatmap_test SOURCES render/heatmap_test.cpp LIBS hush_render)
+hush_test(plot_test SOURCES render/plot_test.cpp LIBS hush_render)
+
 hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI
           GROUP ipopt "Synthesize.Ipopt*")
 hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)

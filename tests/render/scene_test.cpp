@@ -1,0 +1,161 @@
+#include "render/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "render/colour.h"
+#include "tests/render/render_fixture.h"
+
+namespace hush {
+namespace {
+
+using testing::At;
+using testing::HasColour;
+using testing::KnownScene;
+using testing::Near;
+using testing::RecordOf;
+
+const std::vector<Vec2> kStarts{{1.5, 1.5}, {2.5, 2.5}};
+
+TEST(SceneRenderer, KnownSceneHasItsColoursWhereExpected) {
+  SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480});
+  const cv::Mat image = renderer.Render(RecordOf({kStarts}), 0, {});
+  ASSERT_EQ(image.cols, 640);
+  ASSERT_EQ(image.rows, 480);
+  EXPECT_TRUE(HasColour(image, renderer.PixelOf({1.5, 1.5}), RobotColour(0)));
+  EXPECT_TRUE(HasColour(image, renderer.PixelOf({2.5, 2.5}), RobotColour(1)));
+  EXPECT_TRUE(HasColour(image, renderer.PixelOf({0.4, 3.6}), kWaterColour));
+  EXPECT_TRUE(HasColour(image, renderer.PixelOf({3.6, 0.4}), kMountainColour));
+  EXPECT_TRUE(HasColour(image, renderer.PixelOf({1.3, 3.3}), kGrassColour));
+}
+
+// The centroid and area of the pixels of exactly `colour` inside `box`.
+struct Blob {
+  cv::Point2d centre;
+  double area = 0.0;
+};
+Blob FindBlob(const cv::Mat& image, Rgb colour, const cv::Rect& box) {
+  Blob blob;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (!Near(image.at<cv::Vec3b>(y, x), colour, 2)) continue;
+      blob.centre += cv::Point2d(x + 0.5, y + 0.5);
+      blob.area += 1.0;
+    }
+  }
+  if (blob.area > 0) blob.centre /= blob.area;
+  return blob;
+}
+
+TEST(SceneRenderer, RobotIsADiscOfItsRadiusAtItsPose) {
+  SceneRenderer renderer(KnownScene(), {.width = 800, .height = 600, .trails = false});
+  const EpisodeRecord record = RecordOf({kStarts, {{1.2, 2.1}, {2.5, 2.5}}});
+  const double scale = renderer.pixels_per_metre();
+  for (int frame = 0; frame < 2; ++frame) {
+    const Vec2 pose = record.Pose(frame, 0);
+    const cv::Point2d expected = renderer.PixelOf(pose);
+    const cv::Mat image = renderer.Render(record, frame, {});
+    const int reach = static_cast<int>(0.6 * scale);
+    const Blob blob =
+        FindBlob(image, RobotColour(0),
+                 cv::Rect(static_cast<int>(expected.x) - reach,
+                          static_cast<int>(expected.y) - reach, 2 * reach, 2 * reach));
+    EXPECT_NEAR(blob.centre.x, expected.x, 1.0) << "frame " << frame;
+    EXPECT_NEAR(blob.centre.y, expected.y, 1.0) << "frame " << frame;
+    // The fill inside the outline: the disc less a pixel or two of edge.
+    const double disc = std::numbers::pi * std::pow(0.4 * scale, 2);
+    EXPECT_GT(blob.area, 0.8 * disc);
+    EXPECT_LT(blob.area, 1.02 * disc);
+  }
+  // y up in the world is up in the picture.
+  EXPECT_LT(renderer.PixelOf({1, 3}).y, renderer.PixelOf({1, 1}).y);
+}
+
+TEST(SceneRenderer, GhostsShowBeliefsInTheBelieversColour) {
+  // Robot a believes b at (0.5, 2.5); b believes a at (3.5, 1.5).
+  const std::vector<Vec2> believed{{1.5, 1.5}, {0.5, 2.5}, {3.5, 1.5}, {2.5, 2.5}};
+  const EpisodeRecord record = RecordOf({kStarts}, believed, {0});
+  SceneRenderer with(KnownScene(), {.width = 640, .height = 480});
+  SceneRenderer without(KnownScene(), {.width = 640, .height = 480, .ghosts = false});
+  const cv::Mat shown = with.Render(record, 0, {});
+  const cv::Mat hidden = without.Render(record, 0, {});
+  // Between the ghost's rim and its centre dot: grass tinted by the believer.
+  const cv::Point2d ghost_of_b = with.PixelOf({0.5 + 0.2, 2.5});
+  EXPECT_TRUE(HasColour(hidden, ghost_of_b, kGrassColour));
+  const cv::Vec3b tinted = At(shown, ghost_of_b);
+  EXPECT_FALSE(Near(tinted, kGrassColour, 10));
+  EXPECT_GT(tinted[2], kGrassColour.r + 10);  // a is red
+  const cv::Vec3b tinted_by_b = At(shown, with.PixelOf({3.5 - 0.17, 1.5}));
+  EXPECT_GT(tinted_by_b[0], kGrassColour.b + 10);  // b is purple
+}
+
+// Pixels on the segment between the robots (outside both discs) that are
+// near `colour`, out of those sampled.
+int OnLink(const SceneRenderer& renderer, const cv::Mat& image, Rgb colour, int* sampled) {
+  int hits = 0;
+  *sampled = 0;
+  for (double t = 0.3; t <= 0.7; t += 0.005, ++*sampled) {
+    const cv::Point2d p = renderer.PixelOf({1.5 + t, 1.5 + t});
+    hits += Near(At(image, p), colour, 40) ? 1 : 0;
+  }
+  return hits;
+}
+
+TEST(SceneRenderer, LinkIsSolidWhenUpAndBrokenWhenDown) {
+  const std::vector<Vec2> believed{{1.5, 1.5}, {2.5, 2.5}, {1.5, 1.5}, {2.5, 2.5}};
+  SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480, .trails = false});
+  int sampled = 0;
+  const cv::Mat up = renderer.Render(RecordOf({kStarts}, believed, {1}), 0, {});
+  EXPECT_EQ(OnLink(renderer, up, kGrassColour, &sampled), 0);
+  const cv::Mat down = renderer.Render(RecordOf({kStarts}, believed, {0}), 0, {});
+  const int grass = OnLink(renderer, down, kGrassColour, &sampled);
+  const int red = OnLink(renderer, down, Rgb{225, 45, 45}, &sampled);
+  // Dashes and gaps, each a good part of the line.
+  EXPECT_GT(grass, sampled / 5);
+  EXPECT_GT(red, sampled / 5);
+}
+
+TEST(SceneRenderer, TitleNamesTheCaption) {
+  SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480});
+  const EpisodeRecord record = RecordOf({kStarts});
+  const cv::Mat plain = renderer.Render(record, 0, {});
+  const cv::Mat titled = renderer.Render(record, 0, {"world", "pi_MD", "none", "success"});
+  const cv::Rect title(0, 0, 640, 30);
+  EXPECT_GT(cv::norm(plain(title), titled(title), cv::NORM_L1), 1000.0);
+  const cv::Rect map(0, 60, 400, 400);
+  EXPECT_EQ(cv::norm(plain(map), titled(map), cv::NORM_INF), 0.0);
+}
+
+TEST(SceneRenderer, SameInputSamePicture) {
+  const std::vector<Vec2> believed{{1.5, 1.5}, {0.5, 2.5}, {3.5, 1.5}, {2.5, 2.5}};
+  const EpisodeRecord record = RecordOf({kStarts, {{1.6, 1.6}, {2.4, 2.4}}}, believed, {0});
+  SceneRenderer a(KnownScene()), b(KnownScene());
+  const Caption caption{"w", "p", "c", "o"};
+  EXPECT_EQ(cv::norm(a.Render(record, 1, caption), b.Render(record, 1, caption), cv::NORM_INF),
+            0.0);
+}
+
+TEST(SceneRenderer, RefusesRecordsThatDoNotFit) {
+  SceneRenderer renderer(KnownScene(), {.width = 320, .height = 240});
+  EXPECT_THROW(renderer.Render(RecordOf({{{1, 1}}}), 0, {}), std::invalid_argument);
+  EXPECT_THROW(renderer.Render(RecordOf({kStarts}), 1, {}), std::invalid_argument);
+  EXPECT_THROW(renderer.Render(RecordOf({kStarts}, {{1, 1}}, {0}), 0, {}), std::invalid_argument);
+  EpisodeRecord short_poses = RecordOf({kStarts});
+  short_poses.poses.pop_back();
+  EXPECT_THROW(renderer.Render(short_poses, 0, {}), std::invalid_argument);
+}
+
+TEST(SceneRenderer, RefusesBadScenesAndSizes) {
+  SceneSpec scene = KnownScene();
+  scene.goals.pop_back();
+  EXPECT_THROW(SceneRenderer(scene, {}), std::invalid_argument);
+  EXPECT_THROW(SceneRenderer(KnownScene(), {.width = 100}), std::invalid_argument);
+  scene = KnownScene();
+  scene.grid->rows = 0;
+  EXPECT_THROW(SceneRenderer(scene, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hush
