@@ -24,6 +24,7 @@ constexpr Rgb kMapSurround{48, 54, 64};
 constexpr Rgb kText{238, 238, 238};
 constexpr Rgb kDimText{170, 176, 186};
 constexpr Rgb kInk{20, 20, 20};
+constexpr Rgb kLinkUp{250, 250, 250};
 constexpr Rgb kLinkDown{225, 45, 45};
 constexpr Rgb kLabelBackground{255, 255, 255};
 
@@ -166,6 +167,7 @@ struct SceneRenderer::Impl {
   std::optional<Caption> background_caption;
   std::vector<cv::Size> name_sizes;  // of each robot's label at name_font
   int name_descent = 0;
+  int link_font = 0;  // of the link rows, small enough for the longest pair of names
 
   Impl(SceneSpec spec, const FrameOptions& frame)
       : scene(std::move(spec)),
@@ -177,6 +179,7 @@ struct SceneRenderer::Impl {
     for (const RobotSpec& robot : scene.physics.robots) {
       name_sizes.push_back(regular.Measure(robot.name, layout.name_font, &name_descent));
     }
+    link_font = LinkFont();
   }
 
   // Draws the static layers anti-aliased, writes their words, keeps the
@@ -193,6 +196,25 @@ struct SceneRenderer::Impl {
   }
 
   int robot_count() const { return static_cast<int>(scene.physics.robots.size()); }
+
+  std::string LinkText(int i, int j, const EpochEntry* epoch) const {
+    std::string text = scene.physics.robots[i].name + " - " + scene.physics.robots[j].name;
+    if (epoch != nullptr) text += epoch->links[PairIndex(i, j, robot_count())] ? "  up" : "  down";
+    return text;
+  }
+
+  int LinkFont() const {
+    const double room = layout.panel.right - layout.TextLeft() - layout.pad;
+    int widest = 1;
+    for (int i = 0; i < robot_count(); ++i) {
+      for (int j = i + 1; j < robot_count(); ++j) {
+        const EpochEntry down{0, 0, {}, std::vector<std::uint8_t>(PairCount(robot_count()), 0)};
+        widest = std::max(widest, regular.Measure(LinkText(i, j, &down), layout.panel_font).width);
+      }
+    }
+    return std::max(
+        8, std::min(layout.panel_font, static_cast<int>(layout.panel_font * room / widest)));
+  }
   double Radius(int robot) const { return scene.physics.robots[robot].radius * map.scale(); }
   double LineWidth(double metres, double least) const {
     return std::max(least, metres * map.scale());
@@ -229,7 +251,7 @@ struct SceneRenderer::Impl {
     const double half = layout.row_height * 0.45;
     const std::vector<Pixel> line{{layout.SwatchCentreX() - half, y},
                                   {layout.SwatchCentreX() + half, y}};
-    internal::StrokePath(line, false, 2.5, up ? kText : kLinkDown, 1.0,
+    internal::StrokePath(line, false, 2.5, up ? kLinkUp : kLinkDown, 1.0,
                          up ? Stroke::kSolid : Stroke::kDashed);
   }
 
@@ -252,8 +274,8 @@ struct SceneRenderer::Impl {
       for (int j = i + 1; j < robot_count(); ++j) {
         const bool up = epoch.links[PairIndex(i, j, robot_count())] != 0;
         internal::StrokePath({PoseAt(record, frame, i), PoseAt(record, frame, j)}, false,
-                             LineWidth(up ? 0.035 : 0.03, 2.0), up ? kInk : kLinkDown,
-                             up ? 0.7 : 0.85, up ? Stroke::kSolid : Stroke::kDashed);
+                             LineWidth(up ? 0.035 : 0.03, 2.0), up ? kLinkUp : kLinkDown,
+                             up ? 0.9 : 0.85, up ? Stroke::kSolid : Stroke::kDashed);
       }
     }
   }
@@ -369,9 +391,7 @@ struct SceneRenderer::Impl {
     int k = 0;
     for (int i = 0; i < robot_count() && k < rows.shown_links; ++i) {
       for (int j = i + 1; j < robot_count() && k < rows.shown_links; ++j, ++k) {
-        std::string text = scene.physics.robots[i].name + " - " + scene.physics.robots[j].name;
-        if (epoch != nullptr) text += epoch->links[static_cast<std::size_t>(k)] ? "  up" : "  down";
-        BlendSprite(image, regular_sprites.Get(text, font),
+        BlendSprite(image, regular_sprites.Get(LinkText(i, j, epoch), link_font),
                     {layout.TextLeft(), layout.RowBaseline(rows.links + 1 + k)}, kText);
       }
     }

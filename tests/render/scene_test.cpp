@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 #include "render/colour.h"
 #include "tests/render/render_fixture.h"
@@ -115,6 +116,45 @@ TEST(SceneRenderer, LinkIsSolidWhenUpAndBrokenWhenDown) {
   // Dashes and gaps, each a good part of the line.
   EXPECT_GT(grass, sampled / 5);
   EXPECT_GT(red, sampled / 5);
+}
+
+TEST(SceneRenderer, MarksWhereARobotHitWaterOrAnother) {
+  SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480, .trails = false});
+  EpisodeRecord record = RecordOf({kStarts, kStarts});
+  const Rgb cross{225, 45, 45};
+  const cv::Point2d at = renderer.PixelOf({1.2, 2.3});
+  PhysicsEvent event;
+  event.kind = EventKind::kWaterEntry;
+  event.step = 1;
+  event.position = {1.2, 2.3};
+  record.events = {event};
+  // Shown from the frame of its step on.
+  EXPECT_TRUE(HasColour(renderer.Render(record, 0, {}), at, kGrassColour));
+  EXPECT_TRUE(HasColour(renderer.Render(record, 1, {}), at, cross, 30));
+  // A contact: at the middle of the two centres.
+  event.kind = EventKind::kRobotContact;
+  event.step = 0;
+  event.position = {1.2, 1.8};
+  event.other_position = {1.2, 2.8};
+  record.events = {event};
+  EXPECT_TRUE(HasColour(renderer.Render(record, 0, {}), at, cross, 30));
+}
+
+TEST(SceneRenderer, RendersTheSameOnSeveralThreads) {
+  const std::vector<Vec2> believed{{1.5, 1.5}, {0.5, 2.5}, {3.5, 1.5}, {2.5, 2.5}};
+  const EpisodeRecord record = RecordOf({kStarts, {{1.6, 1.6}, {2.4, 2.4}}}, believed, {0});
+  const cv::Mat alone = SceneRenderer(KnownScene()).Render(record, 1, {"w"});
+  std::vector<cv::Mat> images(2);
+  std::vector<std::thread> threads;
+  for (cv::Mat& image : images) {
+    threads.emplace_back([&record, &image] {
+      SceneRenderer renderer(KnownScene());
+      for (int k = 0; k < 20; ++k) image = renderer.Render(record, k % 2, {"w"});
+      image = renderer.Render(record, 1, {"w"});
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (const cv::Mat& image : images) EXPECT_EQ(cv::norm(image, alone, cv::NORM_INF), 0.0);
 }
 
 TEST(SceneRenderer, TitleNamesTheCaption) {
