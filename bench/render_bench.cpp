@@ -1,5 +1,6 @@
 // Frames per second of hush_render at 1280x720 (or another size) on a real
-// world: one episode of the world's greedy baseline in the physics, the link
+// world (LoadWorld, BuildGridAbstraction: its continuous form and cells): one
+// episode of the world's greedy baseline in the physics, the link
 // a Bernoulli(0.5) draw per epoch (so ghosts and broken links show), every
 // physics step recorded. Then
 //   (a) render alone: SceneRenderer::Render into one reused image, every
@@ -19,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "abstraction/cell_classification.h"
 #include "abstraction/closed_loop.h"
+#include "abstraction/grid_abstraction.h"
 #include "planning/baseline.h"
 #include "planning/transient_program.h"
 #include "render/scene.h"
@@ -39,37 +40,16 @@ double Median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-std::vector<GoalRegion> GoalRegions(const ContinuousSpec& spec) {
-  std::vector<GoalRegion> goals;
-  for (const Shape& goal : spec.goals) {
-    if (const Box* box = std::get_if<Box>(&goal)) {
-      goals.emplace_back(*box);
-    } else {
-      goals.emplace_back(std::get<Circle>(goal));
-    }
-  }
-  return goals;
-}
-
 // One recorded episode of the world's greedy baseline under Bernoulli(0.5) links.
-EpisodeRecord RecordEpisode(const ContinuousSpec& spec, std::uint64_t episode) {
-  const CellGrid grid{spec.physics.bounds, spec.abstraction.rows, spec.abstraction.cols};
-  CoverageOptions coverage;
-  coverage.mountain_threshold = coverage.water_threshold = spec.abstraction.coverage_threshold;
-  const GridMap map = ClassifyCells(grid, spec.physics.terrain, coverage).map;
-  const std::vector<GridAgent> agents =
-      AgentCells(grid, map, spec.physics.robots, GoalRegions(spec));
-  const std::vector<LocalMdp> mdps(agents.size(), MakeGridMdp(map, spec.abstraction.slip));
-  const MarkovGame game =
-      MakeGridGame(map, agents, mdps, CentreDistanceCollisions(grid, spec.physics));
-  const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
-  const TransientTables tables = BuildTransientTables(game, analysis);
-  const Policy policy =
-      GreedyBaseline(game, analysis, tables, SolveMaxReachAvoid(game, analysis, tables));
-  const ClosedLoop loop(spec.physics, grid, map, game, analysis, policy);
+EpisodeRecord RecordEpisode(const GridAbstraction& world, std::uint64_t episode) {
+  const TransientTables tables = BuildTransientTables(world.game, world.analysis);
+  const Policy policy = GreedyBaseline(world.game, world.analysis, tables,
+                                       SolveMaxReachAvoid(world.game, world.analysis, tables));
+  const ClosedLoop loop(world.physics.physics, world.cells, world.map, world.game, world.analysis,
+                        policy);
   EpisodeRecord record;
-  loop.RunEpisode(LinkModel::Bernoulli(0.5), {.epoch_duration = spec.epoch, .frame_every = 1},
-                  episode, &record);
+  loop.RunEpisode(LinkModel::Bernoulli(0.5),
+                  {.epoch_duration = world.physics.epoch, .frame_every = 1}, episode, &record);
   return record;
 }
 
@@ -118,9 +98,9 @@ int Main(int argc, char** argv) {
     return 2;
   }
   const WorldSpec world = LoadWorld(arguments.world);
-  const ContinuousSpec spec = ContinuousForm(world);
-  const EpisodeRecord record = RecordEpisode(spec, 3);
-  SceneRenderer renderer(MakeScene(spec), arguments.frame);
+  const GridAbstraction abstraction = BuildGridAbstraction(world);
+  const EpisodeRecord record = RecordEpisode(abstraction, 3);
+  SceneRenderer renderer(MakeScene(abstraction.physics), arguments.frame);
   const Caption caption{world.name, "pi_base", "bernoulli q = 0.5", "benchmark"};
   const std::filesystem::path video =
       std::filesystem::temp_directory_path() / "hush-render-bench.mp4";
