@@ -9,8 +9,104 @@
 namespace hush::internal {
 namespace {
 
+// Edges fade out over this many pixels: anti-aliasing without multisampling.
+constexpr double kFeather = 1.0;
+
 void SetColour(Rgb colour, double alpha) {
   glColor4ub(colour.r, colour.g, colour.b, static_cast<GLubyte>(std::lround(alpha * 255.0)));
+}
+
+// A path with a unit offset direction at each point.
+struct OffsetPath {
+  const std::vector<Pixel>& points;
+  const std::vector<Pixel>& normals;
+  bool closed = false;
+};
+
+// The strip between offsets `from` and `to` (px along the normals), its
+// alpha running from `alpha_from` to `alpha_to` across.
+void Band(const OffsetPath& path, double from, double to, Rgb colour, double alpha_from,
+          double alpha_to) {
+  const std::size_t n = path.points.size();
+  glBegin(GL_TRIANGLE_STRIP);
+  for (std::size_t k = 0; k < n + (path.closed ? 1 : 0); ++k) {
+    const Pixel p = path.points[k % n], normal = path.normals[k % n];
+    SetColour(colour, alpha_from);
+    glVertex2d(p.x + from * normal.x, p.y + from * normal.y);
+    SetColour(colour, alpha_to);
+    glVertex2d(p.x + to * normal.x, p.y + to * normal.y);
+  }
+  glEnd();
+}
+
+Pixel UnitNormal(Pixel from, Pixel to) {
+  const double dx = to.x - from.x, dy = to.y - from.y, length = std::hypot(dx, dy);
+  return length > 0.0 ? Pixel{-dy / length, dx / length} : Pixel{0.0, 0.0};
+}
+
+// Miter directions at each point of a polyline: the mean of the normals of
+// the two segments there, lengthened to keep the width (at most 3 x).
+std::vector<Pixel> MiterNormals(const std::vector<Pixel>& points, bool closed) {
+  const std::size_t n = points.size();
+  std::vector<Pixel> normals(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool first = k == 0 && !closed, last = k + 1 == n && !closed;
+    const Pixel before = first ? Pixel{} : UnitNormal(points[(k + n - 1) % n], points[k]);
+    const Pixel after = last ? Pixel{} : UnitNormal(points[k], points[(k + 1) % n]);
+    const Pixel sum{before.x + after.x, before.y + after.y};
+    const double length = std::hypot(sum.x, sum.y);
+    if (length < 1e-9) {
+      normals[k] = first ? after : before;
+      continue;
+    }
+    const Pixel mean{sum.x / length, sum.y / length};
+    const Pixel side = first ? after : before;
+    const double cosine = std::max(mean.x * side.x + mean.y * side.y, 1.0 / 3.0);
+    normals[k] = {mean.x / cosine, mean.y / cosine};
+  }
+  return normals;
+}
+
+// A solid line `width` px wide: a core at full alpha and a feathered edge on
+// each side. Lines thinner than the feather are fainter instead.
+void StrokeSolid(const std::vector<Pixel>& points, bool closed, double width, Rgb colour,
+                 double alpha) {
+  const std::vector<Pixel> normals = MiterNormals(points, closed);
+  const OffsetPath path{points, normals, closed};
+  const double core = std::max(0.5 * (width - kFeather), 0.0);
+  const double outer = core + kFeather;
+  const double core_alpha = alpha * std::min(1.0, width / kFeather);
+  if (core > 0.0) Band(path, -core, core, colour, core_alpha, core_alpha);
+  Band(path, core, outer, colour, core_alpha, 0.0);
+  Band(path, -core, -outer, colour, core_alpha, 0.0);
+}
+
+// The dashes of a path: pieces `dash` px long every `dash + gap` px.
+std::vector<std::vector<Pixel>> Dashes(const std::vector<Pixel>& points, bool closed, double dash,
+                                       double gap) {
+  std::vector<std::vector<Pixel>> pieces(1);
+  bool drawing = true;
+  double left = dash;  // px until the current dash or gap ends
+  pieces.back().push_back(points.front());
+  const std::size_t segments = points.size() - (closed ? 0 : 1);
+  for (std::size_t k = 0; k < segments; ++k) {
+    Pixel from = points[k];
+    const Pixel to = points[(k + 1) % points.size()];
+    double length = std::hypot(to.x - from.x, to.y - from.y);
+    while (length > left) {
+      const double t = left / length;
+      from = {from.x + t * (to.x - from.x), from.y + t * (to.y - from.y)};
+      length -= left;
+      if (drawing) pieces.back().push_back(from);
+      if (!drawing) pieces.push_back({from});
+      drawing = !drawing;
+      left = drawing ? dash : gap;
+    }
+    left -= length;
+    if (drawing) pieces.back().push_back(to);
+  }
+  if (pieces.back().size() < 2) pieces.pop_back();
+  return pieces;
 }
 
 }  // namespace
@@ -46,18 +142,9 @@ void BeginCanvas(int width, int height, const Rgb* background) {
   glDisable(GL_CULL_FACE);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glEnable(GL_LINE_SMOOTH);
-  glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
   if (background == nullptr) return;
   glClearColor(background->r / 255.0f, background->g / 255.0f, background->b / 255.0f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
-}
-
-void FillTriangles(const std::vector<Pixel>& corners, Rgb colour, double alpha) {
-  SetColour(colour, alpha);
-  glBegin(GL_TRIANGLES);
-  for (const Pixel& p : corners) glVertex2d(p.x, p.y);
-  glEnd();
 }
 
 void FillConvex(const std::vector<Pixel>& polygon, Rgb colour, double alpha) {
@@ -86,23 +173,28 @@ std::vector<Pixel> CirclePoints(Pixel centre, double radius) {
 }
 
 void FillDisc(Pixel centre, double radius, Rgb colour, double alpha) {
-  FillConvex(CirclePoints(centre, radius), colour, alpha);
+  // The disc less half the feather, then its rim fading out over the feather.
+  FillConvex(CirclePoints(centre, std::max(radius - 0.5 * kFeather, 0.0)), colour, alpha);
+  const std::vector<Pixel> rim = CirclePoints(centre, radius);
+  std::vector<Pixel> outward(rim.size());
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    outward[k] = {(rim[k].x - centre.x) / radius, (rim[k].y - centre.y) / radius};
+  }
+  Band({rim, outward, true}, -0.5 * kFeather, 0.5 * kFeather, colour, alpha, 0.0);
 }
 
 void StrokePath(const std::vector<Pixel>& points, bool closed, double width, Rgb colour,
                 double alpha, Stroke stroke) {
   if (points.size() < 2) return;
-  SetColour(colour, alpha);
-  glLineWidth(static_cast<GLfloat>(width));
-  if (stroke == Stroke::kDashed) {
-    // Dashes and gaps of about three line widths.
-    glLineStipple(std::max(1, static_cast<int>(std::lround(width))), 0x0F0F);
-    glEnable(GL_LINE_STIPPLE);
+  if (stroke == Stroke::kSolid) {
+    StrokeSolid(points, closed, width, colour, alpha);
+    return;
   }
-  glBegin(closed ? GL_LINE_LOOP : GL_LINE_STRIP);
-  for (const Pixel& p : points) glVertex2d(p.x, p.y);
-  glEnd();
-  glDisable(GL_LINE_STIPPLE);
+  // Dashes of three widths and gaps of two, along the whole path.
+  const double dash = std::max(4.0, 3.0 * width), gap = std::max(3.0, 2.0 * width);
+  for (const std::vector<Pixel>& piece : Dashes(points, closed, dash, gap)) {
+    StrokeSolid(piece, false, width, colour, alpha);
+  }
 }
 
 void StrokeCircle(Pixel centre, double radius, double width, Rgb colour, double alpha,

@@ -1,7 +1,8 @@
 // Drawing primitives of hush_render on the current OpenGL context (legacy
-// GL, blending on), in image pixels: x to the right, y DOWN (row 0 at the
-// top), so that OffscreenContext::ReadBgr gives the picture upright. And the
-// map transform from world metres (y up) into a rectangle of the image.
+// GL, blending on; lines and disc rims are geometry with a 1 px feathered
+// edge, so they look smooth without multisampling), in image pixels: x to the right, y DOWN (row 0
+// at the top), so that OffscreenContext::ReadBgr gives the picture upright. And the map transform
+// from world metres (y up) into a rectangle of the image.
 #pragma once
 
 #include <vector>
@@ -42,12 +43,10 @@ class MapTransform {
   Pixel origin_;  // pixel of world (min.x, max.y)
 };
 
-// Sets up a width x height pixel projection, turns on alpha blending and
-// line smoothing, and clears to `background` (when given).
+// Sets up a width x height pixel projection, turns on alpha blending, and
+// clears to `background` (when given).
 void BeginCanvas(int width, int height, const Rgb* background);
 
-// Triangles (three pixels each) filled with one colour.
-void FillTriangles(const std::vector<Pixel>& corners, Rgb colour, double alpha = 1.0);
 // A convex polygon (pixels in order) filled.
 void FillConvex(const std::vector<Pixel>& polygon, Rgb colour, double alpha = 1.0);
 void FillRect(const PixelRect& rect, Rgb colour, double alpha = 1.0);

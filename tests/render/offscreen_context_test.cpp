@@ -33,14 +33,15 @@ TEST(OffscreenContext, DrawsUprightInBothSamplings) {
   }
 }
 
-TEST(OffscreenContext, MultisamplingSmoothsEdges) {
+TEST(OffscreenContext, MultisamplingSmoothsPolygonEdges) {
   OffscreenContext context(64, 64, 4);
   ASSERT_EQ(context.samples(), 4);
   auto distinct = [&](Sampling sampling) {
     context.Begin(sampling);
     const Rgb black{0, 0, 0};
     internal::BeginCanvas(64, 64, &black);
-    internal::FillDisc({32, 32}, 20, Rgb{255, 255, 255});
+    // A triangle: its slanted edges are the test (discs have feathered rims).
+    internal::FillConvex({{4, 4}, {60, 20}, {20, 60}}, Rgb{255, 255, 255});
     cv::Mat image;
     context.ReadBgr(image);
     std::vector<bool> seen(256, false);
@@ -51,6 +52,50 @@ TEST(OffscreenContext, MultisamplingSmoothsEdges) {
   };
   EXPECT_EQ(distinct(Sampling::kSingle), 2);  // black and white only
   EXPECT_GT(distinct(Sampling::kMultisampled), 2);
+}
+
+TEST(GlCanvas, LinesAndDiscRimsAreFeathered) {
+  OffscreenContext context(64, 64, 1);
+  context.Begin(Sampling::kSingle);
+  const Rgb black{0, 0, 0};
+  internal::BeginCanvas(64, 64, &black);
+  internal::FillDisc({20, 20}, 12, Rgb{255, 255, 255});
+  internal::StrokePath({{5, 50}, {60, 58}}, false, 3.0, Rgb{255, 255, 255});
+  cv::Mat image;
+  context.ReadBgr(image);
+  // Inside: white; far outside: black; on the rim and beside the line: grey.
+  EXPECT_EQ(image.at<cv::Vec3b>(20, 20)[0], 255);
+  EXPECT_EQ(image.at<cv::Vec3b>(20, 40)[0], 0);
+  int grey = 0;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const int v = image.at<cv::Vec3b>(y, x)[0];
+      grey += v > 20 && v < 235 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(grey, 80);
+}
+
+TEST(GlCanvas, DashedLinesHaveGaps) {
+  OffscreenContext context(200, 20, 1);
+  context.Begin(Sampling::kSingle);
+  const Rgb black{0, 0, 0};
+  internal::BeginCanvas(200, 20, &black);
+  internal::StrokePath({{0, 10}, {100, 10}, {200, 10}}, false, 4.0, Rgb{255, 255, 255}, 1.0,
+                       internal::Stroke::kDashed);
+  cv::Mat image;
+  context.ReadBgr(image);
+  // Along the line: dashes of 12 px and gaps of 8, through the middle vertex.
+  int lit = 0, switches = 0;
+  bool previous = true;
+  for (int x = 0; x < 200; ++x) {
+    const bool on = image.at<cv::Vec3b>(10, x)[0] > 128;
+    lit += on ? 1 : 0;
+    switches += on != previous ? 1 : 0;
+    previous = on;
+  }
+  EXPECT_NEAR(lit, 200 * 12 / 20, 12);
+  EXPECT_GE(switches, 18);
 }
 
 TEST(OffscreenContext, BackgroundIsCopiedIntoFrames) {
