@@ -210,8 +210,9 @@ cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>
   context.ReadBgr(image);
   // The words: title, bar values and label, cell values.
   const TextPainter regular(FontWeight::kRegular), bold(FontWeight::kBold);
-  bold.Draw(image, options.title, {static_cast<int>(layout.map_area.left), layout.font * 17 / 10},
-            layout.font * 6 / 5, kInk);
+  const int left = static_cast<int>(layout.map_area.left);
+  bold.Draw(image, options.title, {left, layout.font * 17 / 10},
+            bold.FitHeight(options.title, layout.font * 6 / 5, options.width - 2 * left), kInk);
   BarText(image, layout, top, options.bar_label, regular);
   if (options.cell_values) CellText(image, grid, occupancy, top, map, regular);
   return image;

@@ -203,17 +203,17 @@ struct SceneRenderer::Impl {
     return text;
   }
 
+  // The panel font, shrunk until every link row (with "down") fits the panel.
   int LinkFont() const {
-    const double room = layout.panel.right - layout.TextLeft() - layout.pad;
-    int widest = 1;
+    const int room = static_cast<int>(layout.panel.right - layout.pad) - layout.TextLeft();
+    const EpochEntry down{0, 0, {}, std::vector<std::uint8_t>(PairCount(robot_count()), 0)};
+    int font = layout.panel_font;
     for (int i = 0; i < robot_count(); ++i) {
       for (int j = i + 1; j < robot_count(); ++j) {
-        const EpochEntry down{0, 0, {}, std::vector<std::uint8_t>(PairCount(robot_count()), 0)};
-        widest = std::max(widest, regular.Measure(LinkText(i, j, &down), layout.panel_font).width);
+        font = std::min(font, regular.FitHeight(LinkText(i, j, &down), layout.panel_font, room));
       }
     }
-    return std::max(
-        8, std::min(layout.panel_font, static_cast<int>(layout.panel_font * room / widest)));
+    return font;
   }
   double Radius(int robot) const { return scene.physics.robots[robot].radius * map.scale(); }
   double LineWidth(double metres, double least) const {
@@ -346,10 +346,7 @@ struct SceneRenderer::Impl {
   // The words that do not move: title, panel headings, robot names, legend.
   void StaticText(cv::Mat& image, const Caption& caption) const {
     const std::string title = JoinCaption(caption);
-    // Shrunk to fit the width, when long.
-    const int room = layout.width - 2 * layout.pad;
-    const int wide = bold.Measure(title, layout.title_font).width;
-    const int font = wide > room ? std::max(9, layout.title_font * room / wide) : layout.title_font;
+    const int font = bold.FitHeight(title, layout.title_font, layout.width - 2 * layout.pad);
     const int title_baseline = layout.title_height / 2 + font * 7 / 20;
     bold.Draw(image, title, {layout.pad, title_baseline}, font, kText);
     const int left = static_cast<int>(layout.panel.left + layout.pad);

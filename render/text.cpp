@@ -40,6 +40,12 @@ cv::Size TextPainter::Measure(const std::string& text, int height, int* descent)
   return size;
 }
 
+int TextPainter::FitHeight(const std::string& text, int height, int width, int least) const {
+  const int wide = Measure(text, height).width;
+  if (wide <= width) return height;
+  return std::max(least, static_cast<int>(static_cast<long long>(height) * width / wide));
+}
+
 TextSprite TextPainter::Rasterize(const std::string& text, int height) const {
   int descent = 0;
   const cv::Size size = Measure(text, height, &descent);

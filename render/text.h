@@ -45,6 +45,10 @@ class TextPainter {
   // pixels below the baseline.
   cv::Size Measure(const std::string& text, int height, int* descent = nullptr) const;
 
+  // The largest height <= `height` (and >= `least`) at which `text` is at
+  // most `width` px wide: `height` scaled down by the overflow.
+  int FitHeight(const std::string& text, int height, int width, int least = 8) const;
+
   // `text` at `height` px as a sprite.
   TextSprite Rasterize(const std::string& text, int height) const;
 

@@ -56,6 +56,16 @@ TEST(TextPainter, SpritesBlendLikeDrawing) {
   EXPECT_LE(cv::norm(drawn, blended, cv::NORM_INF), 3.0);
 }
 
+TEST(TextPainter, FitHeightShrinksLongTextToTheWidth) {
+  const TextPainter painter;
+  const std::string text = "paper_two_agent_continuous    policy: pi_MD";
+  EXPECT_EQ(painter.FitHeight("ab", 20, 500), 20);
+  const int fitted = painter.FitHeight(text, 30, 200);
+  EXPECT_LT(fitted, 30);
+  EXPECT_LE(painter.Measure(text, fitted).width, 200 + 2);
+  EXPECT_EQ(painter.FitHeight(text, 30, 1, 8), 8);
+}
+
 TEST(TextCache, KeepsSpritesByTextAndHeight) {
   const TextPainter painter;
   TextCache cache(painter, 2);
