@@ -37,7 +37,7 @@ struct FrameOptions {
   int width = 1280;        // px, 160..8192
   int height = 720;        // px, 120..8192
   int samples = 4;         // anti-aliasing samples per pixel of the static layers, 1 (off)..16;
-                           // moving parts are drawn once per pixel with smoothed lines
+                           // moving parts are drawn once per pixel, with feathered edges
   bool grid_lines = true;  // the cells of SceneSpec::grid
   bool trails = true;      // each robot's path so far
   bool ghosts = true;      // imagined teammates

@@ -46,8 +46,10 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, cv::Size size, dou
   if (!(fps > 0.0 && fps <= 240.0)) {
     throw std::invalid_argument("video fps " + std::to_string(fps) + " outside (0, 240]");
   }
-  if (size.width < 16 || size.height < 16) {
-    throw std::invalid_argument("video frame size below 16x16 px");
+  if (size.width < 16 || size.height < 16 || size.width % 2 != 0 || size.height % 2 != 0) {
+    throw std::invalid_argument("video frame size " + std::to_string(size.width) + "x" +
+                                std::to_string(size.height) +
+                                " px: H.264 needs even sizes of at least 16x16");
   }
   const std::filesystem::path directory = path.parent_path();
   if (!directory.empty() && !std::filesystem::is_directory(directory)) {

@@ -20,8 +20,9 @@ const char* ToString(VideoCodec codec);  // "h264 (avc1)", "mpeg4 part 2 (mp4v)"
 class VideoEncoder {
  public:
   // Throws std::invalid_argument when `path` does not end in .mp4, fps is
-  // outside (0, 240] or the size below 16x16 px; std::runtime_error naming
-  // the path when neither codec can be opened there.
+  // outside (0, 240], or the size is odd or below 16x16 px;
+  // std::runtime_error naming the path when its directory does not exist or
+  // neither codec can be opened there.
   VideoEncoder(const std::filesystem::path& path, cv::Size size, double fps);
   ~VideoEncoder();
   VideoEncoder(const VideoEncoder&) = delete;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -44,6 +46,19 @@ TEST(WritePlot, PngHasTheSizeAndIsNotBlank) {
   // The table beside it, and nothing else.
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "success.dat"));
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 2);
+}
+
+std::string Bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(WritePlot, SameFigureSameBytes) {
+  const testing::TempDir dir;
+  WritePlot(dir.path() / "a.png", SuccessFigure());
+  WritePlot(dir.path() / "b.png", SuccessFigure());
+  EXPECT_EQ(Bytes(dir.path() / "a.png"), Bytes(dir.path() / "b.png"));
+  EXPECT_EQ(Bytes(dir.path() / "a.dat"), Bytes(dir.path() / "b.dat"));
 }
 
 TEST(WritePlot, TwoPanelsAndNoLegend) {

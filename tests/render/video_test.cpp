@@ -91,6 +91,8 @@ TEST(VideoEncoder, UnfinishedLeavesNoFile) {
     encoder.Write(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(0)));
     EXPECT_THROW(encoder.Write(cv::Mat(10, 10, CV_8UC3)), std::invalid_argument);
   }
+  EXPECT_THROW(VideoEncoder(dir.path() / "odd.mp4", {65, 48}, 30), std::invalid_argument);
+  EXPECT_THROW(VideoEncoder(dir.path() / "fast.mp4", {64, 48}, 1000), std::invalid_argument);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 0);
 }
 
