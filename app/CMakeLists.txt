@@ -1,9 +1,17 @@
-add_library(hush_app abstract.cpp synthesize.cpp evaluate.cpp progress.cpp tradeoff.cpp settings.cpp report.cpp summary.cpp errors.cpp
+add_library(hush_app abstract.cpp synthesize.cpp evaluate.cpp progress.cpp run.cpp run_page.cpp record_file.cpp tradeoff.cpp settings.cpp report.cpp summary.cpp errors.cpp
   output_directory.cpp prism_export.cpp)
 target_include_directories(hush_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hush_app PUBLIC hush_api hush_abstraction hush_planning hush_sim
+target_link_libraries(hush_app PUBLIC hush_api hush_render hush_abstraction hush_planning hush_sim
                       PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
-target_compile_definitions(hush_app PRIVATE HUSH_VERSION="${PROJECT_VERSION}")
+# The source commit, read when CMake configures (scripts/build.sh configures on
+# every build); "unknown" outside a git checkout.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
+                OUTPUT_VARIABLE HUSH_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HUSH_COMMIT)
+  set(HUSH_COMMIT "unknown")
+endif()
+target_compile_definitions(hush_app PRIVATE HUSH_VERSION="${PROJECT_VERSION}"
+                           HUSH_COMMIT="commit ${HUSH_COMMIT}")
 
 add_executable(hush main.cpp)
 target_link_libraries(hush PRIVATE hush_app CLI11::CLI11 spdlog::spdlog)

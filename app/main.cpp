@@ -12,6 +12,8 @@
 #include "app/errors.h"
 #include "app/evaluate.h"
 #include "app/output_directory.h"
+#include "app/run.h"
+#include "app/run_page.h"
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
 #include "sim/setting_text.h"
@@ -91,27 +93,61 @@ void AddOverrides(CLI::App* command, hush::SettingOverrides& overrides, bool all
       ->check(CLI::IsMember(hush::SettingNames(hush::kBelievedEndNames)));
 }
 
-}  // namespace
+constexpr char kOutHelp[] =
+    "output directory: created, or replaced as a whole if hush wrote it; a directory with "
+    "files hush did not write is refused (see --force)";
+constexpr char kForceHelp[] =
+    "write into an --out directory holding files hush did not write: they are kept as they "
+    "are and hush's files are added beside them; never deletes or overwrites a file hush did "
+    "not write";
 
-int main(int argc, char** argv) {
-  // Before any thread exists: every thread inherits the blocked signals.
-  hush::InstallInterruptCleanup();
-  spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
-  auto formatter = std::make_unique<spdlog::pattern_formatter>();
-  formatter->add_flag<LevelPrefix>('*').set_pattern("[%H:%M:%S] %^%*%$%v");
-  spdlog::set_formatter(std::move(formatter));
+CLI::App* AddRun(CLI::App& app, hush::RunOptions& run_options) {
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "the main job: synthesize both policies, evaluate them on the grid and in the physics "
+      "over the world's q list, write report, summary, heatmaps, plots, videos and index.html");
+  run->add_option("world", run_options.world, "world file (default worlds/paper_two_agent.yaml)")
+      ->check(kUtf8Path)
+      ->capture_default_str();
+  run->add_option("--out", run_options.out,
+                  std::string(kOutHelp) + " (default runs/<world>-<timestamp>)");
+  run->add_flag("--force", run_options.force, kForceHelp);
+  run->add_flag("--quiet", run_options.quiet, "no progress bars on stderr");
+  run->add_option("--physics-episodes", run_options.physics_episodes,
+                  "Box2D episodes per policy and link")
+      ->transform(IntegerIn(1, hush::limits::kEpisodes))
+      ->capture_default_str();
+  run->add_option("--video-width", run_options.width, "video frame width, px (even)")
+      ->transform(IntegerIn(160, 8192));
+  run->add_option("--video-height", run_options.height, "video frame height, px (even)")
+      ->transform(IntegerIn(120, 8192));
+  run->add_option("--video-speed", run_options.speed, "simulated seconds per second of video")
+      ->check(RealIn(0.01, 1000.0));
+  AddOverrides(run, run_options.overrides, true);
+  run->add_option("--threads", run_options.threads, "threads (0: all cores)")
+      ->transform(IntegerIn(0, hush::limits::kThreads));
+  return run;
+}
 
-  const char* kOutHelp =
-      "output directory: created, or replaced as a whole if hush wrote it; a directory with "
-      "files hush did not write is refused (see --force)";
-  const char* kForceHelp =
-      "write into an --out directory holding files hush did not write: they are kept as they "
-      "are and hush's files are added beside them; never deletes or overwrites a file hush did "
-      "not write";
-  CLI::App app{"hush: multi-robot navigation that plans not to talk"};
-  app.require_subcommand(1);
+CLI::App* AddRender(CLI::App& app, hush::RenderOptions& render_options) {
+  CLI::App* render = app.add_subcommand(
+      "render", "render the videos of a run's saved episode records again, without simulating");
+  render->add_option("run", render_options.run, "a `hush run` output directory")
+      ->required()
+      ->check(kUtf8Path);
+  render->add_option("--out", render_options.out,
+                     std::string(kOutHelp) + " (default RUN-rendered)");
+  render->add_flag("--force", render_options.force, kForceHelp);
+  render->add_option("--episode", render_options.episode, "only record K (record_K.json)")
+      ->transform(IntegerIn(0, 1000000));
+  render->add_option("--video-width", render_options.width, "video frame width, px (even)")
+      ->transform(IntegerIn(160, 8192));
+  render->add_option("--video-height", render_options.height, "video frame height, px (even)")
+      ->transform(IntegerIn(120, 8192));
+  return render;
+}
 
-  hush::SynthesizeOptions synth;
+CLI::App* AddSynthesize(CLI::App& app, hush::SynthesizeOptions& synth) {
   CLI::App* synthesize = app.add_subcommand(
       "synthesize", "synthesize pi_base and pi_MD on a world's grid game and evaluate them");
   synthesize->add_option("world", synth.world, "world file (YAML)")->required()->check(kUtf8Path);
@@ -133,8 +169,10 @@ int main(int argc, char** argv) {
       ->excludes(min_reach);
   synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
+  return synthesize;
+}
 
-  hush::TradeoffOptions trade;
+CLI::App* AddTradeoff(CLI::App& app, hush::TradeoffOptions& trade) {
   CLI::App* tradeoff = app.add_subcommand(
       "tradeoff", "sweep the correlation weight beta: v_full, no-comm success, length, C-bar");
   tradeoff->add_option("world", trade.world, "world file (YAML)")->required()->check(kUtf8Path);
@@ -146,8 +184,10 @@ int main(int argc, char** argv) {
   AddOverrides(tradeoff, trade.overrides, false);
   tradeoff->add_option("--threads", trade.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
+  return tradeoff;
+}
 
-  hush::AbstractOptions abstract_options;
+CLI::App* AddAbstract(CLI::App& app, hush::AbstractOptions& abstract_options) {
   CLI::App* abstract = app.add_subcommand(
       "abstract", "print the grid the planner sees for a world, as a grid world file");
   abstract->add_option("world", abstract_options.world, "world file (YAML)")
@@ -155,8 +195,10 @@ int main(int argc, char** argv) {
       ->check(kUtf8Path);
   abstract->add_flag("--coverage", abstract_options.coverage,
                      "also print each cell's mountain and water coverage fractions");
+  return abstract;
+}
 
-  hush::EvaluateOptions eval;
+CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
   CLI::App* evaluate = app.add_subcommand(
       "evaluate",
       "run one policy in the Box2D physics and on the grid: success, collisions, closest approach");
@@ -190,6 +232,35 @@ int main(int argc, char** argv) {
   AddOverrides(evaluate, eval.overrides, true);
   evaluate->add_option("--threads", eval.request.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
+  return evaluate;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Before any thread exists: every thread inherits the blocked signals.
+  hush::InstallInterruptCleanup();
+  spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
+  auto formatter = std::make_unique<spdlog::pattern_formatter>();
+  formatter->add_flag<LevelPrefix>('*').set_pattern("[%H:%M:%S] %^%*%$%v");
+  spdlog::set_formatter(std::move(formatter));
+
+  CLI::App app{"hush: multi-robot navigation that plans not to talk"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", hush::VersionText());
+
+  hush::RunOptions run_options;
+  CLI::App* run = AddRun(app, run_options);
+  hush::RenderOptions render_options;
+  CLI::App* render = AddRender(app, render_options);
+  hush::SynthesizeOptions synth;
+  CLI::App* synthesize = AddSynthesize(app, synth);
+  hush::TradeoffOptions trade;
+  CLI::App* tradeoff = AddTradeoff(app, trade);
+  hush::AbstractOptions abstract_options;
+  CLI::App* abstract = AddAbstract(app, abstract_options);
+  hush::EvaluateOptions eval;
+  CLI::App* evaluate = AddEvaluate(app, eval);
 
   try {
     app.parse(argc, argv);
@@ -199,6 +270,8 @@ int main(int argc, char** argv) {
   }
   return hush::RunCommand([&] {
     if (*abstract) return hush::RunAbstract(abstract_options);
+    if (*run) return hush::RunRun(run_options);
+    if (*render) return hush::RunRender(render_options);
     if (*synthesize) return hush::RunSynthesize(synth);
     if (*evaluate) return hush::RunEvaluate(eval);
     return hush::RunTradeoff(trade);

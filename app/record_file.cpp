@@ -19,9 +19,12 @@ Json EpochJson(const EpochEntry& e) {
 }
 
 Json EventJson(const PhysicsEvent& e) {
-  return {{"kind", static_cast<int>(e.kind)}, {"time", e.time},
-          {"step", e.step},                   {"robot", e.robot.index},
-          {"other", e.other.index},           {"terrain", e.terrain},
+  return {{"kind", static_cast<int>(e.kind)},
+          {"time", e.time},
+          {"step", e.step},
+          {"robot", e.robot.index},
+          {"other", e.other.index},
+          {"terrain", e.terrain},
           {"position", {e.position.x, e.position.y}}};
 }
 

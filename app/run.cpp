@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "abstraction/closed_loop.h"
+#include "abstraction/world_settings.h"
 #include "app/errors.h"
 #include "app/output_directory.h"
 #include "app/progress.h"
@@ -66,8 +67,8 @@ ClosedLoopOptions LoopOptions(const WorldSpec& world, const GridAbstraction& pro
 }
 
 // Every policy under every link, options.physics_episodes episodes each.
-void SweepPhysics(const WorldSpec& world, const GridAbstraction& problem,
-                  const RunOptions& options, RunPhysics& physics) {
+void SweepPhysics(const WorldSpec& world, const GridAbstraction& problem, const RunOptions& options,
+                  RunPhysics& physics) {
   const ClosedLoopOptions loop = LoopOptions(world, problem, options, options.physics_episodes);
   const long long total =
       static_cast<long long>(physics.policies.size() * physics.links.size()) * loop.episodes;
@@ -109,7 +110,52 @@ void RecordEpisodes(const WorldSpec& world, const GridAbstraction& problem,
   }
 }
 
+// The saved records of a run directory, record_<k>.json in order of k.
+std::vector<std::filesystem::path> SavedRecords(const std::filesystem::path& run) {
+  std::vector<std::filesystem::path> paths;
+  for (int k = 0; std::filesystem::exists(run / ("record_" + std::to_string(k) + ".json")); ++k) {
+    paths.push_back(run / ("record_" + std::to_string(k) + ".json"));
+  }
+  if (paths.empty() || !std::filesystem::exists(run / "world.yaml")) {
+    throw std::invalid_argument(run.string() +
+                                ": not a `hush run` output (no world.yaml and record_0.json)");
+  }
+  return paths;
+}
+
 }  // namespace
+
+int RunRender(const RenderOptions& options) {
+  const std::vector<std::filesystem::path> records = SavedRecords(options.run);
+  if (options.episode && (*options.episode < 0 || *options.episode >= std::ssize(records))) {
+    throw std::invalid_argument("--episode " + std::to_string(*options.episode) + ": the run has " +
+                                std::to_string(records.size()) + " records (0 to " +
+                                std::to_string(records.size() - 1) + ")");
+  }
+  const std::filesystem::path out =
+      options.out ? *options.out : std::filesystem::path(options.run.string() + "-rendered");
+  OutputDirectory output(out, {"render", options.force});
+  const WorldSpec world = LoadWorld(options.run / "world.yaml");
+  const GridAbstraction problem = BuildGridAbstraction(world);
+  FrameOptions frame;
+  frame.width = options.width;
+  frame.height = options.height;
+  SceneRenderer renderer(MakeScene(problem.physics), frame);
+  for (int k = 0; k < std::ssize(records); ++k) {
+    if (options.episode && *options.episode != k) continue;
+    const SavedEpisode e = ReadSavedEpisode(records[k]);
+    CheckRecord(e.record, problem.game.num_agents());
+    const std::string name = "video_" + std::to_string(k) + ".mp4";
+    const VideoResult result =
+        WriteEpisodeVideo(output.path() / name, renderer,
+                          {{&e.record, Caption{world.name, e.policy, e.communication, e.outcome}}},
+                          {options.fps, options.speed, 1.0});
+    spdlog::info("{}: {} frames, {}", name, result.frames, ToString(result.codec));
+  }
+  output.Commit();
+  spdlog::info("wrote {}", out.string());
+  return kExitDone;
+}
 
 int RunRun(const RunOptions& options) {
   const auto started = std::chrono::steady_clock::now();

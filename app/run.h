@@ -16,14 +16,14 @@ struct RunOptions {
   std::filesystem::path world = "worlds/paper_two_agent.yaml";
   std::optional<std::filesystem::path> out;  // default runs/<world>-<timestamp>
   bool force = false;
-  bool quiet = false;            // no progress bars
-  SettingOverrides overrides;    // --seed, --episodes (grid), --iterations, ...
+  bool quiet = false;                // no progress bars
+  SettingOverrides overrides;        // --seed, --episodes (grid), --iterations, ...
   long long physics_episodes = 300;  // per policy and link
   int threads = 0;
-  int width = 960;      // video frames, px (even)
+  int width = 960;  // video frames, px (even)
   int height = 540;
   double fps = 30.0;
-  double speed = 3.0;   // simulated seconds per second of video
+  double speed = 3.0;  // simulated seconds per second of video
 };
 
 // Returns the exit code (1 when no pi_MD was found). Throws as `hush
@@ -31,10 +31,10 @@ struct RunOptions {
 int RunRun(const RunOptions& options);
 
 struct RenderOptions {
-  std::filesystem::path run;    // a `hush run` output directory
+  std::filesystem::path run;                 // a `hush run` output directory
   std::optional<std::filesystem::path> out;  // default <run>-rendered
   bool force = false;
-  std::optional<int> episode;   // records/ index; empty: all
+  std::optional<int> episode;  // records/ index; empty: all
   int width = 960;
   int height = 540;
   double fps = 30.0;

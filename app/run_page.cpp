@@ -32,8 +32,7 @@ const PolicyFigures& FiguresOf(const SynthesisReport& report, size_t policy) {
 }
 
 // Agent `agent`'s occupancy x(s^i) per cell: expected visits (and the end).
-std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy,
-                                  int agent) {
+std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy, int agent) {
   const PolicyRowFn rows = RowsOf(policy);
   const OccupancyMeasure measure = ComputeOccupancy(problem.game, problem.analysis, rows);
   const std::vector<std::vector<double>> local =
@@ -97,8 +96,8 @@ PlotFigure SuccessVersusQ(const SynthesisReport& report, const RunPhysics& physi
   panel.legend = LegendPlace::kBottomLeft;
   for (size_t p = 0; p < physics.policies.size(); ++p) {
     const PolicyFigures& figures = FiguresOf(report, p);
-    PlotSeries grid = Series(physics.policies[p].name + " grid", 2 * static_cast<int>(p),
-                             LineStyle::kSolid);
+    PlotSeries grid =
+        Series(physics.policies[p].name + " grid", 2 * static_cast<int>(p), LineStyle::kSolid);
     for (size_t k = 0; k < report.evaluation.q.size(); ++k) {
       const SuccessEstimate& e = figures.intermittent[k];
       AddPoint(grid, report.evaluation.q[k], e.rate, e.ci_low, e.ci_high);
@@ -151,11 +150,10 @@ PlotFigure CcpTrace(const SynthesisReport& report) {
   return PlotFigure{{bound, reach}, 2, 1200, 480};
 }
 
-void WritePlots(const OutputDirectory& output, const SynthesisReport& report,
-                RunPhysics& physics) {
+void WritePlots(const OutputDirectory& output, const SynthesisReport& report, RunPhysics& physics) {
   WritePlot(output.path() / "plot_success_vs_q.png", SuccessVersusQ(report, physics));
-  physics.plots.push_back({"Success versus q, grid and physics (95% bands)",
-                           "plot_success_vs_q.png"});
+  physics.plots.push_back(
+      {"Success versus q, grid and physics (95% bands)", "plot_success_vs_q.png"});
   if (report.min_dependency.result.trace.size() >= 2) {
     WritePlot(output.path() / "plot_ccp_trace.png", CcpTrace(report));
     physics.plots.push_back({"The CCP of pi_MD: C-bar and v_full", "plot_ccp_trace.png"});
@@ -176,12 +174,12 @@ void WriteVideos(const OutputDirectory& output, const WorldSpec& world, const Sc
     const VideoResult result =
         WriteEpisodeVideo(output.path() / (stem + ".mp4"), renderer, {{&e.record, caption}}, video);
     physics.codec = ToString(result.codec);
-    physics.videos.push_back({e.policy + ", link " + e.communication + ": " + e.outcome,
-                              stem + ".mp4"});
+    physics.videos.push_back(
+        {e.policy + ", link " + e.communication + ": " + e.outcome, stem + ".mp4"});
     WriteFramePng(output.path() / (stem + ".png"), renderer, e.record, e.record.frame_count - 1,
                   caption);
-    physics.stills.push_back({e.policy + ", link " + e.communication + ", last frame",
-                              stem + ".png"});
+    physics.stills.push_back(
+        {e.policy + ", link " + e.communication + ", last frame", stem + ".png"});
     const std::string record = "record_" + std::to_string(k) + ".json";
     output.Write(record, SavedEpisodeJson(e).dump() + "\n");
     physics.records.push_back({e.policy + ", link " + e.communication, record});
@@ -214,7 +212,8 @@ std::vector<std::vector<std::string>> SummaryRows(const SynthesisReport& report,
   for (size_t l = 0; l < physics.links.size(); ++l) {
     std::vector<std::string> row = {physics.links[l].name};
     for (size_t p = 0; p < physics.policies.size(); ++p) {
-      const SuccessEstimate& g = GridFigure(FiguresOf(report, p), report.evaluation, physics.links[l]);
+      const SuccessEstimate& g =
+          GridFigure(FiguresOf(report, p), report.evaluation, physics.links[l]);
       const ClosedLoopStatistics& s = physics.policies[p].physics[l];
       row.push_back(Rate(g.rate, g.ci_low, g.ci_high));
       row.push_back(Rate(s.rate, s.ci_low, s.ci_high));
@@ -242,8 +241,11 @@ std::string MarkdownTable(const std::vector<std::vector<std::string>>& rows) {
 std::string Escaped(const std::string& text) {
   std::string out;
   for (char c : text) {
-    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;"
-                                                                                 : std::string(1, c);
+    out += c == '<'   ? "&lt;"
+           : c == '>' ? "&gt;"
+           : c == '&' ? "&amp;"
+           : c == '"' ? "&quot;"
+                      : std::string(1, c);
   }
   return out;
 }
@@ -324,15 +326,16 @@ std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
       "</style></head><body>\n";
   html += "<h1>hush run: " + Escaped(world.name) + "</h1>\n<p>" + Escaped(world.description) +
           "</p>\n<h2>Success</h2>\n" + HtmlTable(SummaryRows(report, physics));
-  html += "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(TimingLine(physics)) +
-          "</p>\n";
+  html +=
+      "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
   html += "<h2>Videos</h2>\n<p>Codec: " + Escaped(physics.codec) + ".</p>\n" +
           Figures(physics.videos, "video");
   html += "<h2>Plots</h2>\n" + Figures(physics.plots, "img");
   html += "<h2>Occupancy heatmaps</h2>\n" + Figures(physics.heatmaps, "img");
-  html += "<p>Files: <a href=\"report.json\">report.json</a>, <a href=\"summary.md\">summary.md</a>, "
-          "<a href=\"world.yaml\">world.yaml</a>.</p>\n<p>" +
-          Escaped(VersionText()) + "</p>\n</body></html>\n";
+  html +=
+      "<p>Files: <a href=\"report.json\">report.json</a>, <a href=\"summary.md\">summary.md</a>, "
+      "<a href=\"world.yaml\">world.yaml</a>.</p>\n<p>" +
+      Escaped(VersionText()) + "</p>\n</body></html>\n";
   return html;
 }
 
@@ -348,7 +351,8 @@ Json PhysicsJson(const SynthesisReport& report, const RunPhysics& physics) {
     Json points = Json::array();
     for (size_t l = 0; l < physics.links.size(); ++l) {
       const ClosedLoopStatistics& s = physics.policies[p].physics[l];
-      const SuccessEstimate& g = GridFigure(FiguresOf(report, p), report.evaluation, physics.links[l]);
+      const SuccessEstimate& g =
+          GridFigure(FiguresOf(report, p), report.evaluation, physics.links[l]);
       points.push_back({{"link", physics.links[l].name},
                         {"q", physics.links[l].q},
                         {"success",
@@ -392,12 +396,9 @@ void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
   json["command"] = "run";
   json["physics"] = PhysicsJson(report, physics);
   json["abstraction"] = AbstractionJson(problem);
-  json["files"] = {{"heatmaps", FilesJson(physics.heatmaps)},
-                   {"plots", FilesJson(physics.plots)},
-                   {"videos", FilesJson(physics.videos)},
-                   {"stills", FilesJson(physics.stills)},
-                   {"records", FilesJson(physics.records)},
-                   {"video_codec", physics.codec}};
+  json["files"] = {{"heatmaps", FilesJson(physics.heatmaps)}, {"plots", FilesJson(physics.plots)},
+                   {"videos", FilesJson(physics.videos)},     {"stills", FilesJson(physics.stills)},
+                   {"records", FilesJson(physics.records)},   {"video_codec", physics.codec}};
   output.Write("report.json", json.dump(2) + "\n");
   output.Write("timings.json", TimingsJson(report, physics.total_seconds).dump(2) + "\n");
   output.Write("summary.md", SummaryText(world, report, physics));

@@ -17,7 +17,8 @@
 
 namespace hush {
 
-inline constexpr int kHeatmapEpisodes = 50;  // recorded episodes per policy for the physics heatmaps
+inline constexpr int kHeatmapEpisodes =
+    50;  // recorded episodes per policy for the physics heatmaps
 
 struct RunLink {
   std::string name;  // full | none | q = 0.3
@@ -26,7 +27,7 @@ struct RunLink {
 };
 
 struct RunPolicy {
-  std::string name;                         // pi_base | pi_MD
+  std::string name;  // pi_base | pi_MD
   const Policy* policy = nullptr;
   std::vector<ClosedLoopStatistics> physics;  // per RunPhysics::links
   std::vector<EpisodeRecord> visits;          // no-communication episodes, for heatmaps

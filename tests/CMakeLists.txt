@@ -88,6 +88,7 @@ hush_test(command_line_test SOURCES app/command_line_test.cpp LIBS hush_app CLI)
 hush_test(errors_test SOURCES app/errors_test.cpp LIBS hush_app)
 hush_test(abstract_test SOURCES app/abstract_test.cpp LIBS hush_app CLI)
 hush_test(evaluate_test SOURCES app/evaluate_test.cpp LIBS hush_app CLI)
+hush_test(run_test SOURCES app/run_test.cpp LIBS hush_app CLI)
 
 if(HUSH_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)
