@@ -132,8 +132,8 @@ PlotFigure SuccessVersusQ(const SynthesisReport& report, const RunPhysics& physi
 // C-bar and v_full of pi_MD over the CCP iterations.
 PlotFigure CcpTrace(const SynthesisReport& report) {
   PlotPanel bound, reach;
-  bound.title = "pi_MD: total-correlation bound over the CCP";
-  reach.title = "pi_MD: reach-avoid probability over the CCP";
+  bound.title = "pi_MD: C-bar";
+  reach.title = "pi_MD: v_full";
   bound.x_label = reach.x_label = "CCP iteration";
   bound.y_label = "C-bar (nats)";
   reach.y_label = "v_full";
@@ -147,7 +147,7 @@ PlotFigure CcpTrace(const SynthesisReport& report) {
   }
   bound.series = {c};
   reach.series = {v};
-  return PlotFigure{{bound, reach}, 2, 1200, 480};
+  return PlotFigure{{bound, reach}, 1, 1000, 900};
 }
 
 void WritePlots(const OutputDirectory& output, const SynthesisReport& report, RunPhysics& physics) {
