@@ -109,7 +109,7 @@ Json ReportOf(const WorldSpec& world, const WorldStatistics& s, const Evaluation
               const std::vector<ExpectationResult>& checks) {
   const ClosedLoopStatistics& p = s.physics;
   Json json;
-  json["hush_version"] = HUSH_VERSION;
+  json["hush_version"] = VersionText();
   json["command"] = "evaluate";
   json["world"] = {{"name", world.name}, {"file", world.source.string()}};
   json["request"] = {

@@ -12,8 +12,8 @@
 #include "app/errors.h"
 #include "app/evaluate.h"
 #include "app/output_directory.h"
+#include "app/report.h"
 #include "app/run.h"
-#include "app/run_page.h"
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
 #include "sim/setting_text.h"
@@ -138,6 +138,10 @@ CLI::App* AddRender(CLI::App& app, hush::RenderOptions& render_options) {
   render->add_option("--out", render_options.out,
                      std::string(kOutHelp) + " (default RUN-rendered)");
   render->add_flag("--force", render_options.force, kForceHelp);
+  render
+      ->add_option("--frame", render_options.frame,
+                   "write a still PNG of this recorded frame (from 0) instead of the videos")
+      ->transform(IntegerIn(0, 100000000));
   render->add_option("--episode", render_options.episode, "only record K (record_K.json)")
       ->transform(IntegerIn(0, 1000000));
   render->add_option("--video-width", render_options.width, "video frame width, px (even)")
@@ -256,7 +260,7 @@ int main(int argc, char** argv) {
   hush::SynthesizeOptions synth;
   CLI::App* synthesize = AddSynthesize(app, synth);
   hush::TradeoffOptions trade;
-  CLI::App* tradeoff = AddTradeoff(app, trade);
+  AddTradeoff(app, trade);  // the command when no other is
   hush::AbstractOptions abstract_options;
   CLI::App* abstract = AddAbstract(app, abstract_options);
   hush::EvaluateOptions eval;

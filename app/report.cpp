@@ -246,6 +246,8 @@ Json AbstractionJson(const GridAbstraction& problem) {
           {"local_transitions", LocalTransitionsJson(problem)}};
 }
 
+std::string VersionText() { return std::string("hush ") + HUSH_VERSION + " (" + HUSH_COMMIT + ")"; }
+
 Json EstimateJson(const SuccessEstimate& e) {
   return Json{{"rate", e.rate},
               {"ci95", {e.ci_low, e.ci_high}},
@@ -260,7 +262,7 @@ Json ReportJson(const SynthesisReport& report) {
   const WorldSpec& world = *report.world;
   const RolloutOptions& rollouts = report.evaluation.rollouts;
   Json json;
-  json["hush_version"] = HUSH_VERSION;
+  json["hush_version"] = VersionText();
   const GridAbstraction& problem = *report.problem;
   json["world"] = {{"name", world.name},
                    {"file", world.source.string()},

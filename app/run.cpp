@@ -145,11 +145,22 @@ int RunRender(const RenderOptions& options) {
     if (options.episode && *options.episode != k) continue;
     const SavedEpisode e = ReadSavedEpisode(records[k]);
     CheckRecord(e.record, problem.game.num_agents());
+    const Caption caption{world.name, e.policy, e.communication, e.outcome};
+    if (options.frame) {
+      if (*options.frame >= e.record.frame_count) {
+        throw std::invalid_argument("--frame " + std::to_string(*options.frame) + ": record " +
+                                    std::to_string(k) + " has " +
+                                    std::to_string(e.record.frame_count) + " frames");
+      }
+      const std::string still =
+          "still_" + std::to_string(k) + "_" + std::to_string(*options.frame) + ".png";
+      WriteFramePng(output.path() / still, renderer, e.record, *options.frame, caption);
+      continue;
+    }
     const std::string name = "video_" + std::to_string(k) + ".mp4";
-    const VideoResult result =
-        WriteEpisodeVideo(output.path() / name, renderer,
-                          {{&e.record, Caption{world.name, e.policy, e.communication, e.outcome}}},
-                          {options.fps, options.speed, 1.0});
+    const VideoResult result = WriteEpisodeVideo(output.path() / name, renderer,
+                                                 {{&e.record, caption}},
+                                                 {options.fps, options.speed, 1.0});
     spdlog::info("{}: {} frames, {}", name, result.frames, ToString(result.codec));
   }
   output.Commit();

@@ -35,6 +35,7 @@ struct RenderOptions {
   std::optional<std::filesystem::path> out;  // default <run>-rendered
   bool force = false;
   std::optional<int> episode;  // records/ index; empty: all
+  std::optional<int> frame;    // a still PNG of this recorded frame instead of videos
   int width = 960;
   int height = 540;
   double fps = 30.0;

@@ -173,6 +173,8 @@ void WriteVideos(const OutputDirectory& output, const WorldSpec& world, const Sc
     const std::string stem = "video_" + FileName(e.policy + "_" + e.communication);
     const VideoResult result =
         WriteEpisodeVideo(output.path() / (stem + ".mp4"), renderer, {{&e.record, caption}}, video);
+    spdlog::info("video {}/{}: {}.mp4, {} frames", k + 1, physics.episodes.size(), stem,
+                 result.frames);
     physics.codec = ToString(result.codec);
     physics.videos.push_back(
         {e.policy + ", link " + e.communication + ": " + e.outcome, stem + ".mp4"});
@@ -375,8 +377,6 @@ Json PhysicsJson(const SynthesisReport& report, const RunPhysics& physics) {
 
 }  // namespace
 
-std::string VersionText() { return std::string("hush ") + HUSH_VERSION + " (" + HUSH_COMMIT + ")"; }
-
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    RunPhysics& physics, const RunOptions& options) {
@@ -392,7 +392,6 @@ void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    const RunPhysics& physics) {
   Json json = ReportJson(report);
-  json["hush_version"] = VersionText();
   json["command"] = "run";
   json["physics"] = PhysicsJson(report, physics);
   json["abstraction"] = AbstractionJson(problem);

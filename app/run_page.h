@@ -60,7 +60,4 @@ void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    const RunPhysics& physics);
 
-// The version of hush and the source commit it was built from.
-std::string VersionText();
-
 }  // namespace hush
