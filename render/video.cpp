@@ -8,6 +8,7 @@
 #include <string>
 #include <system_error>
 
+#include "render/internal/mp4_faststart.h"
 #include "render/output_file.h"
 
 namespace hush {
@@ -91,6 +92,18 @@ void VideoEncoder::Write(const cv::Mat& frame) {
 
 void VideoEncoder::Finish() {
   impl_->writer.release();
+  // The index first, for browsers; should that fail, the file as written.
+  std::filesystem::path indexed = impl_->partial;
+  indexed.replace_extension(".indexed.mp4");
+  const std::string problem = internal::RemuxIndexFirst(impl_->partial, indexed);
+  std::error_code error;
+  if (problem.empty()) {
+    std::filesystem::rename(indexed, impl_->partial, error);
+  } else {
+    spdlog::warn("{}: could not move the MP4 index to the front ({}); kept it at the end",
+                 impl_->path.string(), problem);
+  }
+  std::filesystem::remove(indexed, error);
   CommitPartial(impl_->partial, impl_->path);
   impl_->finished = true;
 }

@@ -1,6 +1,8 @@
 // Videos and stills of recorded episodes. MP4 files through OpenCV's
-// VideoWriter (FFmpeg): H.264 ('avc1'), which browsers play; MPEG-4 Part 2
-// ('mp4v') only when H.264 cannot be opened, with a logged warning.
+// VideoWriter (FFmpeg): H.264 ('avc1', yuv420p), which browsers play;
+// MPEG-4 Part 2 ('mp4v') only when H.264 cannot be opened, with a logged
+// warning. The index (moov) is moved to the front, so playback starts
+// before the whole file is loaded.
 #pragma once
 
 #include <filesystem>
@@ -33,7 +35,9 @@ class VideoEncoder {
 
   // Appends an 8-bit BGR frame of the encoder's size (else std::invalid_argument).
   void Write(const cv::Mat& frame);
-  // Closes the file and renames it into place (std::runtime_error on failure).
+  // Closes the file, moves its index to the front (on failure: a logged
+  // warning, the index stays last) and renames it into place
+  // (std::runtime_error when the rename fails).
   void Finish();
 
  private:

@@ -12,6 +12,7 @@ packages=(
   libbox2d-dev libopencv-dev libosmesa6-dev
   libopencv-contrib-dev fonts-dejavu-core    # render/: cv::freetype text with DejaVu Sans
   libplplot-dev plplot-driver-cairo          # render/: plots as PNG (PLplot's pngcairo device)
+  libavformat-dev libavcodec-dev libavutil-dev  # render/: MP4 index moved to the front
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
 )
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -43,6 +45,22 @@ std::string FourCc(double code) {
   return text;
 }
 
+// The types of the top-level atoms of an MP4 file, in order.
+std::vector<std::string> TopLevelAtoms(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::string> atoms;
+  unsigned char header[8];
+  std::uint64_t at = 0;
+  while (in.seekg(static_cast<std::streamoff>(at)) && in.read(reinterpret_cast<char*>(header), 8)) {
+    const std::uint64_t size =
+        (std::uint64_t{header[0]} << 24) | (header[1] << 16) | (header[2] << 8) | header[3];
+    atoms.emplace_back(reinterpret_cast<char*>(header + 4), 4);
+    if (size < 8) break;
+    at += size;
+  }
+  return atoms;
+}
+
 TEST(WriteEpisodeVideo, ReopensWithItsFramesSizeAndCodec) {
   const TempDir dir;
   SceneRenderer renderer(KnownScene(), {.width = 320, .height = 240});
@@ -65,6 +83,13 @@ TEST(WriteEpisodeVideo, ReopensWithItsFramesSizeAndCodec) {
   int decoded = 0;
   for (cv::Mat frame; capture.read(frame);) ++decoded;
   EXPECT_EQ(decoded, static_cast<int>(expected));
+  // The index before the media data, for browsers.
+  const std::vector<std::string> atoms = TopLevelAtoms(dir.path() / "two.mp4");
+  const auto moov = std::find(atoms.begin(), atoms.end(), "moov");
+  const auto mdat = std::find(atoms.begin(), atoms.end(), "mdat");
+  ASSERT_NE(moov, atoms.end());
+  ASSERT_NE(mdat, atoms.end());
+  EXPECT_LT(moov - atoms.begin(), mdat - atoms.begin());
   // Only the video is left in the directory: no temporary file.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
 }
