@@ -44,8 +44,23 @@ Pixel UnitNormal(Pixel from, Pixel to) {
   return length > 0.0 ? Pixel{-dy / length, dx / length} : Pixel{0.0, 0.0};
 }
 
+// The points less those within a pixel of the last one kept: sub-pixel
+// steps (a robot settling at a cell centre) would turn the line's edges
+// every which way.
+std::vector<Pixel> WithoutJitter(const std::vector<Pixel>& points) {
+  std::vector<Pixel> kept;
+  kept.reserve(points.size());
+  for (const Pixel& p : points) {
+    if (kept.empty() || std::hypot(p.x - kept.back().x, p.y - kept.back().y) >= 1.0) {
+      kept.push_back(p);
+    }
+  }
+  return kept;
+}
+
 // Miter directions at each point of a polyline: the mean of the normals of
-// the two segments there, lengthened to keep the width (at most 3 x).
+// the two segments there, lengthened to keep the width (at most 2 x: a
+// sharper turn is cut short rather than spiked).
 std::vector<Pixel> MiterNormals(const std::vector<Pixel>& points, bool closed) {
   const std::size_t n = points.size();
   std::vector<Pixel> normals(n);
@@ -61,7 +76,7 @@ std::vector<Pixel> MiterNormals(const std::vector<Pixel>& points, bool closed) {
     }
     const Pixel mean{sum.x / length, sum.y / length};
     const Pixel side = first ? after : before;
-    const double cosine = std::max(mean.x * side.x + mean.y * side.y, 1.0 / 3.0);
+    const double cosine = std::max(mean.x * side.x + mean.y * side.y, 0.5);
     normals[k] = {mean.x / cosine, mean.y / cosine};
   }
   return normals;
@@ -69,8 +84,10 @@ std::vector<Pixel> MiterNormals(const std::vector<Pixel>& points, bool closed) {
 
 // A solid line `width` px wide: a core at full alpha and a feathered edge on
 // each side. Lines thinner than the feather are fainter instead.
-void StrokeSolid(const std::vector<Pixel>& points, bool closed, double width, Rgb colour,
+void StrokeSolid(const std::vector<Pixel>& path_points, bool closed, double width, Rgb colour,
                  double alpha) {
+  const std::vector<Pixel> points = WithoutJitter(path_points);
+  if (points.size() < 2) return;
   const std::vector<Pixel> normals = MiterNormals(points, closed);
   const OffsetPath path{points, normals, closed};
   const double core = std::max(0.5 * (width - kFeather), 0.0);
