@@ -1,10 +1,15 @@
 // The baseline joint policy pi_base: maximizes the reach-avoid probability
 // under full communication (appendix D). Which optimal policy is returned
 // matters a great deal under communication loss, so it is chosen by name:
-//  - greedy: the argmax of value iteration, deterministic; among joint actions
-//    whose value is within `tie_tolerance` of the best, the lowest joint action
-//    index wins (agent 0's action most significant; local order right, up,
-//    left, down, stay). The default.
+//  - greedy: the argmax of value iteration, deterministic, and proper (it ends
+//    with probability 1). Plainly, the lowest joint action index (agent 0's
+//    action most significant; local order right, up, left, down, stay)
+//    among those within `tie_tolerance` of the best. Where values tie
+//    (deterministic moves: many actions reach with probability 1) that rule
+//    can cycle for ever; there, and only there, a state takes the lowest
+//    near-optimal action that makes progress towards T instead (settled
+//    breadth first from T). Wherever the plain rule leads to T it is kept:
+//    on the paper's worlds pi_base is the plain argmax. The default.
 //  - lp: the occupancy-measure LP solved by Ipopt's interior-point method, as
 //    in the paper. An interior-point solution mixes near-optimal actions; how
 //    much depends on the solver tolerance, so its behaviour without
@@ -38,10 +43,11 @@ MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysi
                                  const TransientTables& tables,
                                  const ValueIterationOptions& options = {});
 
-// The greedy baseline from optimal values (see above). Rows on transient states.
+// The greedy baseline from optimal values (see above). Rows on transient
+// states; `threads` (0: all) does not change the result.
 Policy GreedyBaseline(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                       const TransientTables& tables, const MaxReachAvoid& values,
-                      double tie_tolerance = 1e-12);
+                      double tie_tolerance = 1e-12, int threads = 0);
 
 // The LP baseline: Ipopt solution of max v s.t. the flow constraints; the
 // policy is x / sum_a x (uniform where sum_a x = 0).

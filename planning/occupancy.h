@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "planning/markov_game.h"
@@ -15,6 +16,20 @@ namespace hush {
 
 // Fills the dense row pi(. | s) (|A| entries) of a transient joint state.
 using PolicyRowFn = std::function<void(int joint_state, std::span<double> row)>;
+
+// A policy that does not end with probability 1: from a transient joint state
+// it reaches from the initial state it can enter neither T nor the avoid set
+// (possible when moves are deterministic, e.g. slip 0 or calibrated rows), so
+// its occupancy measure and expected length are infinite. Such a policy can
+// only come from outside (a policy CSV): bad input.
+class ImproperPolicyError : public std::invalid_argument {
+ public:
+  ImproperPolicyError(const MarkovGame& game, int joint_state);
+  int joint_state() const { return joint_state_; }
+
+ private:
+  int joint_state_;
+};
 
 // Row function of a sparse policy; transient states without a row are uniform
 // (the paper's convention for states of zero occupancy).
@@ -46,8 +61,15 @@ OccupancyMeasure OccupancyFromVisits(const MarkovGame& game, const ReachAvoidAna
 PolicyRowFn DenseRows(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                       std::span<const double> policy);
 
+// The lowest transient joint state that `policy` reaches from the initial
+// state and from which it never ends (see ImproperPolicyError), or -1.
+int NeverEndingState(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                     const PolicyRowFn& policy, int threads = 0);
+
 // Expected visits y_j of the transient slots under `policy` (sparse solve of
 // (I - P_pi^T) y = e_{s0}); the row function is called from `threads` threads.
+// Throws ImproperPolicyError when the policy never ends from a state it
+// reaches (and from ComputeOccupancy and EvaluatePolicy, which call it).
 std::vector<double> TransientVisits(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                     const PolicyRowFn& policy, int threads = 0);
 // The same for a dense policy over transient slots (layout j * |A| + a).

@@ -165,8 +165,7 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
     for (long long j = 0; j < n; ++j) evaluated[j] = value[j];
     // Inexact Newton: the evaluation only needs to be well below the current
     // Bellman residual; the stopping rule above is on the residual itself.
-    chain_->Solve(/*transpose=*/false, gain, evaluated, 1e-7 * residual);
-    bool bounded = true;
+    bool bounded = chain_->Solve(/*transpose=*/false, gain, evaluated, 1e-7 * residual);
     for (long long j = 0; j < n; ++j) {
       bounded = bounded && std::isfinite(evaluated[j]) &&
                 std::abs(evaluated[j]) <= options.divergence_value;

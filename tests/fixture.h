@@ -27,6 +27,12 @@ inline std::filesystem::path ReferencePolicy(const std::string& name) {
 inline GridAbstraction LoadAbstraction(const std::string& name) {
   return BuildGridAbstraction(LoadWorld(WorldPath(name)));
 }
+// A shipped grid world with its slip replaced (0: deterministic moves).
+inline GridAbstraction LoadAbstraction(const std::string& name, double slip) {
+  WorldSpec world = LoadWorld(WorldPath(name));
+  world.grid.slip = slip;
+  return BuildGridAbstraction(world);
+}
 
 // A fresh directory under the system temp dir, removed on destruction.
 class TempDir {

@@ -54,6 +54,7 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
     return static_cast<int>(std::lower_bound(inner + begin, inner + end, col) - inner);
   };
   diagonal_.resize(n_);
+  absorption_.assign(n_, 0.0);
   row_start_.assign(1, 0);
   locals_.resize(static_cast<size_t>(n_) * game.num_agents());
   for (long long j = 0; j < n_; ++j) {
@@ -95,35 +96,123 @@ void TransientChainSolver::SetRow(long long j, TransitionKernel& kernel,
   next.resize(kernel.num_successors());
   kernel.PushForward(policy_row, next);
   const int* position = position_.data() + row_start_[j];
+  double absorbed = 0.0;
   for (int k = 0; k < kernel.num_successors(); ++k) {
-    if (position[k] >= 0) values[position[k]] -= next[k];
+    if (position[k] >= 0) {
+      values[position[k]] -= next[k];
+    } else {
+      absorbed += next[k];
+    }
   }
+  absorption_[j] = absorbed;
 }
 
-void TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+bool TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
   if (z.size() != n_ || !z.allFinite()) z = Eigen::VectorXd::Zero(n_);
   // BiCGSTAB with a Jacobi preconditioner, warm-started from z. Measured on
   // the shipped worlds it beats an LU even when the LU is reused across
-  // policies (fill-in grows fast with the number of agents).
+  // policies (fill-in grows fast with the number of agents). A state the
+  // policy never leaves (deterministic stay) has a zero diagonal: no scaling.
   const double* values = system_.valuePtr();
   inverse_diagonal_.resize(n_);
-  for (long long j = 0; j < n_; ++j) inverse_diagonal_[j] = 1.0 / values[diagonal_[j]];
+  for (long long j = 0; j < n_; ++j) {
+    const double diagonal = values[diagonal_[j]];
+    inverse_diagonal_[j] = diagonal > 1e-12 ? 1.0 / diagonal : 1.0;
+  }
   const int max_iterations = static_cast<int>(std::min<long long>(100000, 20 * n_ + 100));
   const bool converged = transpose
                              ? Bicgstab<true>(b, z, std::max(tolerance, 1e-14), max_iterations)
                              : Bicgstab<false>(b, z, std::max(tolerance, 1e-14), max_iterations);
-  if (converged && z.allFinite()) return;
+  if (converged && z.allFinite()) return true;
   // A nearly improper policy can stall the Krylov method: solve directly.
   Eigen::SparseMatrix<double> matrix = system_;
   if (transpose) matrix = Eigen::SparseMatrix<double>(system_.transpose());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(matrix);
-  if (lu.info() != Eigen::Success) {
-    std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
-    std::abort();
-  }
+  if (lu.info() != Eigen::Success) return false;
   z = lu.solve(b);
+  return lu.info() == Eigen::Success && z.allFinite();
+}
+
+std::vector<char> TransientChainSolver::ReachedFromStart() const {
+  std::vector<char> reached(n_, 0);
+  const int start = analysis_.transient_slot[game_.initial_state()];
+  if (start < 0) return reached;
+  // Depth-first over the entries of P that are positive (off the diagonal
+  // of I - P they are negative).
+  const int* outer = system_.outerIndexPtr();
+  const int* inner = system_.innerIndexPtr();
+  const double* values = system_.valuePtr();
+  std::vector<int> stack = {start};
+  reached[start] = 1;
+  while (!stack.empty()) {
+    const int j = stack.back();
+    stack.pop_back();
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      if (values[k] < 0.0 && !reached[inner[k]]) {
+        reached[inner[k]] = 1;
+        stack.push_back(inner[k]);
+      }
+    }
+  }
+  return reached;
+}
+
+long long TransientChainSolver::NeverEndingSlot() const {
+  const std::vector<char> reached = ReachedFromStart();
+  // Predecessors among the reached slots, by positive entries of P.
+  const int* outer = system_.outerIndexPtr();
+  const int* inner = system_.innerIndexPtr();
+  const double* values = system_.valuePtr();
+  std::vector<int> first(n_ + 1, 0);
+  for (long long j = 0; j < n_; ++j) {
+    if (!reached[j]) continue;
+    for (int k = outer[j]; k < outer[j + 1]; ++k) first[inner[k] + 1] += values[k] < 0.0;
+  }
+  for (long long j = 0; j < n_; ++j) first[j + 1] += first[j];
+  std::vector<int> predecessor(first[n_]);
+  std::vector<int> fill(first.begin(), first.end() - 1);
+  for (long long j = 0; j < n_; ++j) {
+    if (!reached[j]) continue;
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      if (values[k] < 0.0) predecessor[fill[inner[k]]++] = static_cast<int>(j);
+    }
+  }
+  // Backward from the reached slots that enter T u D' in one step.
+  std::vector<char> ends(n_, 0);
+  std::vector<int> stack;
+  for (long long j = 0; j < n_; ++j) {
+    if (reached[j] && absorption_[j] > 0.0) {
+      ends[j] = 1;
+      stack.push_back(static_cast<int>(j));
+    }
+  }
+  while (!stack.empty()) {
+    const int j = stack.back();
+    stack.pop_back();
+    for (int k = first[j]; k < first[j + 1]; ++k) {
+      if (!ends[predecessor[k]]) {
+        ends[predecessor[k]] = 1;
+        stack.push_back(predecessor[k]);
+      }
+    }
+  }
+  for (long long j = 0; j < n_; ++j) {
+    if (reached[j] && !ends[j]) return j;
+  }
+  return -1;
+}
+
+void TransientChainSolver::IsolateUnreached() {
+  const std::vector<char> reached = ReachedFromStart();
+  const int* outer = system_.outerIndexPtr();
+  double* values = system_.valuePtr();
+  for (long long j = 0; j < n_; ++j) {
+    if (reached[j]) continue;
+    std::fill(values + outer[j], values + outer[j + 1], 0.0);
+    values[diagonal_[j]] = 1.0;
+  }
 }
 
 template <bool kTransposed>
@@ -238,7 +327,18 @@ std::vector<double> TransientChainSolver::Visits() {
   // Warm start from the last visits: a sequence of policies (Newton steps,
   // CCP iterations) moves them little.
   if (last_visits_.size() != n_) last_visits_ = rhs;
-  Solve(/*transpose=*/true, rhs, last_visits_, 1e-12);
+  if (!Solve(/*transpose=*/true, rhs, last_visits_, 1e-12)) {
+    // Singular: the policy never ends from some slot. Unless the run reaches
+    // one, the visits are those of the chain on the slots it reaches.
+    const long long never = NeverEndingSlot();
+    if (never >= 0) throw ImproperPolicyError(game_, analysis_.transient[never]);
+    IsolateUnreached();
+    last_visits_ = rhs;
+    if (!Solve(/*transpose=*/true, rhs, last_visits_, 1e-12)) {
+      std::fprintf(stderr, "hush: internal error: transient chain system is singular\n");
+      std::abort();
+    }
+  }
   for (long long j = 0; j < n_; ++j) visits[j] = last_visits_[j];
   return visits;
 }

@@ -28,9 +28,14 @@ class TransientChainSolver {
               std::vector<double>& next);
   // Solves (I - P) z = b, or (I - P)^T z = b when transpose; z is the warm
   // start. Stops at relative residual |r| / |b| <= tolerance (never below
-  // 1e-14: the rounding floor).
-  void Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
-             double tolerance = 1e-14);
+  // 1e-14: the rounding floor). False when I - P is singular (the policy
+  // never ends from some transient state): z is then unusable.
+  [[nodiscard]] bool Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+                           double tolerance = 1e-14);
+  // The lowest transient slot that P reaches from the initial state and from
+  // which it never enters T u D' (a closed class of transient states), or -1
+  // when P ends with probability 1. Exact: a graph search on P's support.
+  long long NeverEndingSlot() const;
   // Transient slot of each successor of slot j (kernel order), -1 if absorbing.
   std::span<const int> SuccessorSlots(long long j) const {
     return {successor_slot_.data() + row_start_[j], successor_slot_.data() + row_start_[j + 1]};
@@ -40,10 +45,16 @@ class TransientChainSolver {
     const size_t agents = static_cast<size_t>(game_.num_agents());
     return {locals_.data() + j * agents, agents};
   }
-  // Expected visits of the transient slots: (I - P)^T y = e_{s0}.
+  // Expected visits of the transient slots: (I - P)^T y = e_{s0}. Throws
+  // ImproperPolicyError when P never ends from a slot it reaches.
   std::vector<double> Visits();
 
  private:
+  // Per slot: 1 for the slots P reaches from the initial state, else 0.
+  std::vector<char> ReachedFromStart() const;
+  // Makes the rows of the slots P never reaches identity rows: y is 0 there
+  // whatever they hold, and cycles among them no longer make I - P singular.
+  void IsolateUnreached();
   // y = (I - P) x, or (I - P)^T x when kTransposed.
   template <bool kTransposed>
   void Multiply(const double* x, double* y) const;
@@ -64,6 +75,7 @@ class TransientChainSolver {
   std::vector<int> position_;             // per (slot, kernel successor): value index or -1
   std::vector<int> successor_slot_;       // per (slot, kernel successor): transient slot or -1
   std::vector<int> locals_;               // per slot: the agents' local states
+  std::vector<double> absorption_;        // per slot: P_pi(s_j, T u D') of the current P
   Eigen::VectorXd last_visits_;           // warm start of the next Visits()
   std::vector<double> inverse_diagonal_;  // Jacobi preconditioner of the current P
   // BiCGSTAB work vectors.

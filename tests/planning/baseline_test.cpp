@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "planning/occupancy.h"
+#include "planning/transition_kernel.h"
 #include "tests/fixture.h"
 
 namespace hush {
@@ -42,6 +45,70 @@ TEST(LpBaseline, AgreesWithValueIterationOnTheTwoAgentWorld) {
   // The LP policy itself, evaluated exactly, attains it too.
   const PolicyMetrics m = EvaluatePolicy(problem.game, problem.analysis, lp.policy);
   EXPECT_NEAR(m.reach_avoid, optimum.initial_value, 1e-8);
+}
+
+// q(s, a) of every joint action at transient state s from the optimal values.
+std::vector<double> ActionValuesAt(const GridAbstraction& problem, const TransientTables& tables,
+                                   const MaxReachAvoid& optimum, int s) {
+  const int actions = problem.game.num_joint_actions();
+  TransitionKernel kernel(problem.game);
+  kernel.Bind(s);
+  std::vector<double> next(kernel.num_successors());
+  for (int k = 0; k < kernel.num_successors(); ++k) {
+    const int slot = problem.analysis.transient_slot[kernel.successors()[k]];
+    next[k] = slot >= 0 ? optimum.value[slot] : 0.0;
+  }
+  std::vector<double> q(actions);
+  kernel.PullBack(next, q);
+  const long long j = problem.analysis.transient_slot[s];
+  for (int a = 0; a < actions; ++a) q[a] += tables.target_probability[j * actions + a];
+  return q;
+}
+
+// The tie rule changes pi_base only where the plain lowest-index argmax
+// never reaches T; on the paper's worlds (slip 0.05: every policy is proper)
+// pi_base is the plain argmax, state by state.
+TEST_P(BaselineTest, PaperWorldsKeepThePlainArgmax) {
+  const GridAbstraction problem = testing::LoadAbstraction(GetParam().world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+  const Policy greedy = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+  for (int s : problem.analysis.transient) {
+    const std::vector<double> q = ActionValuesAt(problem, tables, optimum, s);
+    const double best = *std::max_element(q.begin(), q.end());
+    const auto plain =
+        std::find_if(q.begin(), q.end(), [&](double v) { return v >= best - 1e-12; });
+    ASSERT_EQ(greedy.Row(s)[0].action, plain - q.begin()) << "state " << s;
+  }
+}
+
+// With deterministic moves many joint actions tie at value 1 and the lowest
+// index among them can cycle for ever; pi_base must still end and reach.
+TEST(GreedyBaseline, DeterministicMovesGiveAProperPolicyThatReaches) {
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent", 0.0);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+  EXPECT_DOUBLE_EQ(optimum.initial_value, 1.0);
+  const Policy greedy = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+  EXPECT_EQ(NeverEndingState(problem.game, problem.analysis, RowsOf(greedy)), -1);
+  const PolicyMetrics m = EvaluatePolicy(problem.game, problem.analysis, greedy);
+  EXPECT_NEAR(m.reach_avoid, 1.0, 1e-12);
+  // Each agent is 4 moves from its goal; detours around the other cost a few.
+  EXPECT_TRUE(std::isfinite(m.expected_length));
+  EXPECT_LE(m.expected_length, 30.0);
+  for (int s : problem.analysis.transient) ASSERT_EQ(greedy.Row(s).size(), 1u);
+}
+
+// Near-deterministic moves: value iteration stops in few sweeps, at the value.
+TEST(SolveMaxReachAvoid, NearlyDeterministicMovesConvergeInFewSweeps) {
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent", 1e-6);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+  EXPECT_LE(optimum.sweeps, 200) << optimum.sweeps;
+  const Policy greedy = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+  const PolicyMetrics m = EvaluatePolicy(problem.game, problem.analysis, greedy);
+  EXPECT_NEAR(m.reach_avoid, optimum.initial_value, 1e-12);
+  EXPECT_GT(optimum.initial_value, 0.99999);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperWorlds, BaselineTest,

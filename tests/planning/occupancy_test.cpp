@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "planning/baseline.h"
 #include "planning/policy.h"
 #include "tests/fixture.h"
 
@@ -88,6 +89,58 @@ TEST(ReferencePolicies, ReproducePaperCorrelationAndReach) {
     EXPECT_NEAR(m.reach_avoid, c.reach, 1e-6) << c.world;
     EXPECT_NEAR(m.total_correlation_bound, c.correlation, 0.005) << c.world;
   }
+}
+
+// A policy that stays put in every state of the slip-0 two-agent world.
+Policy StayEverywhere(const GridAbstraction& problem) {
+  const int stay = problem.game.num_joint_actions() - 1;  // every agent's kStay
+  std::vector<std::vector<PolicyEntry>> rows(problem.game.num_joint_states());
+  for (int s : problem.analysis.transient) rows[s] = {{stay, 1.0}};
+  return Policy(problem.game.num_joint_actions(), std::move(rows));
+}
+
+// With deterministic moves a policy can cycle for ever (a CSV can hold one):
+// its occupancy measure is infinite, so evaluating it is a clear error.
+TEST(ImproperPolicy, EvaluationSaysThePolicyNeverEnds) {
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent", 0.0);
+  const Policy stay = StayEverywhere(problem);
+  EXPECT_EQ(NeverEndingState(problem.game, problem.analysis, RowsOf(stay)),
+            problem.game.initial_state());
+  try {
+    EvaluatePolicy(problem.game, problem.analysis, stay);
+    ADD_FAILURE() << "an improper policy was evaluated";
+  } catch (const ImproperPolicyError& e) {
+    EXPECT_EQ(e.joint_state(), problem.game.initial_state());
+    EXPECT_NE(std::string(e.what()).find("never ends"), std::string::npos) << e.what();
+  }
+}
+
+// A policy that cycles only in states it never visits is proper: its figures
+// are those of the states it visits (the chain of all transient states is
+// singular, the one it visits is not).
+TEST(ImproperPolicy, CyclesOutsideThePolicysReachDoNotMatter) {
+  const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent", 0.0);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+  const Policy greedy = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+  const OccupancyMeasure visits = ComputeOccupancy(problem.game, problem.analysis, RowsOf(greedy));
+  const Policy stay = StayEverywhere(problem);
+  std::vector<std::vector<PolicyEntry>> rows(problem.game.num_joint_states());
+  int unvisited = 0;
+  for (int s : problem.analysis.transient) {
+    const std::span<const PolicyEntry> row =
+        visits.state_visits[s] > 0.0 ? greedy.Row(s) : stay.Row(s);
+    rows[s].assign(row.begin(), row.end());
+    unvisited += visits.state_visits[s] > 0.0 ? 0 : 1;
+  }
+  ASSERT_GT(unvisited, 0);
+  const Policy mixed(problem.game.num_joint_actions(), std::move(rows));
+  EXPECT_EQ(NeverEndingState(problem.game, problem.analysis, RowsOf(mixed)), -1);
+  const PolicyMetrics expected = EvaluatePolicy(problem.game, problem.analysis, greedy);
+  const PolicyMetrics m = EvaluatePolicy(problem.game, problem.analysis, mixed);
+  EXPECT_NEAR(m.reach_avoid, expected.reach_avoid, 1e-12);
+  EXPECT_NEAR(m.expected_length, expected.expected_length, 1e-9);
+  EXPECT_NEAR(m.total_correlation_bound, expected.total_correlation_bound, 1e-9);
 }
 
 TEST(PolicyCsv, RoundTripsAndRejectsBadRows) {
