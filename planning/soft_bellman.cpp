@@ -1,5 +1,6 @@
 #include "planning/soft_bellman.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -92,6 +93,42 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   });
 }
 
+// How a Newton step's policy evaluation came out.
+enum class Evaluation {
+  kBounded,    // finite values within the divergence bound
+  kUnbounded,  // values above it: the program itself is unbounded
+  kNeverEnds,  // singular, or values below minus the bound: costs without end
+};
+
+Evaluation Classify(bool solved, const Eigen::VectorXd& value, double divergence_value) {
+  if (!solved || !value.allFinite() || value.minCoeff() < -divergence_value) {
+    return Evaluation::kNeverEnds;
+  }
+  return value.maxCoeff() > divergence_value ? Evaluation::kUnbounded : Evaluation::kBounded;
+}
+
+// The value of the uniform policy (proper whenever T can be reached) in
+// `value`: (I - P_u) V = sum_a (c - w log(1 / |A|)) / |A|. False when it is
+// not finite within the divergence bound.
+bool UniformValue(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                  internal::TransientChainSolver& chain, std::span<const double> reward,
+                  double weight, const SoftBellmanOptions& options, Eigen::VectorXd& value) {
+  const int actions = game.num_joint_actions();
+  const long long n = static_cast<long long>(analysis.transient.size());
+  chain.SetPolicy(
+      [actions](int, std::span<double> row) { std::fill(row.begin(), row.end(), 1.0 / actions); },
+      options.threads);
+  Eigen::VectorXd gain(n);
+  for (long long j = 0; j < n; ++j) {
+    double sum = 0.0;
+    for (int a = 0; a < actions; ++a) sum += reward[j * actions + a];
+    gain[j] = sum / actions + weight * std::log(static_cast<double>(actions));
+  }
+  value = Eigen::VectorXd::Zero(n);
+  const bool solved = chain.Solve(/*transpose=*/false, gain, value);
+  return Classify(solved, value, options.divergence_value) == Evaluation::kBounded;
+}
+
 }  // namespace
 
 SoftBellmanSolver::SoftBellmanSolver(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -134,6 +171,7 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
   std::vector<double> policy(static_cast<size_t>(n) * actions);
   Eigen::VectorXd evaluated(n);
   Eigen::VectorXd gain(n);
+  bool restarted = false;
 
   for (int step = 0;; ++step) {
     SoftBackup(game, analysis, *chain_, reward, weight, value, backup, policy, gain,
@@ -165,17 +203,33 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
     for (long long j = 0; j < n; ++j) evaluated[j] = value[j];
     // Inexact Newton: the evaluation only needs to be well below the current
     // Bellman residual; the stopping rule above is on the residual itself.
-    bool bounded = chain_->Solve(/*transpose=*/false, gain, evaluated, 1e-7 * residual);
-    for (long long j = 0; j < n; ++j) {
-      bounded = bounded && std::isfinite(evaluated[j]) &&
-                std::abs(evaluated[j]) <= options.divergence_value;
+    const bool solved = chain_->Solve(/*transpose=*/false, gain, evaluated, 1e-7 * residual);
+    const Evaluation outcome = Classify(solved, evaluated, options.divergence_value);
+    if (outcome != Evaluation::kBounded && !restarted) {
+      // The softmax of values far above the optimum can (nearly) never end
+      // under deterministic moves; a nearly singular evaluation is then
+      // meaningless, of either sign. Newton from the value of a proper
+      // policy (uniform) stays proper: every step improves on a finite value.
+      // A program that is unbounded indeed diverges again.
+      restarted = true;
+      if (UniformValue(game, analysis, *chain_, reward, weight, options, evaluated)) {
+        for (long long j = 0; j < n; ++j) value[j] = evaluated[j];
+        continue;
+      }
     }
-    if (!bounded) {
+    if (outcome != Evaluation::kBounded) {
       solution.status = SolveStatus::kDiverged;
-      solution.message = "policy evaluation unbounded";
+      solution.message = outcome == Evaluation::kUnbounded ? "policy evaluation unbounded"
+                                                           : "the softmax policy never ends";
       break;
     }
     for (long long j = 0; j < n; ++j) value[j] = evaluated[j];
+  }
+  if (solution.status != SolveStatus::kDiverged && chain_->NeverEndingSlot() >= 0) {
+    // Probabilities below the double range (an iteration limit, far from the
+    // optimum): the policy's occupancy measure is infinite.
+    solution.status = SolveStatus::kDiverged;
+    solution.message = "the softmax policy never ends";
   }
 
   solution.policy = std::move(policy);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "abstraction/world_settings.h"
@@ -141,6 +142,27 @@ TEST(MultiStart, FindsTheKnownOptimumOfSingleAgentGames) {
     ++checked;
   }
   EXPECT_EQ(checked, 4);
+}
+
+// Deterministic moves (slip 0): a greedy policy's ties can cycle and soft
+// policies can underflow to cycles; every start must still end finite.
+TEST(MultiStart, DeterministicMovesEveryStartEndsFinite) {
+  WorldSpec world = LoadWorld(testing::WorldPath("paper_two_agent"));
+  world.grid.slip = 0.0;
+  const GridAbstraction problem = BuildGridAbstraction(world);
+  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
+  const MaxReachAvoid optimum = SolveMaxReachAvoid(problem.game, problem.analysis, tables);
+  const Policy baseline = GreedyBaseline(problem.game, problem.analysis, tables, optimum);
+  const MultiStartResult multi =
+      SynthesizeMultiStart(problem.game, problem.analysis, tables, OptionsFor(world), {}, &baseline,
+                           optimum.initial_value);
+  ASSERT_EQ(multi.starts.size(), 5u);
+  for (const StartOutcome& s : multi.starts) {
+    EXPECT_TRUE(s.result.ok) << s.name << ": " << s.result.failure;
+    EXPECT_TRUE(std::isfinite(s.objective)) << s.name;
+  }
+  ASSERT_GE(multi.best, 0);
+  EXPECT_GE(multi.starts[multi.best].result.metrics.reach_avoid, 0.95);
 }
 
 TEST(MultiStart, SameAnswerWhateverTheThreadCount) {
