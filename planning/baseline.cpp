@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 
 #include "planning/internal/parallel.h"
 #include "planning/internal/transient_chain.h"
@@ -139,6 +140,14 @@ std::vector<int> ProperChoice(const MarkovGame& game, const ReachAvoidAnalysis& 
   return chosen;
 }
 
+// The row function of one action per transient slot (`chosen`, by reference).
+PolicyRowFn DeterministicRows(const ReachAvoidAnalysis& analysis, const std::vector<int>& chosen) {
+  return [&analysis, &chosen](int s, std::span<double> row) {
+    std::fill(row.begin(), row.end(), 0.0);
+    row[chosen[analysis.transient_slot[s]]] = 1.0;
+  };
+}
+
 // Policy iteration on the expected number of steps to T u D' over the
 // near-optimal actions, from the proper policy `chosen`: the stochastic
 // shortest path among the policies that maximize v. Each policy stays proper
@@ -150,10 +159,7 @@ std::vector<int> ShortestAmong(const MarkovGame& game, const ReachAvoidAnalysis&
   const int actions = game.num_joint_actions();
   const long long n = static_cast<long long>(analysis.transient.size());
   internal::TransientChainSolver chain(game, analysis);
-  const PolicyRowFn rows = [&](int s, std::span<double> row) {
-    std::fill(row.begin(), row.end(), 0.0);
-    row[chosen[analysis.transient_slot[s]]] = 1.0;
-  };
+  const PolicyRowFn rows = DeterministicRows(analysis, chosen);
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
   Eigen::VectorXd steps = ones;
   std::vector<int> improved(n);
@@ -190,6 +196,34 @@ std::vector<int> ShortestAmong(const MarkovGame& game, const ReachAvoidAnalysis&
   return chosen;
 }
 
+// value <- max(value, V_pi) for a proper greedy policy pi of `value`: V_pi
+// (exact, by one linear solve) is a policy's value, so at most V*, and the
+// maximum of two values V with V <= TV is another, from which value
+// iteration still climbs to V*. Where the chain mixes slowly (calibrated
+// moves that mostly stay) this jumps ahead of thousands of sweeps.
+constexpr int kJumpIterations = 500;  // BiCGSTAB iterations of a jump's solve
+
+void JumpToPolicyValue(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                       const TransientTables& tables, int threads,
+                       internal::TransientChainSolver& chain, std::vector<double>& value) {
+  const int actions = game.num_joint_actions();
+  const long long n = static_cast<long long>(analysis.transient.size());
+  const std::vector<int> chosen = ProperChoice(
+      game, analysis, NearOptimalActions(game, analysis, tables, value, 1e-12, threads), threads);
+  chain.SetPolicy(DeterministicRows(analysis, chosen), threads);
+  // (I - P_pi) V = P_pi(s, T).
+  Eigen::VectorXd reach(n);
+  Eigen::VectorXd policy_value(n);
+  for (long long j = 0; j < n; ++j) {
+    reach[j] = tables.target_probability[j * actions + chosen[j]];
+    policy_value[j] = value[j];
+  }
+  // A jump is an acceleration only: skipped when the solve is slow (a
+  // policy of long expected length).
+  if (!chain.TrySolve(/*transpose=*/false, reach, policy_value, 1e-14, kJumpIterations)) return;
+  for (long long j = 0; j < n; ++j) value[j] = std::max(value[j], std::min(1.0, policy_value[j]));
+}
+
 }  // namespace
 
 MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -205,6 +239,8 @@ MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysi
   const int actions = game.num_joint_actions();
   result.value.assign(n, 0.0);
   std::vector<double> updated(n);
+  std::unique_ptr<internal::TransientChainSolver> chain;
+  bool jumped = false;
   for (result.sweeps = 1; result.sweeps <= options.max_sweeps; ++result.sweeps) {
     internal::ParallelForStates(n, actions, options.threads, [&](long long begin, long long end) {
       TransitionKernel kernel(game);
@@ -219,7 +255,15 @@ MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysi
     for (long long j = 0; j < n; ++j)
       largest = std::max(largest, std::abs(updated[j] - result.value[j]));
     result.value.swap(updated);
-    if (largest <= options.tolerance) break;
+    // Done when a sweep changes nothing, or hardly anything right after a
+    // jump (the policy's value is then a fixed point up to the solve).
+    if (largest <= options.tolerance || (jumped && largest <= options.policy_tolerance)) break;
+    jumped = result.sweeps >= options.plain_sweeps &&
+             (result.sweeps - options.plain_sweeps) % options.sweeps_per_jump == 0;
+    if (jumped) {
+      if (!chain) chain = std::make_unique<internal::TransientChainSolver>(game, analysis);
+      JumpToPolicyValue(game, analysis, tables, options.threads, *chain, result.value);
+    }
   }
   result.initial_value = result.value[analysis.transient_slot[start]];
   return result;

@@ -26,16 +26,23 @@
 
 namespace hush {
 
+// Value iteration from 0 (Jacobi sweeps). After `plain_sweeps` (the paper's
+// worlds converge well before) every `sweeps_per_jump` sweeps a jump to the
+// exact value of a proper greedy policy, where it is higher: a few jumps
+// replace thousands of sweeps on slowly mixing chains.
 struct ValueIterationOptions {
-  double tolerance = 1e-15;  // max change of a value between sweeps
+  double tolerance = 1e-15;         // max change of a value between sweeps
+  double policy_tolerance = 1e-12;  // the same, for the sweep right after a jump
   int max_sweeps = 100000;
+  int plain_sweeps = 256;    // sweeps before the first jump
+  int sweeps_per_jump = 32;  // sweeps between jumps
   int threads = 0;
 };
 
 struct MaxReachAvoid {
   std::vector<double> value;   // per transient slot: max reach-avoid probability
   double initial_value = 0.0;  // at the initial state
-  int sweeps = 0;
+  int sweeps = 0;              // value-iteration sweeps (jumps included)
 };
 
 // Optimal reach-avoid values by value iteration (V = 1 on T, 0 on D').

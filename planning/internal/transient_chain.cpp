@@ -109,6 +109,20 @@ void TransientChainSolver::SetRow(long long j, TransitionKernel& kernel,
 
 bool TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
+  const int max_iterations = static_cast<int>(std::min<long long>(100000, 20 * n_ + 100));
+  if (TrySolve(transpose, b, z, tolerance, max_iterations)) return true;
+  // A nearly improper policy can stall the Krylov method: solve directly.
+  Eigen::SparseMatrix<double> matrix = system_;
+  if (transpose) matrix = Eigen::SparseMatrix<double>(system_.transpose());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(matrix);
+  if (lu.info() != Eigen::Success) return false;
+  z = lu.solve(b);
+  return lu.info() == Eigen::Success && z.allFinite();
+}
+
+bool TransientChainSolver::TrySolve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+                                    double tolerance, int max_iterations) {
   if (z.size() != n_ || !z.allFinite()) z = Eigen::VectorXd::Zero(n_);
   // BiCGSTAB with a Jacobi preconditioner, warm-started from z. Measured on
   // the shipped worlds it beats an LU even when the LU is reused across
@@ -120,19 +134,10 @@ bool TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen
     const double diagonal = values[diagonal_[j]];
     inverse_diagonal_[j] = diagonal > 1e-12 ? 1.0 / diagonal : 1.0;
   }
-  const int max_iterations = static_cast<int>(std::min<long long>(100000, 20 * n_ + 100));
   const bool converged = transpose
                              ? Bicgstab<true>(b, z, std::max(tolerance, 1e-14), max_iterations)
                              : Bicgstab<false>(b, z, std::max(tolerance, 1e-14), max_iterations);
-  if (converged && z.allFinite()) return true;
-  // A nearly improper policy can stall the Krylov method: solve directly.
-  Eigen::SparseMatrix<double> matrix = system_;
-  if (transpose) matrix = Eigen::SparseMatrix<double>(system_.transpose());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(matrix);
-  if (lu.info() != Eigen::Success) return false;
-  z = lu.solve(b);
-  return lu.info() == Eigen::Success && z.allFinite();
+  return converged && z.allFinite();
 }
 
 std::vector<char> TransientChainSolver::ReachedFromStart() const {

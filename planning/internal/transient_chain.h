@@ -32,6 +32,10 @@ class TransientChainSolver {
   // never ends from some transient state): z is then unusable.
   [[nodiscard]] bool Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                            double tolerance = 1e-14);
+  // The Krylov part of Solve alone, at most `max_iterations` iterations:
+  // false when it has not converged by then (z is then unusable).
+  [[nodiscard]] bool TrySolve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+                              double tolerance, int max_iterations);
   // The lowest transient slot that P reaches from the initial state and from
   // which it never enters T u D' (a closed class of transient states), or -1
   // when P ends with probability 1. Exact: a graph search on P's support.

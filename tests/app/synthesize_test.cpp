@@ -212,6 +212,34 @@ TEST(Synthesize, BadWorldExitsTwoAndLeavesNoOutput) {
   EXPECT_EQ(WEXITSTATUS(flag_status), 2);
 }
 
+// A policy CSV that stays put for ever on a slip-0 world never ends: a clear
+// error naming the problem, exit 2 (bad input), nothing written; never 70.
+TEST(Synthesize, ImproperPolicyFileExitsTwoWithAClearMessage) {
+  testing::TempDir dir;
+  std::ifstream shipped(testing::WorldPath("paper_two_agent"));
+  std::string world_text((std::istreambuf_iterator<char>(shipped)),
+                         std::istreambuf_iterator<char>());
+  const size_t slip = world_text.find("slip: 0.05");
+  ASSERT_NE(slip, std::string::npos);
+  world_text.replace(slip, 10, "slip: 0");
+  const auto world = dir.Write("slip0.yaml", world_text);
+  // Joint action 24: both agents stay (kStay is the last local action).
+  std::string csv = "state,action,probability\n";
+  for (int s = 0; s < 625; ++s) csv += std::to_string(s) + ",24,1\n";
+  const auto policy = dir.Write("stay.csv", csv);
+  const auto out = dir.path() / "out";
+  const std::string command = std::string(HUSH_BINARY) + " synthesize " + world.string() +
+                              " --out " + out.string() + " --baseline-file " + policy.string() +
+                              " --iterations 2 --episodes 100 2> " + (dir.path() / "err").string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::ifstream err(dir.path() / "err");
+  std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("hush: error: the policy never ends"), std::string::npos) << message;
+}
+
 std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
