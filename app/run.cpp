@@ -158,9 +158,8 @@ int RunRender(const RenderOptions& options) {
       continue;
     }
     const std::string name = "video_" + std::to_string(k) + ".mp4";
-    const VideoResult result = WriteEpisodeVideo(output.path() / name, renderer,
-                                                 {{&e.record, caption}},
-                                                 {options.fps, options.speed, 1.0});
+    const VideoResult result = WriteEpisodeVideo(
+        output.path() / name, renderer, {{&e.record, caption}}, {options.fps, options.speed, 1.0});
     spdlog::info("{}: {} frames, {}", name, result.frames, ToString(result.codec));
   }
   output.Commit();

@@ -1,9 +1,10 @@
 # A long lake across a 6 m x 5 m map with one narrow bridge (0.8 m, room for
-# one robot at a time): two robots cross north and one south. What the paper's
+# one robot at a time): one robot crosses north, the other south. What the paper's
 # worlds do not exercise: circle goals and a circular rock too small to make
 # its cell a mountain (coverage below the threshold), so only the physics sees
-# it; collisions by centre distance; line-of-sight communication; slip
-# calibrated from the physics; disturbances. By coverage at threshold 0.5
+# it; robots of different sizes and speeds; line-of-sight communication; slip
+# calibration from the physics (abstraction.calibrate, here a comment;
+# hush evaluate --calibrate K); disturbances. By coverage at threshold 0.5
 # the 1 m cells read (row 0 at the top, y 4..5):
 #   M  .  .  .  .  .
 #   .  .  .  .  .  .
@@ -11,7 +12,7 @@
 #   .  .  .  .  .  .
 #   .  .  .  .  .  .
 name: lake_bridge
-description: Three robots share the one bridge over a long lake.
+description: Two robots cross a long lake by its one bridge, in opposite directions.
 bounds: {min: [0, 0], max: [6, 5]}
 terrain:
   - kind: water   # west shore to the bridge
@@ -31,19 +32,14 @@ robots:
     goal: {box: {min: [4, 4], max: [5, 5]}}
     max_speed: 0.8
     max_acceleration: 1.5
-  - name: north_east
-    radius: 0.25
-    start: [5.5, 0.5]
-    goal: {circle: {center: [1.5, 4.5], radius: 0.4}}
   - name: south
     radius: 0.2
     start: [3.5, 4.5]
-    goal: {box: {min: [2, 0], max: [3, 1]}}
+    goal: {circle: {center: [2.5, 0.5], radius: 0.4}}
     max_speed: 1.2
     max_acceleration: 3.0
 physics:
   rate: 120
-  epoch: 1.2
   min_separation: 0.05
   seed: 7
   disturbances:
@@ -56,13 +52,13 @@ physics:
 abstraction:
   cell_size: 1.0
   coverage_threshold: 0.5
-  collision: centre_distance
-  calibrate: {samples: 200, seed: 3}
+  slip: 0.05   # `calibrate: {samples: 200, seed: 3}` measures it in the physics instead
 communication:
   model: line_of_sight
   range: 4.0   # m
 synthesis:
   iterations: 50
+  correlation_weight: 0.1
 evaluation:
   episodes: 1000
   max_steps: 200

@@ -179,16 +179,33 @@ TEST(GridAbstractionChecks, AContinuousWorldOfThePaperMapGivesThePaperGame) {
 }
 
 TEST(GridAbstractionChecks, CalibratedSlipGivesEachBodyItsOwnMatrix) {
-  // lake_bridge: three robots, three bodies (radius and limits differ).
+  // lake_bridge with ridge_crossing's robots added: three robots, two bodies
+  // (lake_bridge's two differ in radius and limits; the third is like the first).
   WorldSpec world = LoadWorld(testing::WorldPath("lake_bridge"));
+  RobotSpec third = world.continuous->physics.robots[0];
+  third.name = "third";
+  third.start = {5.5, 0.5};
+  world.continuous->physics.robots.push_back(third);
+  world.continuous->goals.push_back(Circle{{0.5, 3.5}, 0.3});
+  world.continuous->robot_marks.push_back(world.continuous->robot_marks[0]);
   GridAbstractionOptions options;
   options.calibrate = CalibrationOptions{.trials = 8, .seed = 3};
   const GridAbstraction problem = BuildGridAbstraction(world, options);
   ASSERT_EQ(problem.calibration.size(), 3u);
   EXPECT_TRUE(std::isnan(problem.slip));
   EXPECT_EQ(problem.calibration[0].trials, 8);
-  EXPECT_EQ(problem.collision.rule, CollisionRule::kCentreDistance);
-  EXPECT_EQ(problem.collision.radius, (std::vector<double>{0.25, 0.25, 0.2}));
+  EXPECT_EQ(problem.collision.rule, CollisionRule::kNoSwap);
+  EXPECT_EQ(problem.collision.radius, (std::vector<double>{0.25, 0.2, 0.25}));
+  // The shared body's calibration is the same run.
+  auto flat = [](const SlipCalibration& c) {
+    std::vector<int> numbers;
+    for (const auto& row : c.counts) {
+      for (const CellCount& n : row) numbers.insert(numbers.end(), {n.cell, n.count});
+    }
+    return numbers;
+  };
+  EXPECT_EQ(flat(problem.calibration[2]), flat(problem.calibration[0]));
+  EXPECT_NE(flat(problem.calibration[1]), flat(problem.calibration[0]));
   // The game's local transitions are the calibrated ones.
   for (int i = 0; i < 3; ++i) {
     const LocalMdp& mdp = problem.game.agent(i);

@@ -57,7 +57,7 @@ TEST(Abstract, CommandPrintsTheGridAndRefusesABadWorld) {
                          testing::WorldPath("lake_bridge").string() + " > " + out.string();
   EXPECT_EQ(WEXITSTATUS(std::system(ok.c_str())), 0);
   const WorldSpec printed = LoadWorld(out);
-  EXPECT_EQ(printed.grid.agents.size(), 3u);
+  EXPECT_EQ(printed.grid.agents.size(), 2u);
   const auto bad = dir.Write("bad.yaml", "bounds: {min: [0, 0], max: [1, 1]}\nrobots: []\n");
   const std::string refused = std::string(HUSH_BINARY) + " abstract " + bad.string() +
                               " > /dev/null 2> " + (dir.path() / "err").string();

@@ -423,7 +423,8 @@ TEST(WorldFileContinuous, LakeBridgeClassifiesAsItsComment) {
       "......";
   EXPECT_EQ(ClassifiedTerrain(world, 5, 6, 0.5), std::vector<char>(map.begin(), map.end()));
   EXPECT_EQ(world.communication.model, CommunicationSetting::kLineOfSight);
-  EXPECT_TRUE(world.abstraction.calibrate.has_value());
+  EXPECT_FALSE(world.abstraction.calibrate.has_value());  // a given slip
+  EXPECT_EQ(world.abstraction.slip, 0.05);
 }
 
 TEST(WorldFileContinuous, GridShorthandExpandsIntoCellBoxes) {
