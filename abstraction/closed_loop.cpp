@@ -183,8 +183,7 @@ std::optional<ClosedLoopOutcome> Episode::Failure(std::size_t first_event, bool&
     separation = separation || event.kind == EventKind::kSeparation;
     if (event.kind == EventKind::kRobotContact) {
       const int i = event.robot.index, j = event.other.index;
-      swap = swap || (cells_[i] != cells_[j] && destinations_[i] == cells_[j] &&
-                      destinations_[j] == cells_[i]);
+      swap = swap || Swapped(cells_[i], cells_[j], destinations_[i], destinations_[j]);
     }
   }
   if (contact) return ClosedLoopOutcome::kContact;

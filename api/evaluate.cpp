@@ -151,7 +151,7 @@ CommSetting WorldComm(const WorldSpec& world) {
 }
 
 WorldStatistics EvaluateWorld(const std::filesystem::path& path, const EvaluationRequest& request) {
-  CheckRequest(request);
+  CheckRequest(request);  // before the world is read; the overload checks again, cheaply
   return EvaluateWorld(LoadWorld(path), request);
 }
 

@@ -2,8 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 
 #include "app/summary.h"
@@ -87,6 +89,15 @@ void AddPoint(PlotSeries& s, double x, double rate, double low, double high) {
   s.high.push_back(high);
 }
 
+// The indices of `q` in increasing order, for lines that join the points in
+// order (the physics links run full, none, then the q list).
+std::vector<size_t> Ascending(const std::vector<double>& q) {
+  std::vector<size_t> order(q.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return q[a] < q[b]; });
+  return order;
+}
+
 // Success versus q, grid and physics, with 95% bands.
 PlotFigure SuccessVersusQ(const SynthesisReport& report, const RunPhysics& physics) {
   PlotPanel panel;
@@ -98,32 +109,20 @@ PlotFigure SuccessVersusQ(const SynthesisReport& report, const RunPhysics& physi
     const PolicyFigures& figures = FiguresOf(report, p);
     PlotSeries grid =
         Series(physics.policies[p].name + " grid", 2 * static_cast<int>(p), LineStyle::kSolid);
-    for (size_t k = 0; k < report.evaluation.q.size(); ++k) {
+    for (size_t k : Ascending(report.evaluation.q)) {
       const SuccessEstimate& e = figures.intermittent[k];
       AddPoint(grid, report.evaluation.q[k], e.rate, e.ci_low, e.ci_high);
     }
     PlotSeries box = Series(physics.policies[p].name + " physics", 2 * static_cast<int>(p) + 1,
                             LineStyle::kDashed);
-    for (size_t l = 0; l < physics.links.size(); ++l) {
+    std::vector<double> link_q;
+    for (const RunLink& link : physics.links) link_q.push_back(link.q);
+    for (size_t l : Ascending(link_q)) {
       const ClosedLoopStatistics& s = physics.policies[p].physics[l];
       AddPoint(box, physics.links[l].q, s.rate, s.ci_low, s.ci_high);
     }
     panel.series.push_back(std::move(grid));
     panel.series.push_back(std::move(box));
-  }
-  // The physics points in q order, for the lines between them.
-  for (PlotSeries& s : panel.series) {
-    std::vector<size_t> order(s.x.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return s.x[a] < s.x[b]; });
-    PlotSeries sorted = s;
-    for (size_t k = 0; k < order.size(); ++k) {
-      sorted.x[k] = s.x[order[k]];
-      sorted.y[k] = s.y[order[k]];
-      sorted.low[k] = s.low[order[k]];
-      sorted.high[k] = s.high[order[k]];
-    }
-    s = std::move(sorted);
   }
   panel.y_max = 1.0;
   return PlotFigure{{panel}, 1, 1000, 640};

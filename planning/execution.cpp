@@ -57,10 +57,10 @@ bool LinkUp(const CommunicationModel& comm, int t, int loss_time, std::span<cons
 }
 
 // Whether two agents exchanged their states between `before` and `after`.
-bool Swapped(std::span<const int> before, std::span<const int> after) {
+bool AnySwapped(std::span<const int> before, std::span<const int> after) {
   for (size_t i = 0; i < before.size(); ++i) {
     for (size_t j = i + 1; j < before.size(); ++j) {
-      if (before[i] != before[j] && after[i] == before[j] && after[j] == before[i]) return true;
+      if (Swapped(before[i], before[j], after[i], after[j])) return true;
     }
   }
   return false;
@@ -116,11 +116,11 @@ EpisodeOutcome PolicyExecutor::RunEpisode(const CommunicationModel& comm,
     play.Step(truth, up, random, {stream_of.data(), n}, actions);
     if (custom) action_history.push_back(game_.EncodeAction(actions));
     std::array<int, kMaxAgents> before_storage;
-    std::copy_n(truth.begin(), n, before_storage.begin());
+    if (options.swaps_collide) std::copy_n(truth.begin(), n, before_storage.begin());
     for (size_t i = 0; i < n; ++i) {
       truth[i] = world.Sample(static_cast<int>(i), truth[i], actions[i], random);
     }
-    if (options.swaps_collide && Swapped({before_storage.data(), n}, truth)) {
+    if (options.swaps_collide && AnySwapped({before_storage.data(), n}, truth)) {
       if (steps) *steps = t + 1;
       return EpisodeOutcome::kSwap;
     }

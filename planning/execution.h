@@ -52,6 +52,11 @@ struct RolloutOptions {
   bool swaps_collide = false;
 };
 
+// Whether two agents in cells a and b exchanged them: a went to b and b to a.
+inline bool Swapped(int a_before, int b_before, int a_after, int b_after) {
+  return a_before != b_before && a_after == b_before && b_after == a_before;
+}
+
 enum class EpisodeOutcome : std::uint8_t { kSuccess, kCollision, kWater, kTimeout, kSwap };
 
 struct SuccessEstimate {
