@@ -34,6 +34,9 @@ struct Setting {
 
 void CheckOptions(const ClosedLoopOptions& options) {
   if (options.episodes < 0) throw std::invalid_argument("closed loop: episodes must be >= 0");
+  if (options.first_episode < 0) {
+    throw std::invalid_argument("closed loop: first_episode must be >= 0");
+  }
   if (options.max_epochs < 0) throw std::invalid_argument("closed loop: max_epochs must be >= 0");
   if (options.stuck_epochs < 0) {
     throw std::invalid_argument("closed loop: stuck_epochs must be >= 0");
@@ -319,19 +322,26 @@ ClosedLoopEpisode ClosedLoop::RunEpisode(const LinkModel& link, const ClosedLoop
   return Episode(setting, link, options, episode, record).Run();
 }
 
-ClosedLoopStatistics ClosedLoop::Estimate(const LinkModel& link, const ClosedLoopOptions& options,
-                                          const std::function<void(long long)>& progress) const {
+std::vector<ClosedLoopEpisode> ClosedLoop::RunEpisodes(
+    const LinkModel& link, const ClosedLoopOptions& options,
+    const std::function<void(long long)>& progress) const {
   CheckOptions(options);
   CheckLinkModel(link);
   std::vector<ClosedLoopEpisode> episodes(static_cast<std::size_t>(options.episodes));
   std::atomic<long long> done{0};
   internal::ParallelFor(options.episodes, options.threads, 1, [&](long long begin, long long end) {
     for (long long e = begin; e < end; ++e) {
-      episodes[e] = RunEpisode(link, options, static_cast<std::uint64_t>(e));
+      const auto number = static_cast<std::uint64_t>(options.first_episode + e);
+      episodes[e] = RunEpisode(link, options, number);
       if (progress) progress(done.fetch_add(1, std::memory_order_relaxed) + 1);
     }
   });
-  return Summarize(episodes);
+  return episodes;
+}
+
+ClosedLoopStatistics ClosedLoop::Estimate(const LinkModel& link, const ClosedLoopOptions& options,
+                                          const std::function<void(long long)>& progress) const {
+  return Summarize(RunEpisodes(link, options, progress));
 }
 
 ClosedLoopStatistics Summarize(const std::vector<ClosedLoopEpisode>& episodes) {

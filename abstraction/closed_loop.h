@@ -55,6 +55,7 @@ namespace hush {
 
 struct ClosedLoopOptions {
   long long episodes = 1000;    // episodes of an Estimate
+  long long first_episode = 0;  // an Estimate runs episodes first_episode, ..., + episodes - 1
   int max_epochs = 200;         // decision epochs before an episode is a timeout
   int stuck_epochs = 20;        // unchanged joint cell state for this many epochs: stuck (0: off)
   double epoch_duration = 0.0;  // s per decision epoch; 0: DecisionEpoch(grid, physics)
@@ -86,6 +87,8 @@ struct ClosedLoopEpisode {
   // (each robot's destination was the other's cell): the grid's state-based
   // collision rules do not see it.
   bool swap_contact = false;
+
+  bool operator==(const ClosedLoopEpisode&) const = default;
 };
 
 // Summary of a per-episode quantity.
@@ -98,6 +101,8 @@ struct Distribution {
   double q75 = 0.0;
   double q95 = 0.0;
   double max = 0.0;
+
+  bool operator==(const Distribution&) const = default;
 };
 
 struct ClosedLoopStatistics {
@@ -118,6 +123,8 @@ struct ClosedLoopStatistics {
   Distribution closest_gap;              // m, per episode (+infinity with one robot)
   double mean_time_to_goal = 0.0;        // s, over successes (0 without any)
   double mean_epochs_to_goal = 0.0;      // epochs, over successes
+
+  bool operator==(const ClosedLoopStatistics&) const = default;
 };
 
 class ClosedLoop {
@@ -138,9 +145,16 @@ class ClosedLoop {
   ClosedLoopEpisode RunEpisode(const LinkModel& link, const ClosedLoopOptions& options,
                                std::uint64_t episode, EpisodeRecord* record = nullptr) const;
 
-  // options.episodes episodes 0, 1, ..., in parallel. `progress`, when set,
-  // is called after every episode with the count done so far, from the
-  // worker threads (it must be thread-safe).
+  // options.episodes episodes options.first_episode, ... + 1, ..., in
+  // parallel, in that order. `progress`, when set, is called after every
+  // episode with the count done so far, from the worker threads (it must be
+  // thread-safe). Episodes are numbered globally, so consecutive ranges run
+  // apart (other threads, processes or machines) and joined give the
+  // episodes of one range.
+  std::vector<ClosedLoopEpisode> RunEpisodes(
+      const LinkModel& link, const ClosedLoopOptions& options,
+      const std::function<void(long long done)>& progress = {}) const;
+  // Summarize(RunEpisodes(link, options, progress)).
   ClosedLoopStatistics Estimate(const LinkModel& link, const ClosedLoopOptions& options,
                                 const std::function<void(long long done)>& progress = {}) const;
 

@@ -41,6 +41,10 @@ void CheckRequest(const EvaluationRequest& request) {
     throw std::invalid_argument("--max-epochs must be between 1 and " +
                                 std::to_string(limits::kMaxSteps));
   }
+  if (request.first_episode < 0 || request.first_episode > limits::kEpisodes) {
+    throw std::invalid_argument("the first episode must be between 0 and " +
+                                std::to_string(limits::kEpisodes));
+  }
   if (request.threads < 0) throw std::invalid_argument("--threads must be >= 0");
 }
 
@@ -163,6 +167,7 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
   stats.policy = request.policy;
   stats.comm = request.comm.empty() ? WorldComm(world) : ParseComm(request.comm, range);
   stats.episodes = request.episodes;
+  stats.first_episode = request.first_episode;
   stats.seed = request.seed.value_or(world.evaluation.seed);
   stats.max_epochs = request.max_epochs.value_or(world.evaluation.max_steps);
 
@@ -189,27 +194,58 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
   spdlog::info("physics: {} episodes, comm {}", stats.episodes, stats.comm.text);
   const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
                         problem.analysis, stats.joint_policy);
-  stats.physics = loop.Estimate(stats.comm.link,
-                                {.episodes = stats.episodes,
-                                 .max_epochs = stats.max_epochs,
-                                 .epoch_duration = problem.physics.epoch,
-                                 .seed = stats.seed,
-                                 .threads = request.threads,
-                                 .believed_end = believed_end},
-                                progress);
+  stats.physics_episodes = loop.RunEpisodes(stats.comm.link,
+                                            {.episodes = stats.episodes,
+                                             .first_episode = stats.first_episode,
+                                             .max_epochs = stats.max_epochs,
+                                             .epoch_duration = problem.physics.epoch,
+                                             .seed = stats.seed,
+                                             .threads = request.threads,
+                                             .believed_end = believed_end},
+                                            progress);
+  stats.physics = Summarize(stats.physics_episodes);
 
   spdlog::info("grid: {} episodes", stats.episodes);
   const PhysicsWorld terrain(TerrainOnly(problem.physics.physics));
   const MarkovGame* dynamics = request.calibrate ? &stats.dynamics->game : nullptr;
   const PolicyExecutor executor(problem.game, problem.analysis, stats.joint_policy, dynamics);
-  stats.grid =
-      executor.Estimate(GridComm(stats.comm.link, problem, terrain), {.episodes = stats.episodes,
-                                                                      .max_steps = stats.max_epochs,
-                                                                      .seed = stats.seed,
-                                                                      .threads = request.threads,
-                                                                      .believed_end = believed_end,
-                                                                      .swaps_collide = true});
+  stats.grid = executor.Estimate(GridComm(stats.comm.link, problem, terrain),
+                                 {.episodes = stats.episodes,
+                                  .first_episode = stats.first_episode,
+                                  .max_steps = stats.max_epochs,
+                                  .seed = stats.seed,
+                                  .threads = request.threads,
+                                  .believed_end = believed_end,
+                                  .swaps_collide = true});
   return stats;
+}
+
+WorldStatistics Combine(std::vector<WorldStatistics> parts) {
+  if (parts.empty()) throw std::invalid_argument("Combine: no parts");
+  WorldStatistics whole = std::move(parts.front());
+  std::vector<SuccessEstimate> grid{whole.grid};
+  for (std::size_t k = 1; k < parts.size(); ++k) {
+    WorldStatistics& part = parts[k];
+    if (part.world != whole.world || part.policy != whole.policy ||
+        part.comm.text != whole.comm.text || part.seed != whole.seed ||
+        part.max_epochs != whole.max_epochs) {
+      throw std::invalid_argument("Combine: part " + std::to_string(k) +
+                                  " is of another evaluation (world, policy, comm, seed or "
+                                  "max_epochs differ)");
+    }
+    if (part.first_episode != whole.first_episode + whole.episodes) {
+      throw std::invalid_argument("Combine: part " + std::to_string(k) + " starts at episode " +
+                                  std::to_string(part.first_episode) + ", not " +
+                                  std::to_string(whole.first_episode + whole.episodes));
+    }
+    whole.episodes += part.episodes;
+    whole.physics_episodes.insert(whole.physics_episodes.end(), part.physics_episodes.begin(),
+                                  part.physics_episodes.end());
+    grid.push_back(part.grid);
+  }
+  whole.physics = Summarize(whole.physics_episodes);
+  whole.grid = Merge(grid);
+  return whole;
 }
 
 }  // namespace hush

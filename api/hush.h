@@ -54,8 +54,12 @@ CommSetting WorldComm(const WorldSpec& world);
 struct EvaluationRequest {
   // baseline | min_dependency | a policy CSV (as `hush synthesize` writes)
   std::string policy = "min_dependency";
-  std::string comm;                   // empty: the world's communication section
-  long long episodes = 1000;          // physics episodes, and as many on the grid
+  std::string comm;           // empty: the world's communication section
+  long long episodes = 1000;  // physics episodes, and as many on the grid
+  // The episodes run are first_episode, ..., first_episode + episodes - 1 (each
+  // names its random streams), so one evaluation can be split into ranges run
+  // apart, in other processes or on other machines, and joined by Combine.
+  long long first_episode = 0;
   std::optional<std::uint64_t> seed;  // empty: the world's evaluation.seed
   int threads = 0;                    // 0: all cores; the figures do not depend on it
   // Calibrate the grid figure's transitions in the physics with this many
@@ -74,9 +78,11 @@ struct WorldStatistics {
   std::string policy;  // baseline | min_dependency | the CSV path
   CommSetting comm;
   long long episodes = 0;
+  long long first_episode = 0;
   std::uint64_t seed = 0;
   int max_epochs = 0;
-  ClosedLoopStatistics physics;  // the Box2D closed loop
+  ClosedLoopStatistics physics;                     // the Box2D closed loop
+  std::vector<ClosedLoopEpisode> physics_episodes;  // each episode's, in order
   // The same policy and link on the grid game, a step that swaps two agents
   // counted as a collision (RolloutOptions::swaps_collide), as in the physics.
   SuccessEstimate grid;
@@ -94,6 +100,14 @@ struct WorldStatistics {
 WorldStatistics EvaluateWorld(const std::filesystem::path& world, const EvaluationRequest& request);
 // The same for a loaded (and possibly edited) world.
 WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request);
+
+// One evaluation from statistics of consecutive episode ranges of it (the
+// same world, policy, comm, seed and max_epochs; each part's first_episode
+// where the previous one ended), exactly as if run as one: the physics figures
+// summarized from the episodes joined in order, the grid counts added. The
+// games and the policy are the first part's. Throws std::invalid_argument
+// when the parts are empty or do not fit together.
+WorldStatistics Combine(std::vector<WorldStatistics> parts);
 
 // An expectation on the statistics: "METRIC OP THRESHOLD", OP one of >= > <= <,
 // e.g. "success>=0.9", "collision_rate <= 0.02". Every metric is a fraction

@@ -132,14 +132,14 @@ SuccessEstimate PolicyExecutor::Estimate(const CommunicationModel& comm,
                                          const RolloutOptions& options) const {
   SuccessEstimate total;
   std::mutex merge;
-  long long step_sum = 0;
   internal::ParallelFor(
       options.episodes, options.threads, 1024, [&](long long begin, long long end) {
         SuccessEstimate part;
         long long part_steps = 0;
         for (long long e = begin; e < end; ++e) {
           int steps = 0;
-          switch (RunEpisode(comm, options, static_cast<std::uint64_t>(e), &steps)) {
+          const auto number = static_cast<std::uint64_t>(options.first_episode + e);
+          switch (RunEpisode(comm, options, number, &steps)) {
             case EpisodeOutcome::kSuccess:
               ++part.successes;
               break;
@@ -165,12 +165,26 @@ SuccessEstimate PolicyExecutor::Estimate(const CommunicationModel& comm,
         total.swaps += part.swaps;
         total.water += part.water;
         total.timeouts += part.timeouts;
-        step_sum += part_steps;
+        total.steps += part_steps;
       });
   total.episodes = options.episodes;
+  return Merge({total});
+}
+
+SuccessEstimate Merge(const std::vector<SuccessEstimate>& parts) {
+  SuccessEstimate total;
+  for (const SuccessEstimate& part : parts) {
+    total.episodes += part.episodes;
+    total.successes += part.successes;
+    total.collisions += part.collisions;
+    total.swaps += part.swaps;
+    total.water += part.water;
+    total.timeouts += part.timeouts;
+    total.steps += part.steps;
+  }
   if (total.episodes > 0) {
-    total.rate = static_cast<double>(total.successes) / total.episodes;
-    total.mean_steps = static_cast<double>(step_sum) / total.episodes;
+    total.rate = static_cast<double>(total.successes) / static_cast<double>(total.episodes);
+    total.mean_steps = static_cast<double>(total.steps) / static_cast<double>(total.episodes);
   }
   WilsonInterval(total.successes, total.episodes, total.ci_low, total.ci_high);
   return total;

@@ -41,7 +41,8 @@ struct CommunicationModel {
 
 struct RolloutOptions {
   long long episodes = 10000;
-  int max_steps = 200;  // steps before an episode counts as a timeout
+  long long first_episode = 0;  // an Estimate runs episodes first_episode, ..., + episodes - 1
+  int max_steps = 200;          // steps before an episode counts as a timeout
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all hardware threads; results do not depend on it
   BelievedEnd believed_end = BelievedEnd::kResample;
@@ -69,8 +70,16 @@ struct SuccessEstimate {
   double rate = 0.0;
   double ci_low = 0.0;  // Wilson 95% interval
   double ci_high = 0.0;
+  long long steps = 0;  // steps of all episodes
   double mean_steps = 0.0;
+
+  bool operator==(const SuccessEstimate&) const = default;
 };
+
+// The estimate of consecutive episode ranges run apart (RolloutOptions::
+// first_episode), exactly as if run as one: the counts added, the rates and
+// intervals recomputed.
+SuccessEstimate Merge(const std::vector<SuccessEstimate>& parts);
 
 // Wilson score interval at 95% for k successes in n trials.
 void WilsonInterval(long long successes, long long trials, double& low, double& high);
@@ -90,6 +99,7 @@ class PolicyExecutor {
   PolicyExecutor(const MarkovGame& game, const ReachAvoidAnalysis& analysis, const Policy& policy,
                  const MarkovGame* dynamics = nullptr);
 
+  // Episodes options.first_episode, ..., + options.episodes - 1.
   SuccessEstimate Estimate(const CommunicationModel& comm, const RolloutOptions& options) const;
   // One episode with the random stream of (options.seed, episode); steps taken.
   EpisodeOutcome RunEpisode(const CommunicationModel& comm, const RolloutOptions& options,
