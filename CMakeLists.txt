@@ -49,6 +49,7 @@ find_package(Threads REQUIRED)
 find_package(box2d REQUIRED)
 
 add_subdirectory(base)
+add_subdirectory(cluster)
 add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(abstraction)

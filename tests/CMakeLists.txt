@@ -98,3 +98,16 @@ hush_test(expectation_test SOURCES api/expectation_test.cpp LIBS hush_api)
 hush_test(combine_test SOURCES api/combine_test.cpp LIBS hush_api)
 hush_test(collision_statistics_test SOURCES api/collision_statistics_test.cpp LIBS hush_api
           GROUP physics "PaperTwoAgent.*")
+
+hush_test(work_queue_test SOURCES cluster/work_queue_test.cpp LIBS hush_cluster)
+# The MPI ranks for real, when MPI was found: mpirun -n 2 on this machine.
+if(HUSH_HAVE_MPI)
+  add_executable(mpi_ranks cluster/mpi_ranks.cpp)
+  target_link_libraries(mpi_ranks PRIVATE hush_cluster)
+  add_dependencies(mpi_ranks hush_mpi)
+  set_target_properties(mpi_ranks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)
+  add_test(NAME MpiRanks.TwoRanksShareTheTasks
+           COMMAND ${MPIEXEC_EXECUTABLE} ${HUSH_MPIEXEC_FLAGS} -n 2 $<TARGET_FILE:mpi_ranks> 2)
+  set_tests_properties(MpiRanks.TwoRanksShareTheTasks PROPERTIES LABELS "quick;mpi" TIMEOUT 120
+                       ENVIRONMENT "${HUSH_MPI_ENVIRONMENT}")
+endif()
