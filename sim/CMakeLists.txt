@@ -1,5 +1,6 @@
 add_library(hush_sim
   world_file.cpp
+  yaml_document.cpp
   geometry.cpp
   physics_world.cpp
   waypoint_controller.cpp

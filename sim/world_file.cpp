@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "sim/setting_text.h"
+#include "sim/yaml_document.h"
 
 namespace hush {
 
@@ -36,147 +37,6 @@ WorldError::WorldError(const std::filesystem::path& file, int line, int column,
       column_(column) {}
 
 namespace {
-
-// A YAML node as the world parser sees it: plain values with their lines.
-struct YamlNode {
-  enum class Kind { kNull, kScalar, kSequence, kMap };
-  Kind kind = Kind::kNull;
-  int line = 1;                 // 1-based line of the node's first character
-  int column = 1;               // 1-based column of that character
-  size_t offset = 0;            // byte offset of that character in the text
-  std::string scalar;           // kScalar: the value
-  bool plain = false;           // kScalar: unquoted, untagged (numbers and booleans must be)
-  std::vector<YamlNode> items;  // kSequence: the items; kMap: key, value, key, value, ...
-
-  // The first key node equal to `key` in a mapping, or nullptr.
-  const YamlNode* FindKey(std::string_view key) const {
-    for (size_t k = 0; k + 1 < items.size(); k += 2) {
-      if (items[k].scalar == key) return &items[k];
-    }
-    return nullptr;
-  }
-  // The value of that entry, or nullptr.
-  const YamlNode* Find(std::string_view key) const {
-    const YamlNode* found = FindKey(key);
-    return found ? found + 1 : nullptr;
-  }
-};
-
-// Line (1-based) of byte `offset` of `text`.
-int LineOf(std::string_view text, size_t offset) {
-  offset = std::min(offset, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
-}
-
-// Builds the YamlNode tree of one document from yaml-cpp's parser events and
-// refuses what a world file has no use for: aliases and anchors, tags, keys
-// that are not scalars, nesting deeper than limits::kNesting, a second document.
-class TreeBuilder : public YAML::EventHandler {
- public:
-  TreeBuilder(const std::filesystem::path& file, std::string_view text)
-      : file_(file), text_(text) {}
-
-  // The document's root; nullopt for a stream without a document.
-  std::optional<YamlNode>& root() { return root_; }
-
-  void OnDocumentStart(const YAML::Mark& mark) override {
-    if (documents_++ > 0) {
-      Fail(mark, "a world file holds one YAML document; a second one starts here");
-    }
-  }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    YamlNode node = Start(mark, "", anchor, YamlNode::Kind::kNull);
-    // yaml-cpp marks an empty value at the next token: go back over the
-    // white space to the `key:` or `-` that introduced it.
-    const size_t next = std::min(node.offset, text_.size());
-    size_t k = next;
-    while (k > 0 && std::isspace(static_cast<unsigned char>(text_[k - 1]))) --k;
-    node.line = std::max(
-        1, node.line - static_cast<int>(std::count(text_.begin() + k, text_.begin() + next, '\n')));
-    // Its column: just after that `key:` or `-` (npos + 1 is 0: the first line).
-    const size_t line_start = k == 0 ? 0 : text_.find_last_of('\n', k - 1) + 1;
-    node.column = 1 + static_cast<int>(k - line_start);
-    Add(std::move(node));
-  }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
-    Fail(mark, "YAML aliases (*name) are not supported in world files; write the value out");
-  }
-  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
-                const std::string& value) override {
-    YamlNode node = Start(mark, tag, anchor, YamlNode::Kind::kScalar);
-    node.plain = tag == "?";
-    node.scalar = value;
-    if (node.plain && (value == "~" || value == "null" || value == "Null" || value == "NULL")) {
-      node.kind = YamlNode::Kind::kNull;
-    }
-    Add(std::move(node));
-  }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
-                       YAML::EmitterStyle::value) override {
-    Open(Start(mark, tag, anchor, YamlNode::Kind::kSequence));
-  }
-  void OnSequenceEnd() override { Close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
-                  YAML::EmitterStyle::value) override {
-    Open(Start(mark, tag, anchor, YamlNode::Kind::kMap));
-  }
-  void OnMapEnd() override { Close(); }
-
- private:
-  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& message) const {
-    throw WorldError(file_, std::max(1, mark.line + 1), message);
-  }
-
-  // A node at `mark`; tags other than the non-specific ones (none, `!`) and
-  // anchors are refused.
-  YamlNode Start(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
-                 YamlNode::Kind kind) const {
-    if (anchor != YAML::NullAnchor) {
-      Fail(mark, "YAML anchors (&name) are not supported in world files");
-    }
-    if (!tag.empty() && tag != "?" && tag != "!") {
-      Fail(mark, "YAML tags (" + Quoted(tag) + ") are not supported in world files");
-    }
-    YamlNode node;
-    node.kind = kind;
-    node.line = std::max(1, mark.line + 1);
-    node.column = std::max(1, mark.column + 1);
-    node.offset = static_cast<size_t>(std::max(0, mark.pos));
-    return node;
-  }
-
-  void Open(YamlNode node) {
-    if (open_.size() >= static_cast<size_t>(limits::kNesting)) {
-      throw WorldError(file_, node.line,
-                       "nested deeper than " + std::to_string(limits::kNesting) + " levels");
-    }
-    open_.push_back(std::move(node));
-  }
-  void Close() {
-    YamlNode node = std::move(open_.back());
-    open_.pop_back();
-    Add(std::move(node));
-  }
-  void Add(YamlNode node) {
-    if (open_.empty()) {
-      root_ = std::move(node);
-      return;
-    }
-    YamlNode& parent = open_.back();
-    const bool is_key = parent.kind == YamlNode::Kind::kMap && parent.items.size() % 2 == 0;
-    if (is_key && node.kind != YamlNode::Kind::kScalar) {
-      throw WorldError(file_, node.line, "mapping keys must be names");
-    }
-    parent.items.push_back(std::move(node));
-  }
-
-  const std::filesystem::path& file_;
-  std::string_view text_;
-  int documents_ = 0;
-  std::vector<YamlNode> open_;  // the collections being built, innermost last
-  std::optional<YamlNode> root_;
-};
 
 // A length or time for a message: up to 6 significant digits.
 std::string Metres(double value) {
@@ -201,112 +61,11 @@ Box Extent(const Shape& shape) {
   return extent;
 }
 
-std::string ListOf(const std::set<std::string>& names) {
-  std::string list;
-  for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
-  return list;
-}
-
-class Parser {
+// Messages name the line, and the column too in the continuous sections
+// (the older sections keep "file:line: message", which scripts rely on).
+class Parser : public YamlReader {
  public:
-  explicit Parser(std::filesystem::path file) : file_(std::move(file)) {}
-
-  // Messages name the line, and the column too in the continuous sections
-  // (the older sections keep "file:line: message", which scripts rely on).
-  [[noreturn]] void Fail(const YamlNode& node, const std::string& message) const {
-    if (columns_) throw WorldError(file_, node.line, node.column, message);
-    throw WorldError(file_, node.line, message);
-  }
-  [[noreturn]] void FailAt(int line, const std::string& message) const {
-    throw WorldError(file_, line, message);
-  }
-
-  // A mapping whose keys are all in `allowed`, each at most once.
-  void ExpectMap(const YamlNode& node, const std::string& what,
-                 const std::set<std::string>& allowed) const {
-    if (node.kind != YamlNode::Kind::kMap) Fail(node, what + " must be a mapping");
-    std::map<std::string_view, int> seen;  // key -> line
-    for (size_t k = 0; k < node.items.size(); k += 2) {
-      const YamlNode& key = node.items[k];
-      if (!allowed.count(key.scalar)) {
-        Fail(key, "unknown key " + Quoted(key.scalar) + " in " + what +
-                      " (allowed: " + ListOf(allowed) + ")");
-      }
-      const auto [first, inserted] = seen.emplace(key.scalar, key.line);
-      if (!inserted) {
-        Fail(key, "duplicate key " + Quoted(key.scalar) + " in " + what + " (first on line " +
-                      std::to_string(first->second) + ")");
-      }
-    }
-  }
-
-  const std::string& Scalar(const YamlNode& node, const std::string& what) const {
-    if (node.kind == YamlNode::Kind::kNull) Fail(node, what + " has no value");
-    if (node.kind != YamlNode::Kind::kScalar) Fail(node, what + " must be a single value");
-    return node.scalar;
-  }
-  // The text of a number or a boolean: a plain scalar.
-  const std::string& Literal(const YamlNode& node, const std::string& what) const {
-    const std::string& text = Scalar(node, what);
-    if (!node.plain) Fail(node, what + " is a quoted string; write the value without quotes");
-    return text;
-  }
-
-  template <typename T>
-  T Integer(const YamlNode& node, const std::string& what, T min, T max) const {
-    std::string error;
-    const auto value = ParseInteger(Literal(node, what), static_cast<std::uint64_t>(min),
-                                    static_cast<std::uint64_t>(max), error);
-    if (!value) Fail(node, what + " " + error);
-    return static_cast<T>(*value);
-  }
-  double Real(const YamlNode& node, const std::string& what, double min, double max) const {
-    std::string error;
-    const auto value = ParseReal(Literal(node, what), min, max, error);
-    if (!value) Fail(node, what + " " + error);
-    return *value;
-  }
-  double Probability(const YamlNode& node, const std::string& what) const {
-    std::string error;
-    const auto value = ParseReal(Literal(node, what), 0.0, 1.0, error);
-    if (!value) Fail(node, what + " must be a probability in [0, 1]");
-    return *value;
-  }
-  double Weight(const YamlNode& node, const std::string& what) const {
-    return Real(node, what, limits::kMinWeight, limits::kMaxWeight);
-  }
-  double LengthCap(const YamlNode& node, const std::string& what) const {
-    return Real(node, what, 1.0, limits::kMaxLength);
-  }
-  bool Boolean(const YamlNode& node, const std::string& what) const {
-    const std::string& text = Literal(node, what);
-    static const std::set<std::string> kTrue = {"true", "True", "TRUE", "yes", "Yes", "YES"};
-    static const std::set<std::string> kFalse = {"false", "False", "FALSE", "no", "No", "NO"};
-    if (kTrue.count(text)) return true;
-    if (kFalse.count(text)) return false;
-    Fail(node, what + " must be true or false, not " + Quoted(text));
-  }
-  // Free text: UTF-8 without control characters (tab and newline allowed when
-  // `multiline`), so that it can go into the report as it is.
-  std::string Text(const YamlNode& node, const std::string& what, bool multiline) const {
-    const std::string& text = Scalar(node, what);
-    const size_t invalid = FindInvalidUtf8(text);
-    if (invalid != std::string::npos) Fail(node, what + " is not UTF-8 text");
-    const size_t control = FindControlCharacter(text, multiline);
-    if (control != std::string::npos) {
-      Fail(node, what + " contains the control character " + CodePointAt(text, control));
-    }
-    return text;
-  }
-  template <typename Enum, std::size_t N>
-  Enum OneOf(const YamlNode& node, const std::string& what,
-             const std::array<SettingName<Enum>, N>& names) const {
-    const std::string& v = Scalar(node, what);
-    if (const auto value = FindSetting(names, v)) return *value;
-    const std::vector<std::string> list = SettingNames(names);
-    Fail(node, what + " must be one of " + ListOf(std::set<std::string>(list.begin(), list.end())) +
-                   ", not " + Quoted(v));
-  }
+  explicit Parser(std::filesystem::path file) : YamlReader(std::move(file)) {}
 
   // The S<k> and G<k> markers of a layout, by agent k.
   struct Markers {
@@ -910,56 +669,12 @@ class Parser {
     return world;
   }
 
-  // The text as a whole: its size, UTF-8, no control characters.
-  void CheckText(std::string_view text) const {
-    if (text.size() > limits::kFileBytes) {
-      FailAt(1, "world file is larger than " + std::to_string(limits::kFileBytes >> 20) + " MiB");
-    }
-    const size_t invalid = FindInvalidUtf8(text);
-    if (invalid != std::string_view::npos) {
-      char byte[8];
-      std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(text[invalid]));
-      FailAt(LineOf(text, invalid),
-             std::string("world file is not UTF-8 text (byte ") + byte + ")");
-    }
-    // Carriage returns only as part of CR LF line ends.
-    for (size_t from = 0; from < text.size(); ++from) {
-      const size_t at = FindControlCharacter(text.substr(from), true);
-      if (at == std::string_view::npos) break;
-      from += at;
-      if (text[from] == '\r' && from + 1 < text.size() && text[from + 1] == '\n') continue;
-      FailAt(LineOf(text, from), "world file holds the control character " +
-                                     CodePointAt(text, from) + " (world files are plain text)");
-    }
-  }
-
-  YamlNode ReadTree(std::string_view text) const {
-    TreeBuilder builder(file_, text);
-    try {
-      std::istringstream stream{std::string(text)};
-      YAML::Parser parser(stream);
-      while (parser.HandleNextDocument(builder)) {
-      }
-    } catch (const YAML::Exception& e) {
-      FailAt(std::max(1, e.mark.line + 1), "YAML syntax error: " + e.msg);
-    }
-    if (!builder.root() || builder.root()->kind == YamlNode::Kind::kNull) {
-      FailAt(1, "world file is empty");
-    }
-    return std::move(*builder.root());
-  }
-
   WorldSpec Parse(std::string_view text) {
     if (FindInvalidUtf8(file_.string()) != std::string::npos) {
       FailAt(1, "the file name is not UTF-8 (rename the file: the name goes into the report)");
     }
-    CheckText(text);
-    constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
-    if (text.substr(0, kByteOrderMark.size()) == kByteOrderMark) {
-      text.remove_prefix(kByteOrderMark.size());  // yaml-cpp's offsets start after it
-    }
-    text_ = text;
-    const YamlNode root = ReadTree(text);
+    const YamlNode root = ReadYamlDocument(text, file_, "world file");
+    text_ = WithoutByteOrderMark(text);  // yaml-cpp's offsets start after it
     WorldSpec world;
     world.source = file_;
     ExpectMap(root, "the world",
@@ -996,27 +711,8 @@ class Parser {
   }
 
  private:
-  std::filesystem::path file_;
   std::string_view text_;  // the document, for the style of block scalars
-  bool columns_ = false;   // whether messages name the column (continuous sections)
 };
-
-// The bytes of a world file, at most one more than limits::kFileBytes.
-std::string ReadWorldFile(const std::filesystem::path& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    throw WorldError(path, 1, "cannot read the world file: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw WorldError(path, 1, std::string("cannot open the world file: ") + std::strerror(errno));
-  }
-  std::string text(limits::kFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw WorldError(path, 1, "cannot read the world file");
-  text.resize(static_cast<size_t>(in.gcount()));
-  return text;
-}
 
 }  // namespace
 
@@ -1025,7 +721,7 @@ WorldSpec ParseWorld(std::string_view text, const std::filesystem::path& name) {
 }
 
 WorldSpec LoadWorld(const std::filesystem::path& path) {
-  return ParseWorld(ReadWorldFile(path), path);
+  return ParseWorld(ReadInputFile(path, "world file"), path);
 }
 
 namespace {
