@@ -10,12 +10,21 @@
 namespace hush {
 namespace {
 
+bool reporting = true;
+
 int Report(const char* kind, const std::exception& error, int code) {
-  std::fprintf(stderr, "hush: %s: %s\n", kind, error.what());
+  if (reporting) std::fprintf(stderr, "hush: %s: %s\n", kind, error.what());
   return code;
 }
 
 }  // namespace
+
+int RunCommand(bool report, const std::function<int()>& command) {
+  reporting = report;
+  const int code = RunCommand(command);
+  reporting = true;
+  return code;
+}
 
 int RunCommand(const std::function<int()>& command) {
   try {

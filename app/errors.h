@@ -22,6 +22,8 @@ inline constexpr int kExitInternalError = 70;
 
 // Runs `command` and returns its exit code; an exception it throws is printed
 // as one `hush: error: ...` line on stderr and mapped to its exit code.
+// With `report` false the line is not printed (the code is the same).
 int RunCommand(const std::function<int()>& command);
+int RunCommand(bool report, const std::function<int()>& command);
 
 }  // namespace hush

@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <type_traits>
 #include <memory>
 #include <mutex>
 
@@ -79,8 +82,10 @@ std::string TableText(const WorldStatistics& s) {
   return text;
 }
 
-std::string SummaryMarkdown(const WorldStatistics& s,
-                            const std::vector<ExpectationResult>& checks) {
+}  // namespace
+
+std::string EvaluationSummary(const WorldStatistics& s,
+                              const std::vector<ExpectationResult>& checks) {
   std::string text =
       "# hush evaluate " + Title(s) + "\n\n| figure | physics | grid |\n|---|---|---|\n";
   for (const auto& row : FigureRows(s))
@@ -92,6 +97,8 @@ std::string SummaryMarkdown(const WorldStatistics& s,
   }
   return text;
 }
+
+namespace {
 
 Json ExpectationsJson(const std::vector<ExpectationResult>& checks) {
   Json rows = Json::array();
@@ -105,8 +112,11 @@ Json ExpectationsJson(const std::vector<ExpectationResult>& checks) {
   return rows;
 }
 
-Json ReportOf(const WorldSpec& world, const WorldStatistics& s, const EvaluationRequest& request,
-              const std::vector<ExpectationResult>& checks) {
+}  // namespace
+
+Json EvaluationReport(const WorldSpec& world, const WorldStatistics& s,
+                      const EvaluationRequest& request,
+                      const std::vector<ExpectationResult>& checks) {
   const ClosedLoopStatistics& p = s.physics;
   Json json;
   json["hush_version"] = VersionText();
@@ -148,15 +158,100 @@ Json ReportOf(const WorldSpec& world, const WorldStatistics& s, const Evaluation
   return json;
 }
 
+namespace {
+
+constexpr int kStartTag = 8;  // rank 0's go (or stop) once --out is good
+constexpr int kPartTag = 9;   // a rank's episodes, to rank 0
+
+static_assert(std::is_trivially_copyable_v<ClosedLoopEpisode>);
+static_assert(std::is_trivially_copyable_v<SuccessEstimate>);
+
+// A rank's share of the episodes as bytes: its range, its grid estimate and
+// its physics episodes (the same binary on every rank reads them).
+std::string EncodePart(const WorldStatistics& part) {
+  std::string bytes(2 * sizeof(long long) + sizeof(SuccessEstimate) +
+                        part.physics_episodes.size() * sizeof(ClosedLoopEpisode),
+                    '\0');
+  char* at = bytes.data();
+  const long long range[2] = {part.first_episode, part.episodes};
+  std::memcpy(at, range, sizeof range);
+  std::memcpy(at + sizeof range, &part.grid, sizeof part.grid);
+  std::memcpy(at + sizeof range + sizeof part.grid, part.physics_episodes.data(),
+              part.physics_episodes.size() * sizeof(ClosedLoopEpisode));
+  return bytes;
+}
+
+// `like` (rank 0's part: the same world, policy and games) with the range,
+// grid estimate and episodes of `bytes`.
+WorldStatistics DecodePart(const WorldStatistics& like, const std::string& bytes) {
+  long long range[2];
+  const std::size_t head = sizeof range + sizeof(SuccessEstimate);
+  if (bytes.size() < head || (bytes.size() - head) % sizeof(ClosedLoopEpisode) != 0) {
+    throw std::runtime_error("a rank sent a malformed share of the episodes");
+  }
+  WorldStatistics part = like;
+  std::memcpy(range, bytes.data(), sizeof range);
+  part.first_episode = range[0];
+  part.episodes = range[1];
+  std::memcpy(&part.grid, bytes.data() + sizeof range, sizeof part.grid);
+  part.physics_episodes.resize((bytes.size() - head) / sizeof(ClosedLoopEpisode));
+  std::memcpy(part.physics_episodes.data(), bytes.data() + head, bytes.size() - head);
+  return part;
+}
+
+// The evaluation with its episodes split over the ranks in consecutive
+// ranges, joined on rank 0 (Combine: the figures of one process). Ranks
+// beyond the episode count have no share. Elsewhere than rank 0 the result
+// is the rank's own share.
+WorldStatistics EvaluateOverRanks(const WorldSpec& world, const EvaluationRequest& request,
+                                  Cluster& cluster) {
+  const long long n = request.episodes;
+  const long long ranks = std::min<long long>(cluster.size(), n);
+  const long long r = cluster.rank();
+  if (r >= ranks) return {};
+  EvaluationRequest share = request;
+  share.first_episode = request.first_episode + n * r / ranks;
+  share.episodes = n * (r + 1) / ranks - n * r / ranks;
+  WorldStatistics mine = EvaluateWorld(world, share);
+  if (r != 0) {
+    cluster.Send(0, kPartTag, EncodePart(mine));
+    return mine;
+  }
+  std::vector<WorldStatistics> parts;
+  for (long long k = 1; k < ranks; ++k) {
+    parts.push_back(DecodePart(mine, Receive(cluster, kPartTag).bytes));
+  }
+  parts.push_back(std::move(mine));
+  std::sort(parts.begin(), parts.end(), [](const WorldStatistics& a, const WorldStatistics& b) {
+    return a.first_episode < b.first_episode;
+  });
+  return Combine(std::move(parts));
+}
+
 }  // namespace
 
-int RunEvaluate(const EvaluateOptions& options) {
+int RunEvaluate(const EvaluateOptions& options, Cluster* cluster) {
   // Everything that can be wrong with the input is checked before any work.
   std::vector<Expectation> expectations;
   for (const std::string& text : options.expectations)
     expectations.push_back(ParseExpectation(text));
+  const bool root = cluster == nullptr || cluster->rank() == 0;
   std::optional<OutputDirectory> output;
-  if (options.out) output.emplace(*options.out, OutputOptions{"evaluate", options.force});
+  if (cluster && cluster->size() > 1) {
+    if (root) {
+      try {
+        if (options.out) output.emplace(*options.out, OutputOptions{"evaluate", options.force});
+      } catch (...) {
+        Broadcast(*cluster, kStartTag, "stop");
+        throw;
+      }
+      Broadcast(*cluster, kStartTag, "go");
+    } else if (Broadcast(*cluster, kStartTag, "") != "go") {
+      return kExitBadInput;  // rank 0 says why
+    }
+  } else if (options.out) {
+    output.emplace(*options.out, OutputOptions{"evaluate", options.force});
+  }
   WorldSpec world = LoadWorld(options.world);
   ApplyOverrides(options.overrides, world);
   EvaluationRequest request = options.request;
@@ -164,12 +259,15 @@ int RunEvaluate(const EvaluateOptions& options) {
   std::optional<Progress> bar;
   request.progress = [&, once = std::make_shared<std::once_flag>()](
                          const std::string& stage, long long done, long long total) {
-    std::call_once(*once, [&] { bar.emplace(stage, total, options.quiet); });
+    std::call_once(*once, [&] { bar.emplace(stage, total, options.quiet || !root); });
     bar->Update(done);
   };
 
-  const WorldStatistics stats = EvaluateWorld(world, request);
+  const WorldStatistics stats = cluster && cluster->size() > 1
+                                    ? EvaluateOverRanks(world, request, *cluster)
+                                    : EvaluateWorld(world, request);
   if (bar) bar->Finish();
+  if (!root) return kExitDone;
   std::vector<ExpectationResult> checks;
   for (const Expectation& e : expectations) checks.push_back(Check(e, stats));
   std::fputs(TableText(stats).c_str(), stdout);
@@ -180,8 +278,8 @@ int RunEvaluate(const EvaluateOptions& options) {
   }
   std::fflush(stdout);
   if (output) {
-    output->Write("report.json", ReportOf(world, stats, request, checks).dump(2) + "\n");
-    output->Write("summary.md", SummaryMarkdown(stats, checks));
+    output->Write("report.json", EvaluationReport(world, stats, request, checks).dump(2) + "\n");
+    output->Write("summary.md", EvaluationSummary(stats, checks));
     WritePolicyCsv(stats.joint_policy, output->path() / "policy.csv");
     output->Commit();
     spdlog::info("wrote {}", options.out->string());

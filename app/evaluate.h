@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "api/hush.h"
+#include "app/report.h"
+#include "cluster/cluster.h"
 #include "app/settings.h"
 
 namespace hush {
@@ -25,9 +27,21 @@ struct EvaluateOptions {
   bool quiet = false;                     // --quiet: no progress bar
 };
 
+// report.json of `hush evaluate` (and of every sweep job): the request, the
+// figures of both sides, the expectations checked, the abstraction.
+Json EvaluationReport(const WorldSpec& world, const WorldStatistics& statistics,
+                      const EvaluationRequest& request,
+                      const std::vector<ExpectationResult>& checks);
+// summary.md: the figures as a Markdown table, and the expectations.
+std::string EvaluationSummary(const WorldStatistics& statistics,
+                              const std::vector<ExpectationResult>& checks);
+
 // Runs the command; returns 0, or kExitExpectationFailed when an expectation
 // does not hold (each is printed with its figure and interval). Throws as
 // EvaluateWorld does, OutputError on a bad --out (before any computation).
-int RunEvaluate(const EvaluateOptions& options);
+// Under MPI (`cluster` of more than one rank) the episodes are split over
+// the ranks in consecutive ranges and joined on rank 0, which alone prints
+// and writes: the figures are those of one process.
+int RunEvaluate(const EvaluateOptions& options, Cluster* cluster = nullptr);
 
 }  // namespace hush

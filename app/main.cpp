@@ -14,6 +14,7 @@
 #include "app/output_directory.h"
 #include "app/report.h"
 #include "app/run.h"
+#include "app/sweep.h"
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
 #include "sim/setting_text.h"
@@ -239,6 +240,35 @@ CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
   return evaluate;
 }
 
+CLI::App* AddSweep(CLI::App& app, hush::SweepOptions& sweep) {
+  CLI::App* command = app.add_subcommand(
+      "sweep",
+      "run the jobs of a sweep file (docs/sweep-format.md) on all cores, or over MPI ranks "
+      "with mpirun -n N hush sweep ...; resumable: complete jobs are not run again");
+  command->add_option("sweep", sweep.sweep, "sweep file (YAML)")->required()->check(kUtf8Path);
+  command->add_option("--out", sweep.out,
+                      "output directory: jobs/<id>/ per job and results/ (default "
+                      "runs/sweep-<name>); run the same command again to resume");
+  command->add_flag("--dry-run", sweep.dry_run,
+                    "list the jobs, which are complete, and their estimated cost; run nothing");
+  command->add_option("--threads", sweep.threads,
+                      "worker threads of each process, one job each (0: the cores of the "
+                      "machine shared by its ranks)")
+      ->transform(IntegerIn(0, hush::limits::kThreads));
+  command->add_flag("--quiet", sweep.quiet, "no progress bar on stderr");
+  command->add_flag("--force", sweep.force, kForceHelp);
+  return command;
+}
+
+// The MPI ranks when an MPI launcher started hush, else none. Ranks other
+// than 0 log warnings and errors only.
+std::unique_ptr<hush::Cluster> ConnectRanks(int* argc, char*** argv) {
+  if (!hush::LaunchedByMpi()) return nullptr;
+  std::unique_ptr<hush::Cluster> cluster = hush::ConnectMpi(argc, argv);
+  if (cluster->rank() != 0) spdlog::set_level(spdlog::level::warn);
+  return cluster;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -265,19 +295,40 @@ int main(int argc, char** argv) {
   CLI::App* abstract = AddAbstract(app, abstract_options);
   hush::EvaluateOptions eval;
   CLI::App* evaluate = AddEvaluate(app, eval);
+  hush::SweepOptions sweep_options;
+  CLI::App* sweep = AddSweep(app, sweep_options);
+
+  std::unique_ptr<hush::Cluster> cluster;
+  const int connected = hush::RunCommand([&] {
+    cluster = ConnectRanks(&argc, &argv);
+    return hush::kExitDone;
+  });
+  if (connected != hush::kExitDone) return connected;
+  const bool root = cluster == nullptr || cluster->rank() == 0;
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    const int code = root ? app.exit(e) : e.get_exit_code();
     return code == 0 ? hush::kExitDone : hush::kExitBadInput;
   }
-  return hush::RunCommand([&] {
+  // Rank 0 reports errors; the others, which meet the same ones, stay quiet.
+  return hush::RunCommand(root, [&] {
+    if (cluster && cluster->size() > 1 && !*sweep && !*evaluate) {
+      throw std::invalid_argument(
+          "only `hush sweep` and `hush evaluate` share their work over MPI ranks; run the "
+          "other commands without mpirun (or with -n 1)");
+    }
+    if (*sweep) {
+      if (cluster) return hush::RunSweep(sweep_options, *cluster);
+      auto local = hush::InProcessCluster(1);
+      return hush::RunSweep(sweep_options, *local.front());
+    }
+    if (*evaluate) return hush::RunEvaluate(eval, cluster.get());
     if (*abstract) return hush::RunAbstract(abstract_options);
     if (*run) return hush::RunRun(run_options);
     if (*render) return hush::RunRender(render_options);
     if (*synthesize) return hush::RunSynthesize(synth);
-    if (*evaluate) return hush::RunEvaluate(eval);
     return hush::RunTradeoff(trade);
   });
 }

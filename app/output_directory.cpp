@@ -348,6 +348,45 @@ Names StagedFiles(const fs::path& staging) {
 
 }  // namespace
 
+fs::path PrepareOutputTree(const fs::path& out, const OutputOptions& options,
+                           const std::string& marker_name, std::string_view marker_text,
+                           const std::vector<std::string>& subdirectories) {
+  if (out.empty()) Refuse(out, "the path is empty");
+  const fs::path dir = Resolve(out);
+  RefuseProtected(out, dir);
+  RefuseBadParent(out, dir.parent_path());
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(dir, error);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) {
+      Refuse(out, dir.string() + " exists and is not a directory; hush writes a directory there");
+    }
+    const bool ours = fs::is_regular_file(fs::symlink_status(dir / marker_name, error));
+    if (!ours && !fs::is_empty(dir, error) && !options.force) {
+      Refuse(out, dir.string() +
+                      " holds files hush did not write; hush never deletes them. Choose a new "
+                      "directory, or pass --force to add hush's files beside them");
+    }
+  } else if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) {
+    Fail("cannot create", dir, errno);
+  }
+  for (const std::string& name : subdirectories) {
+    const fs::path sub = dir / name;
+    if (::mkdir(sub.c_str(), 0777) == 0) continue;
+    if (errno != EEXIST) Fail("cannot create", sub, errno);
+    if (!fs::is_directory(fs::symlink_status(sub, error))) {
+      Refuse(out, sub.string() + " exists and is not a directory");
+    }
+  }
+  const fs::path marker = dir / marker_name;
+  if (!fs::exists(fs::symlink_status(marker, error))) {
+    const fs::path temporary = dir / (marker_name + ".partial-" + std::to_string(::getpid()));
+    WriteFileChecked(temporary, marker_text);
+    if (::rename(temporary.c_str(), marker.c_str()) != 0) Fail("cannot write", marker, errno);
+  }
+  return dir;
+}
+
 void WriteFileChecked(const fs::path& path, std::string_view text) {
   Descriptor fd(::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666));
   if (fd.get() < 0) Fail("cannot create", path, errno);

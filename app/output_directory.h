@@ -104,6 +104,22 @@ class OutputDirectory {
   bool committed_ = false;
 };
 
+// A directory of output directories (`hush sweep --out DIR`): each output
+// inside it is an OutputDirectory of its own (complete or absent), and DIR
+// carries the marker file `marker_name` with `marker_text`, written once, by
+// which hush knows DIR as its own on a later run. DIR is validated as an
+// OutputDirectory's (protected paths, its parent, a non-directory, a mount
+// point); an existing DIR must be empty or carry the marker, or `force` be
+// set (hush's outputs then go beside the foreign entries, which are never
+// touched). Creates DIR and the subdirectories `subdirectories` when absent
+// (an entry of that name that is not a directory is refused) and returns DIR,
+// absolute. Throws OutputError.
+std::filesystem::path PrepareOutputTree(const std::filesystem::path& out,
+                                        const OutputOptions& options,
+                                        const std::string& marker_name,
+                                        std::string_view marker_text,
+                                        const std::vector<std::string>& subdirectories);
+
 // Writes `text` to `path` (created or truncated), then fsyncs and closes it,
 // checking every step; throws OutputError naming the path and the reason.
 void WriteFileChecked(const std::filesystem::path& path, std::string_view text);

@@ -16,6 +16,18 @@
 #include "render/video.h"
 
 namespace hush {
+
+std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy, int agent) {
+  const PolicyRowFn rows = RowsOf(policy);
+  const OccupancyMeasure measure = ComputeOccupancy(problem.game, problem.analysis, rows);
+  const std::vector<std::vector<double>> local =
+      LocalOccupancies(problem.game, problem.analysis, rows, measure);
+  const int columns = problem.game.agent(agent).num_actions() + 1;
+  std::vector<double> cells(problem.cells.cell_count(), 0.0);
+  for (size_t k = 0; k < local[agent].size(); ++k) cells[k / columns] += local[agent][k];
+  return cells;
+}
+
 namespace {
 
 // The grid figure of a policy under a link of the sweep.
@@ -31,18 +43,6 @@ const SuccessEstimate& GridFigure(const PolicyFigures& figures, const Evaluation
 
 const PolicyFigures& FiguresOf(const SynthesisReport& report, size_t policy) {
   return policy == 0 ? report.baseline : *report.min_dependency_figures;
-}
-
-// Agent `agent`'s occupancy x(s^i) per cell: expected visits (and the end).
-std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy, int agent) {
-  const PolicyRowFn rows = RowsOf(policy);
-  const OccupancyMeasure measure = ComputeOccupancy(problem.game, problem.analysis, rows);
-  const std::vector<std::vector<double>> local =
-      LocalOccupancies(problem.game, problem.analysis, rows, measure);
-  const int columns = problem.game.agent(agent).num_actions() + 1;
-  std::vector<double> cells(problem.cells.cell_count(), 0.0);
-  for (size_t k = 0; k < local[agent].size(); ++k) cells[k / columns] += local[agent][k];
-  return cells;
 }
 
 std::string FileName(std::string text) {

@@ -50,6 +50,10 @@ struct RunPhysics {
   double total_seconds = 0.0;
 };
 
+// Robot `agent`'s occupancy x(s^i) per cell of the grid under `policy`:
+// expected visits (and the end), numbered as problem.cells.
+std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy, int agent);
+
 // heatmaps/, plots/, videos/, records/ and world.yaml; fills the file lists.
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,

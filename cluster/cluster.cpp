@@ -77,6 +77,12 @@ ClusterMessage Receive(Cluster& cluster, int tag, std::chrono::microseconds max_
   }
 }
 
+std::string Broadcast(Cluster& cluster, int tag, std::string bytes) {
+  if (cluster.rank() != 0) return Receive(cluster, tag).bytes;
+  for (int r = 1; r < cluster.size(); ++r) cluster.Send(r, tag, bytes);
+  return bytes;
+}
+
 std::vector<std::unique_ptr<Cluster>> InProcessCluster(int size) {
   if (size < 1) throw std::invalid_argument("a cluster needs at least one rank");
   auto mail = std::make_shared<Mailboxes>();
@@ -96,8 +102,11 @@ bool LaunchedByMpi() {
 std::unique_ptr<Cluster> ConnectMpi(int* argc, char*** argv) {
   std::string tried;
   for (const std::filesystem::path& candidate : ModuleCandidates()) {
-    // Global symbols: Open MPI's own plugins resolve libmpi's through them.
-    void* module = dlopen(candidate.c_str(), RTLD_NOW | RTLD_GLOBAL);
+    // RTLD_DEEPBIND: the module's MPI calls bind to its own libmpi, not to
+    // the MPI stubs of sequential MUMPS (MPI_Comm_rank answering 0,
+    // MPI_Finalize doing nothing) that Ipopt brings into the process first.
+    // RTLD_GLOBAL: Open MPI's plugins resolve libmpi's symbols through it.
+    void* module = dlopen(candidate.c_str(), RTLD_NOW | RTLD_GLOBAL | RTLD_DEEPBIND);
     if (module == nullptr) {
       tried += "\n  " + std::string(dlerror());
       continue;

@@ -45,6 +45,10 @@ class Cluster {
 ClusterMessage Receive(Cluster& cluster, int tag,
                        std::chrono::microseconds max_sleep = std::chrono::microseconds(2000));
 
+// Rank 0's `bytes` on every rank: rank 0 sends them to the others under
+// `tag`, which wait for them (with Receive). Call it on every rank.
+std::string Broadcast(Cluster& cluster, int tag, std::string bytes);
+
 // `size` ranks in this process that message each other through shared
 // mailboxes; element r is rank r.
 std::vector<std::unique_ptr<Cluster>> InProcessCluster(int size);

@@ -103,7 +103,7 @@ hush_test(work_queue_test SOURCES cluster/work_queue_test.cpp LIBS hush_cluster)
 # The MPI ranks for real, when MPI was found: mpirun -n 2 on this machine.
 if(HUSH_HAVE_MPI)
   add_executable(mpi_ranks cluster/mpi_ranks.cpp)
-  target_link_libraries(mpi_ranks PRIVATE hush_cluster)
+  target_link_libraries(mpi_ranks PRIVATE hush_cluster hush_api)
   add_dependencies(mpi_ranks hush_mpi)
   set_target_properties(mpi_ranks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)
   add_test(NAME MpiRanks.TwoRanksShareTheTasks

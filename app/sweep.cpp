@@ -1,0 +1,508 @@
+#include "app/sweep.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "app/errors.h"
+#include "app/output_directory.h"
+#include "app/progress.h"
+#include "app/sweep_job.h"
+#include "cluster/work_queue.h"
+#include "planning/execution.h"
+#include "render/plot.h"
+
+namespace hush {
+namespace {
+
+constexpr char kMarkerName[] = ".hush-sweep.json";
+constexpr int kStartTag = 8;  // rank 0's go (or stop) before any job
+
+// A job with what rank 0 knows of it before running.
+struct PlannedJob {
+  SweepJob job;
+  std::string key;
+  std::string id;
+  double estimate = 0.0;    // s
+  std::optional<Json> row;  // set when complete (earlier, or in this run)
+  std::optional<std::string> failure;
+  double seconds = 0.0;  // run time in this run
+  int rank = -1;
+};
+
+std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
+  std::vector<PlannedJob> planned;
+  std::map<std::filesystem::path, WorldSpec> worlds;  // each world file read once
+  for (const SweepJob& job : sweep.jobs) {
+    if (!worlds.contains(job.world)) worlds.emplace(job.world, LoadWorld(job.world));
+    if (job.policy != "baseline" && job.policy != "min_dependency" &&
+        !std::filesystem::is_regular_file(job.policy)) {
+      throw WorldError(sweep.source, job.line, "the policy file " + job.policy + " does not exist");
+    }
+    WorldSpec world = JobWorld(job);
+    const std::string key = JobKey(job, sweep.outputs);
+    planned.push_back({job, key, JobId(job, key), EstimatedSeconds(job, world), {}, {}, 0.0, -1});
+  }
+  return planned;
+}
+
+// Cores per rank on this machine, from the launcher's count of local ranks.
+int DefaultWorkers() {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int local = 1;
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"}) {
+    if (const char* value = std::getenv(name)) local = std::max(1, std::atoi(value));
+  }
+  return std::max(1, cores / local);
+}
+
+std::string Seconds(double seconds) {
+  char text[32];
+  if (seconds < 120) std::snprintf(text, sizeof text, "%.1f s", seconds);
+  else std::snprintf(text, sizeof text, "%.1f min", seconds / 60);
+  return text;
+}
+
+std::string Describe(const SweepJob& job) {
+  std::string text = job.world.stem().string() + " " + job.policy;
+  if (job.correlation_weight) text += " beta=" + std::to_string(*job.correlation_weight);
+  if (!job.comm.empty()) text += " comm=" + job.comm;
+  if (job.believed_end) text += " believed_end=" + std::string(SettingNameOf(kBelievedEndNames, *job.believed_end));
+  if (job.slip) text += " slip=" + std::to_string(*job.slip);
+  if (job.seed) text += " seed=" + std::to_string(*job.seed);
+  return text + " episodes=" + std::to_string(job.episodes);
+}
+
+void PrintDryRun(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
+                 const std::filesystem::path& out) {
+  double pending = 0.0;
+  std::size_t done = 0;
+  std::printf("%5s  %-32s %-7s %9s  %s\n", "job", "id", "state", "estimate", "parameters");
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    const PlannedJob& j = jobs[k];
+    std::printf("%5zu  %-32s %-7s %9s  %s\n", k, j.id.c_str(), j.row ? "done" : "to run",
+                Seconds(j.estimate).c_str(), Describe(j.job).c_str());
+    if (j.row) ++done;
+    else pending += j.estimate;
+  }
+  std::printf("sweep %s: %zu jobs, %zu done in %s, %zu to run, about %s on one core\n",
+              sweep.name.c_str(), jobs.size(), done, out.string().c_str(), jobs.size() - done,
+              Seconds(pending).c_str());
+}
+
+// ---- the results table ----------------------------------------------------
+
+std::string Cell(const Json& value, const char* format) {
+  if (value.is_null()) return "";
+  if (value.is_string()) return value.get<std::string>();
+  char text[48];
+  if (value.is_number_integer() || value.is_number_unsigned()) {
+    std::snprintf(text, sizeof text, "%lld", value.get<long long>());
+  } else {
+    std::snprintf(text, sizeof text, format, value.get<double>());
+  }
+  return text;
+}
+
+struct Column {
+  std::string name;
+  std::vector<std::string> path;  // into the row
+  const char* format = "%.6f";
+};
+
+std::vector<Column> Columns() {
+  std::vector<Column> columns = {{"world", {"world"}},
+                                 {"world_file", {"world_file"}},
+                                 {"policy", {"policy"}},
+                                 {"correlation_weight", {"correlation_weight"}, "%.6g"},
+                                 {"comm", {"comm"}},
+                                 {"believed_end", {"believed_end"}},
+                                 {"slip", {"slip"}, "%.6g"},
+                                 {"seed", {"seed"}},
+                                 {"episodes", {"episodes"}}};
+  for (const char* figure : {"success", "collision", "failure", "grid_success", "grid_collision"}) {
+    columns.push_back({figure, {figure, "rate"}});
+    columns.push_back({std::string(figure) + "_low", {figure, "low"}});
+    columns.push_back({std::string(figure) + "_high", {figure, "high"}});
+  }
+  for (const char* figure : {"separation", "water", "stuck", "timeout", "swap"}) {
+    columns.push_back({std::string(figure) + "_rate", {figure, "rate"}});
+  }
+  columns.push_back({"contacts_per_episode", {"contacts_per_episode"}});
+  columns.push_back({"closest_gap_median_m", {"closest_gap_median_m"}});
+  columns.push_back({"time_to_goal_s", {"time_to_goal_s"}, "%.4f"});
+  columns.push_back({"grid_steps", {"grid_steps"}, "%.4f"});
+  return columns;
+}
+
+const Json& At(const Json& row, const std::vector<std::string>& path) {
+  static const Json kNull;
+  const Json* node = &row;
+  for (const std::string& key : path) {
+    if (!node->is_object() || !node->contains(key)) return kNull;
+    node = &(*node)[key];
+  }
+  return *node;
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+// pgfplots: whitespace separates, so text fields lose theirs; empty is nan.
+std::string DatField(std::string text, bool numeric) {
+  if (text.empty()) return numeric ? "nan" : "-";
+  for (char& c : text) {
+    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+  }
+  return text;
+}
+
+// The table as CSV (`csv`) or pgfplots .dat; rows of completed jobs in order.
+std::string Table(const std::vector<PlannedJob>& jobs, bool csv) {
+  const std::vector<Column> columns = Columns();
+  std::string text = csv ? "job,id" : "job id";
+  for (const Column& c : columns) {
+    text += csv ? ',' : ' ';
+    text += c.name;
+  }
+  text += "\n";
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (!jobs[k].row) continue;
+    text += std::to_string(k);
+    text += csv ? ',' : ' ';
+    text += jobs[k].id;
+    for (const Column& c : columns) {
+      const Json& value = At(*jobs[k].row, c.path);
+      const std::string cell = Cell(value, c.format);
+      text += csv ? ',' : ' ';
+      text += csv ? CsvField(cell) : DatField(cell, !value.is_string());
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+// ---- the plots ------------------------------------------------------------
+
+// A number swept along the x axis of a plot, and the row fields that tell
+// its series apart.
+struct Axis {
+  std::string name;
+  std::string label;
+  std::optional<double> (*x)(const Json& row);
+  std::vector<std::string> series_by;
+};
+
+std::optional<double> BetaOf(const Json& row) {
+  if (!row["correlation_weight"].is_number()) return std::nullopt;
+  return row["correlation_weight"].get<double>();
+}
+
+// The paper's q, the probability that the link is down: full is 0, none 1.
+std::optional<double> QOf(const Json& row) {
+  const std::string comm = row["comm"].get<std::string>();
+  if (comm == "full") return 0.0;
+  if (comm == "none") return 1.0;
+  if (comm.starts_with("bernoulli:")) return std::stod(comm.substr(10));
+  return std::nullopt;
+}
+
+std::optional<double> SlipOf(const Json& row) { return row["slip"].get<double>(); }
+
+const std::vector<Axis>& Axes() {
+  static const std::vector<Axis> axes = {
+      {"beta", "correlation weight beta", BetaOf, {"comm", "believed_end", "slip", "episodes"}},
+      {"q", "q, probability that the link is down", QOf,
+       {"policy", "correlation_weight", "believed_end", "slip", "episodes"}},
+      {"slip", "slip probability", SlipOf,
+       {"policy", "correlation_weight", "comm", "believed_end", "episodes"}}};
+  return axes;
+}
+
+struct Pooled {
+  long long successes = 0;
+  long long episodes = 0;
+};
+
+// The label of a series: the fields of `axis.series_by` that differ among
+// the world's rows (the policy always).
+std::string SeriesLabel(const Axis& axis, const Json& row, const std::set<std::string>& varying) {
+  std::string label;
+  for (const std::string& field : axis.series_by) {
+    if (!varying.contains(field) && field != "policy") continue;
+    const std::string value = Cell(row[field], "%.6g");
+    if (value.empty()) continue;
+    label += (label.empty() ? "" : ", ") + (field == "policy" ? value : field + " " + value);
+  }
+  return label.empty() ? "all jobs" : label;
+}
+
+std::set<std::string> VaryingFields(const std::vector<const Json*>& rows) {
+  std::set<std::string> varying;
+  for (const char* field : {"policy", "correlation_weight", "comm", "believed_end", "slip",
+                            "episodes"}) {
+    std::set<std::string> values;
+    for (const Json* row : rows) values.insert((*row)[field].dump());
+    if (values.size() > 1) varying.insert(field);
+  }
+  return varying;
+}
+
+// The plot of `axis` for one world's rows, when some series has two x values.
+std::optional<PlotFigure> AxisPlot(const Axis& axis, const std::string& world,
+                                   const std::vector<const Json*>& rows) {
+  const std::set<std::string> varying = VaryingFields(rows);
+  std::map<std::string, std::map<double, Pooled>> series;  // label -> x -> pooled
+  for (const Json* row : rows) {
+    const std::optional<double> x = axis.x(*row);
+    if (!x) continue;
+    Pooled& p = series[SeriesLabel(axis, *row, varying)][*x];
+    p.successes += (*row)["success"]["count"].get<long long>();
+    p.episodes += (*row)["success"]["episodes"].get<long long>();
+  }
+  PlotPanel panel;
+  panel.title = world + ": physics success versus " + axis.name + " (seeds pooled)";
+  panel.x_label = axis.label;
+  panel.y_label = "success rate";
+  panel.y_min = 0.0;
+  panel.y_max = 1.0;
+  panel.legend = LegendPlace::kBottomLeft;
+  bool worth_plotting = false;
+  for (const auto& [label, points] : series) {
+    PlotSeries s;
+    s.label = label;
+    for (const auto& [x, p] : points) {
+      double low = 0.0, high = 0.0;
+      WilsonInterval(p.successes, p.episodes, low, high);
+      s.x.push_back(x);
+      s.y.push_back(static_cast<double>(p.successes) / static_cast<double>(p.episodes));
+      s.low.push_back(low);
+      s.high.push_back(high);
+    }
+    worth_plotting = worth_plotting || s.x.size() >= 2;
+    panel.series.push_back(std::move(s));
+  }
+  if (!worth_plotting) return std::nullopt;
+  PlotFigure figure;
+  figure.panels.push_back(std::move(panel));
+  return figure;
+}
+
+std::string FileStem(std::string text) {
+  for (char& c : text) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '_';
+  }
+  return text;
+}
+
+// The plots of every world; their file names.
+std::vector<std::string> WritePlots(const OutputDirectory& output,
+                                    const std::vector<PlannedJob>& jobs) {
+  std::map<std::string, std::vector<const Json*>> by_world;  // world file -> rows
+  for (const PlannedJob& j : jobs) {
+    if (j.row) by_world[(*j.row)["world_file"].get<std::string>()].push_back(&*j.row);
+  }
+  std::vector<std::string> files;
+  for (const auto& [file, rows] : by_world) {
+    const std::string world = (*rows.front())["world"].get<std::string>();
+    for (const Axis& axis : Axes()) {
+      const std::optional<PlotFigure> figure = AxisPlot(axis, world, rows);
+      if (!figure) continue;
+      const std::string name = "success_vs_" + axis.name + "_" +
+                               FileStem(std::filesystem::path(file).stem().string()) + ".png";
+      WritePlot(output.path() / name, *figure);
+      files.push_back(name);
+    }
+  }
+  return files;
+}
+
+// ---- results/ --------------------------------------------------------------
+
+std::string SummaryText(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
+                        const std::vector<std::string>& plots) {
+  std::size_t complete = 0;
+  std::string failures;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (jobs[k].row) ++complete;
+    if (jobs[k].failure) {
+      failures += "- job " + std::to_string(k) + " (" + Describe(jobs[k].job) +
+                  "): " + *jobs[k].failure + "\n";
+    }
+  }
+  std::string text = "# hush sweep " + sweep.name + "\n\n";
+  if (!sweep.description.empty()) text += sweep.description + "\n\n";
+  text += std::to_string(complete) + " of " + std::to_string(jobs.size()) +
+          " jobs complete; one row each in results.csv and results.dat.\n";
+  if (!failures.empty()) text += "\n## Failed jobs (run the sweep again to retry)\n\n" + failures;
+  if (!plots.empty()) {
+    text += "\n## Plots\n\n";
+    for (const std::string& p : plots) text += "- " + p + "\n";
+  }
+  return text;
+}
+
+Json TimingsJson(const std::vector<PlannedJob>& jobs, double total_seconds, int ranks,
+                 int workers) {
+  Json rows = Json::array();
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (jobs[k].rank < 0) continue;  // not run in this run
+    rows.push_back({{"job", k},
+                    {"id", jobs[k].id},
+                    {"rank", jobs[k].rank},
+                    {"seconds", jobs[k].seconds},
+                    {"estimate_seconds", jobs[k].estimate}});
+  }
+  return {{"ranks", ranks},
+          {"workers_per_rank", workers},
+          {"wall_seconds", total_seconds},
+          {"jobs", rows}};
+}
+
+void WriteResults(const std::filesystem::path& dir, const SweepSpec& sweep,
+                  const std::vector<PlannedJob>& jobs, const Json& timings) {
+  OutputDirectory output(dir / "results", {"sweep", false});
+  output.Write("results.csv", Table(jobs, true));
+  output.Write("results.dat", Table(jobs, false));
+  const std::vector<std::string> plots = WritePlots(output, jobs);
+  output.Write("summary.md", SummaryText(sweep, jobs, plots));
+  output.Write("timings.json", timings.dump(2) + "\n");
+  std::ifstream in(sweep.source, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  output.Write("sweep.yaml", text.str());
+  output.Commit();
+}
+
+// ---- running ---------------------------------------------------------------
+
+std::string MarkerText(const SweepSpec& sweep) {
+  return Json{{"format", "hush-sweep/1"},
+              {"sweep", sweep.name},
+              {"file", sweep.source.string()}}
+             .dump(2) +
+         "\n";
+}
+
+// Rank 0: the jobs not complete, the costliest first.
+std::vector<std::size_t> Pending(const std::vector<PlannedJob>& jobs) {
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (!jobs[k].row) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return jobs[a].estimate > jobs[b].estimate;
+  });
+  return order;
+}
+
+// Runs `order` over the cluster; on rank 0 fills the jobs' rows and failures.
+void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
+                std::vector<PlannedJob>& jobs, const std::filesystem::path& dir,
+                const SweepSpec& sweep, int workers, bool quiet) {
+  const int job_threads = std::max(1, DefaultWorkers() / workers);
+  auto run = [&](std::size_t task) {
+    const auto start = std::chrono::steady_clock::now();
+    const PlannedJob& j = jobs.at(task);
+    Json row = RunJob(j.job, sweep.outputs, j.key, dir / "jobs" / j.id, job_threads);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return Json{{"seconds", seconds}, {"row", std::move(row)}}.dump();
+  };
+  std::optional<Progress> bar;
+  if (cluster.rank() == 0) bar.emplace("sweep jobs", static_cast<long long>(order.size()), quiet);
+  WorkQueueOptions queue;
+  queue.workers = workers;
+  queue.on_result = [&](const TaskResult& result, std::size_t finished) {
+    PlannedJob& j = jobs[result.task];
+    j.rank = result.rank;
+    if (result.ok) {
+      const Json payload = Json::parse(result.payload);
+      j.row = payload["row"];
+      j.seconds = payload["seconds"].get<double>();
+    } else {
+      j.failure = result.payload;
+      spdlog::error("job {} ({}) failed on rank {}: {}", result.task, Describe(j.job), result.rank,
+                    result.payload);
+    }
+    bar->Update(static_cast<long long>(finished));
+  };
+  RunTasks(cluster, order, run, queue);
+  if (bar) bar->Finish();
+}
+
+}  // namespace
+
+std::filesystem::path DefaultSweepOut(const SweepSpec& sweep) {
+  return std::filesystem::path("runs") / ("sweep-" + FileStem(sweep.name));
+}
+
+int RunSweep(const SweepOptions& options, Cluster& cluster) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  const SweepSpec sweep = LoadSweep(options.sweep);
+  const bool root = cluster.rank() == 0;
+  if (root) {
+    for (const std::string& warning : sweep.warnings) spdlog::warn("{}", warning);
+  }
+  std::vector<PlannedJob> jobs = Plan(sweep);
+  const std::filesystem::path out = options.out.value_or(DefaultSweepOut(sweep));
+  const std::filesystem::path dir = std::filesystem::absolute(out).lexically_normal();
+  const int workers = options.threads > 0 ? options.threads : DefaultWorkers();
+  if (options.dry_run) {
+    if (!root) return kExitDone;
+    for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
+    PrintDryRun(sweep, jobs, out);
+    return kExitDone;
+  }
+  std::vector<std::size_t> order;
+  if (root) {
+    // The other ranks start only once --out is known to be good.
+    try {
+      PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep),
+                        {"jobs"});
+    } catch (...) {
+      Broadcast(cluster, kStartTag, "stop");
+      throw;
+    }
+    Broadcast(cluster, kStartTag, "go");
+    for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
+    order = Pending(jobs);
+    spdlog::info("sweep {}: {} jobs, {} complete from an earlier run, {} to run on {} ({} "
+                 "worker{} per rank)",
+                 sweep.name, jobs.size(), jobs.size() - order.size(), order.size(),
+                 cluster.Description(), workers, workers == 1 ? "" : "s");
+  } else if (Broadcast(cluster, kStartTag, "") != "go") {
+    return kExitBadInput;  // rank 0 says why
+  }
+  // The jobs' own messages would drown the sweep's: warnings and errors only.
+  const spdlog::level::level_enum level = spdlog::get_level();
+  spdlog::set_level(std::max(level, spdlog::level::warn));
+  RunPending(cluster, order, jobs, dir, sweep, workers, options.quiet);
+  spdlog::set_level(level);
+  if (!root) return kExitDone;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WriteResults(dir, sweep, jobs, TimingsJson(jobs, seconds, cluster.size(), workers));
+  const auto failed = std::count_if(jobs.begin(), jobs.end(),
+                                    [](const PlannedJob& j) { return j.failure.has_value(); });
+  std::printf("sweep %s: %zu jobs complete, %td failed; table %s\n", sweep.name.c_str(),
+              jobs.size() - static_cast<std::size_t>(failed), failed,
+              (out / "results" / "results.csv").string().c_str());
+  return failed == 0 ? kExitDone : kExitRunFailed;
+}
+
+}  // namespace hush

@@ -1,0 +1,172 @@
+#include "app/sweep_job.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "api/hush.h"
+#include "app/evaluate.h"
+#include "app/output_directory.h"
+#include "abstraction/world_settings.h"
+#include "app/run_page.h"
+#include "render/heatmap.h"
+#include "render/scene.h"
+#include "render/video.h"
+
+namespace hush {
+namespace {
+
+Json FractionJson(const Fraction& f) {
+  return {{"count", f.count}, {"episodes", f.episodes}, {"rate", f.value}, {"low", f.low},
+          {"high", f.high}};
+}
+
+double Slip(const WorldSpec& world) {
+  return world.continuous ? world.continuous->abstraction.slip : world.grid.slip;
+}
+
+// The job's parameters as run (the world's own where the job sets none).
+Json ParametersJson(const SweepJob& job, const WorldSpec& world, const WorldStatistics& s) {
+  Json row;
+  row["world"] = world.name;
+  row["world_file"] = job.world.string();
+  row["policy"] = job.policy;
+  row["correlation_weight"] =
+      job.policy == "min_dependency" ? Json(world.synthesis.correlation_weight) : Json(nullptr);
+  row["comm"] = s.comm.text;
+  row["believed_end"] = SettingNameOf(kBelievedEndNames, world.evaluation.believed_end);
+  row["slip"] = Slip(world);
+  row["seed"] = s.seed;
+  row["episodes"] = s.episodes;
+  return row;
+}
+
+Json RowJson(const SweepJob& job, const WorldSpec& world, const WorldStatistics& s) {
+  Json row = ParametersJson(job, world, s);
+  for (const auto& [name, metric] :
+       {std::pair{"success", "success"}, {"grid_success", "success.grid"},
+        {"collision", "collision_rate"}, {"grid_collision", "collision_rate.grid"},
+        {"failure", "failure_rate"}, {"separation", "separation_rate"}, {"water", "water_rate"},
+        {"stuck", "stuck_rate"}, {"timeout", "timeout_rate"}, {"swap", "swap_rate"}}) {
+    row[name] = FractionJson(FigureOf(s, metric));
+  }
+  row["contacts_per_episode"] = s.physics.contacts_per_episode;
+  const double gap = s.physics.closest_gap.median;
+  row["closest_gap_median_m"] = std::isfinite(gap) ? Json(gap) : Json(nullptr);
+  row["time_to_goal_s"] = s.physics.mean_time_to_goal;
+  row["grid_steps"] = s.grid.mean_steps;
+  return row;
+}
+
+// Renderers share one process-wide offscreen context setup: one job renders
+// at a time.
+std::mutex& RenderMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// Every robot's grid occupancy under the job's policy, and episode 0 in the
+// physics under the job's link as a video and its last frame.
+void WriteMedia(const OutputDirectory& output, const WorldSpec& world, const WorldStatistics& s) {
+  const GridAbstraction& problem = *s.planning;
+  const SceneSpec scene = MakeScene(problem.physics);
+  std::lock_guard lock(RenderMutex());
+  for (int i = 0; i < problem.game.num_agents(); ++i) {
+    HeatmapOptions options;
+    options.robot = i;
+    options.title = s.policy + ", " + problem.physics.physics.robots[i].name +
+                    ": occupancy x(s) on the grid";
+    WriteOccupancyHeatmap(output.path() / ("heatmap_robot" + std::to_string(i + 1) + ".png"),
+                          scene, CellOccupancy(problem, s.joint_policy, i), options);
+  }
+  const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
+                        problem.analysis, s.joint_policy);
+  ClosedLoopOptions options;
+  options.max_epochs = s.max_epochs;
+  options.epoch_duration = problem.physics.epoch;
+  options.seed = s.seed;
+  options.believed_end = ToBelievedEnd(world.evaluation.believed_end);
+  EpisodeRecord record;
+  const ClosedLoopEpisode episode = loop.RunEpisode(s.comm.link, options, 0, &record);
+  FrameOptions frame;
+  frame.width = 960;
+  frame.height = 540;
+  SceneRenderer renderer(scene, frame);
+  const Caption caption{world.name, s.policy, s.comm.text, ToString(episode.outcome)};
+  WriteEpisodeVideo(output.path() / "video.mp4", renderer, {{&record, caption}}, {});
+  WriteFramePng(output.path() / "video.png", renderer, record, record.frame_count - 1, caption);
+}
+
+std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+std::string JobId(const SweepJob& job, const std::string& key) {
+  std::string stem = job.world.stem().string();
+  for (char& c : stem) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
+  }
+  return stem + "-" + Fnv1aHex(key).substr(0, 12);
+}
+
+Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
+            const std::filesystem::path& dir, int threads) {
+  OutputDirectory output(dir, {"sweep", false});
+  const WorldSpec world = JobWorld(job);
+  EvaluationRequest request;
+  request.policy = job.policy;
+  request.comm = job.comm;
+  request.episodes = job.episodes;
+  request.seed = job.seed;
+  request.threads = threads;
+  request.calibrate = job.calibrate;
+  request.max_epochs = job.max_epochs;
+  const WorldStatistics stats = EvaluateWorld(world, request);
+  Json row = RowJson(job, world, stats);
+  row["key"] = key;
+  output.Write("report.json", EvaluationReport(world, stats, request, {}).dump(2) + "\n");
+  output.Write("summary.md", EvaluationSummary(stats, {}));
+  WritePolicyCsv(stats.joint_policy, output.path() / "policy.csv");
+  if (outputs == SweepOutputs::kFull) WriteMedia(output, world, stats);
+  output.Write("result.json", row.dump(2) + "\n");
+  output.Commit();
+  return row;
+}
+
+std::optional<Json> CompletedRow(const std::filesystem::path& dir, const std::string& key) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(dir / "result.json", error)) return std::nullopt;
+  Json row = Json::parse(ReadText(dir / "result.json"), nullptr, false);
+  if (row.is_discarded() || !row.is_object() || row.value("key", "") != key) return std::nullopt;
+  return row;
+}
+
+double EstimatedSeconds(const SweepJob& job, const WorldSpec& world) {
+  const ContinuousSpec form = ContinuousForm(world);
+  const double cells = world.continuous
+                           ? static_cast<double>(form.abstraction.rows) * form.abstraction.cols
+                           : static_cast<double>(world.grid.rows) * world.grid.cols;
+  const double agents = static_cast<double>(form.physics.robots.size());
+  const double joint = std::pow(cells, agents) * std::pow(5.0, agents);  // states x actions
+  double synthesis = 2e-8 * joint;
+  if (job.policy == "min_dependency") {
+    const double starts = world.synthesis.multistart ? 3.0 + world.synthesis.starts : 1.0;
+    synthesis *= starts * world.synthesis.iterations;
+  }
+  const int epochs = job.max_epochs.value_or(world.evaluation.max_steps);
+  const double physics = 1e-5 * static_cast<double>(job.episodes) * agents *
+                         std::min(epochs, 40) * form.physics.rate;
+  const double calibration =
+      job.calibrate ? 2e-4 * static_cast<double>(*job.calibrate) * cells * 5.0 : 0.0;
+  return synthesis + physics + calibration;
+}
+
+}  // namespace hush
