@@ -55,6 +55,8 @@ add_subdirectory(abstraction)
 add_subdirectory(api)
 add_subdirectory(render)
 add_subdirectory(app)
+# cmake --install: the libraries, headers, package config, hush and the worlds
+include(cmake/HushInstall.cmake)
 
 enable_testing()
 add_subdirectory(tests)

@@ -21,7 +21,7 @@ add_library(hush_planning
   internal/transient_chain.cpp
   internal/parallel.cpp
 )
-target_include_directories(hush_planning PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hush_planning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # Lets min/max and selects in the numeric kernels vectorize; hush never reads
 # floating-point exception flags. (Not -ffast-math: results stay IEEE exact.)
 target_compile_options(hush_planning PRIVATE -fno-trapping-math)
