@@ -97,3 +97,19 @@ endif()
 hush_test(expectation_test SOURCES api/expectation_test.cpp LIBS hush_api)
 hush_test(collision_statistics_test SOURCES api/collision_statistics_test.cpp LIBS hush_api
           GROUP physics "PaperTwoAgent.*")
+
+# The installed package (cmake/HushInstall.cmake) as a user builds against it:
+# tests/package_test.cmake installs this build tree into a fresh prefix and
+# builds and runs tests/consumer/ there. Not in sanitizer or fuzzer builds,
+# whose libraries need their instrumentation flags in the consumer's link.
+if(NOT HUSH_SANITIZE AND NOT HUSH_FUZZ)
+  add_test(NAME package.InstallBuildAndRunTheConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                   "-DGENERATOR=${CMAKE_GENERATOR}" -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                   "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+  set_tests_properties(package.InstallBuildAndRunTheConsumer PROPERTIES LABELS package TIMEOUT 1200)
+endif()

@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.22)
+project(collision_check LANGUAGES CXX)
+
+find_package(hush 0.1 REQUIRED)
+
+add_executable(collision_check collision_check.cpp)
+target_link_libraries(collision_check PRIVATE hush::hush)
