@@ -97,6 +97,8 @@ endif()
 hush_test(expectation_test SOURCES api/expectation_test.cpp LIBS hush_api)
 hush_test(collision_statistics_test SOURCES api/collision_statistics_test.cpp LIBS hush_api
           GROUP physics "PaperTwoAgent.*")
+# docs/api.md shows tests/consumer/ verbatim and every metric.
+hush_test(api_doc_test SOURCES docs/api_doc_test.cpp LIBS hush_api)
 
 # The installed package (cmake/HushInstall.cmake) as a user builds against it:
 # tests/package_test.cmake installs this build tree into a fresh prefix and
