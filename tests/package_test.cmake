@@ -74,6 +74,7 @@ endfunction()
 
 # Every installed header in one translation unit, compiled with hush::hush's
 # include directories only: a header that includes one not installed fails.
+# Not as system headers (NO_SYSTEM_FROM_IMPORTED), so warnings in them fail too.
 file(GLOB_RECURSE headers RELATIVE ${prefix}/include/hush ${prefix}/include/hush/*.h)
 list(LENGTH headers header_count)
 set(headers_dir ${WORK_DIR}/headers-source)
@@ -88,6 +89,7 @@ project(all_headers LANGUAGES CXX)
 find_package(hush 0.1 REQUIRED)
 add_library(all_headers OBJECT all_headers.cpp)
 target_link_libraries(all_headers PRIVATE hush::hush)
+set_target_properties(all_headers PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
 ]])
 build_against_prefix(headers ${headers_dir})
 message(STATUS "${header_count} installed headers compile through hush::hush")
