@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <type_traits>
 #include <memory>
 #include <mutex>
+#include <type_traits>
 
 #include "app/errors.h"
 #include "app/output_directory.h"

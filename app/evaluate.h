@@ -10,8 +10,8 @@
 
 #include "api/hush.h"
 #include "app/report.h"
-#include "cluster/cluster.h"
 #include "app/settings.h"
+#include "cluster/cluster.h"
 
 namespace hush {
 

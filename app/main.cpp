@@ -251,9 +251,10 @@ CLI::App* AddSweep(CLI::App& app, hush::SweepOptions& sweep) {
                       "runs/sweep-<name>); run the same command again to resume");
   command->add_flag("--dry-run", sweep.dry_run,
                     "list the jobs, which are complete, and their estimated cost; run nothing");
-  command->add_option("--threads", sweep.threads,
-                      "worker threads of each process, one job each (0: the cores of the "
-                      "machine shared by its ranks)")
+  command
+      ->add_option("--threads", sweep.threads,
+                   "worker threads of each process, one job each (0: the cores of the "
+                   "machine shared by its ranks)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   command->add_flag("--quiet", sweep.quiet, "no progress bar on stderr");
   command->add_flag("--force", sweep.force, kForceHelp);

@@ -67,8 +67,10 @@ int DefaultWorkers() {
 
 std::string Seconds(double seconds) {
   char text[32];
-  if (seconds < 120) std::snprintf(text, sizeof text, "%.1f s", seconds);
-  else std::snprintf(text, sizeof text, "%.1f min", seconds / 60);
+  if (seconds < 120)
+    std::snprintf(text, sizeof text, "%.1f s", seconds);
+  else
+    std::snprintf(text, sizeof text, "%.1f min", seconds / 60);
   return text;
 }
 
@@ -76,7 +78,8 @@ std::string Describe(const SweepJob& job) {
   std::string text = job.world.stem().string() + " " + job.policy;
   if (job.correlation_weight) text += " beta=" + std::to_string(*job.correlation_weight);
   if (!job.comm.empty()) text += " comm=" + job.comm;
-  if (job.believed_end) text += " believed_end=" + std::string(SettingNameOf(kBelievedEndNames, *job.believed_end));
+  if (job.believed_end)
+    text += " believed_end=" + std::string(SettingNameOf(kBelievedEndNames, *job.believed_end));
   if (job.slip) text += " slip=" + std::to_string(*job.slip);
   if (job.seed) text += " seed=" + std::to_string(*job.seed);
   return text + " episodes=" + std::to_string(job.episodes);
@@ -91,8 +94,10 @@ void PrintDryRun(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
     const PlannedJob& j = jobs[k];
     std::printf("%5zu  %-32s %-7s %9s  %s\n", k, j.id.c_str(), j.row ? "done" : "to run",
                 Seconds(j.estimate).c_str(), Describe(j.job).c_str());
-    if (j.row) ++done;
-    else pending += j.estimate;
+    if (j.row)
+      ++done;
+    else
+      pending += j.estimate;
   }
   std::printf("sweep %s: %zu jobs, %zu done in %s, %zu to run, about %s on one core\n",
               sweep.name.c_str(), jobs.size(), done, out.string().c_str(), jobs.size() - done,
@@ -120,15 +125,12 @@ struct Column {
 };
 
 std::vector<Column> Columns() {
-  std::vector<Column> columns = {{"world", {"world"}},
-                                 {"world_file", {"world_file"}},
-                                 {"policy", {"policy"}},
-                                 {"correlation_weight", {"correlation_weight"}, "%.6g"},
-                                 {"comm", {"comm"}},
-                                 {"believed_end", {"believed_end"}},
-                                 {"slip", {"slip"}, "%.6g"},
-                                 {"seed", {"seed"}},
-                                 {"episodes", {"episodes"}}};
+  std::vector<Column> columns = {
+      {"world", {"world"}},       {"world_file", {"world_file"}},
+      {"policy", {"policy"}},     {"correlation_weight", {"correlation_weight"}, "%.6g"},
+      {"comm", {"comm"}},         {"believed_end", {"believed_end"}},
+      {"slip", {"slip"}, "%.6g"}, {"seed", {"seed"}},
+      {"episodes", {"episodes"}}};
   for (const char* figure : {"success", "collision", "failure", "grid_success", "grid_collision"}) {
     columns.push_back({figure, {figure, "rate"}});
     columns.push_back({std::string(figure) + "_low", {figure, "low"}});
@@ -225,9 +227,13 @@ std::optional<double> SlipOf(const Json& row) { return row["slip"].get<double>()
 const std::vector<Axis>& Axes() {
   static const std::vector<Axis> axes = {
       {"beta", "correlation weight beta", BetaOf, {"comm", "believed_end", "slip", "episodes"}},
-      {"q", "q, probability that the link is down", QOf,
+      {"q",
+       "q, probability that the link is down",
+       QOf,
        {"policy", "correlation_weight", "believed_end", "slip", "episodes"}},
-      {"slip", "slip probability", SlipOf,
+      {"slip",
+       "slip probability",
+       SlipOf,
        {"policy", "correlation_weight", "comm", "believed_end", "episodes"}}};
   return axes;
 }
@@ -252,8 +258,8 @@ std::string SeriesLabel(const Axis& axis, const Json& row, const std::set<std::s
 
 std::set<std::string> VaryingFields(const std::vector<const Json*>& rows) {
   std::set<std::string> varying;
-  for (const char* field : {"policy", "correlation_weight", "comm", "believed_end", "slip",
-                            "episodes"}) {
+  for (const char* field :
+       {"policy", "correlation_weight", "comm", "believed_end", "slip", "episodes"}) {
     std::set<std::string> values;
     for (const Json* row : rows) values.insert((*row)[field].dump());
     if (values.size() > 1) varying.insert(field);
@@ -390,9 +396,7 @@ void WriteResults(const std::filesystem::path& dir, const SweepSpec& sweep,
 // ---- running ---------------------------------------------------------------
 
 std::string MarkerText(const SweepSpec& sweep) {
-  return Json{{"format", "hush-sweep/1"},
-              {"sweep", sweep.name},
-              {"file", sweep.source.string()}}
+  return Json{{"format", "hush-sweep/1"}, {"sweep", sweep.name}, {"file", sweep.source.string()}}
              .dump(2) +
          "\n";
 }
@@ -472,8 +476,7 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
   if (root) {
     // The other ranks start only once --out is known to be good.
     try {
-      PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep),
-                        {"jobs"});
+      PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep), {"jobs"});
     } catch (...) {
       Broadcast(cluster, kStartTag, "stop");
       throw;
@@ -481,10 +484,11 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
     Broadcast(cluster, kStartTag, "go");
     for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
     order = Pending(jobs);
-    spdlog::info("sweep {}: {} jobs, {} complete from an earlier run, {} to run on {} ({} "
-                 "worker{} per rank)",
-                 sweep.name, jobs.size(), jobs.size() - order.size(), order.size(),
-                 cluster.Description(), workers, workers == 1 ? "" : "s");
+    spdlog::info(
+        "sweep {}: {} jobs, {} complete from an earlier run, {} to run on {} ({} "
+        "worker{} per rank)",
+        sweep.name, jobs.size(), jobs.size() - order.size(), order.size(), cluster.Description(),
+        workers, workers == 1 ? "" : "s");
   } else if (Broadcast(cluster, kStartTag, "") != "go") {
     return kExitBadInput;  // rank 0 says why
   }

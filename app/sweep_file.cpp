@@ -17,8 +17,8 @@ constexpr char kKind[] = "sweep file";
 
 // The keys a job may set, in `vary`, in `jobs` items and at the top level
 // (there as every job's default).
-const std::set<std::string> kVaryKeys = {"policy",   "correlation_weight", "comm", "believed_end",
-                                         "slip",     "seed",               "episodes"};
+const std::set<std::string> kVaryKeys = {
+    "policy", "correlation_weight", "comm", "believed_end", "slip", "seed", "episodes"};
 const std::set<std::string> kJobOnlyKeys = {"world", "max_epochs", "calibrate"};
 
 std::string Number(double value) {
@@ -35,8 +35,8 @@ class SweepParser : public YamlReader {
 
   SweepSpec Parse(std::string_view text) {
     const YamlNode root = ReadYamlDocument(text, file_, kKind);
-    std::set<std::string> top = {"name", "description", "worlds", "vary", "jobs", "outputs",
-                                 "max_epochs", "calibrate"};
+    std::set<std::string> top = {"name", "description", "worlds",     "vary",
+                                 "jobs", "outputs",     "max_epochs", "calibrate"};
     top.insert(kVaryKeys.begin(), kVaryKeys.end());
     ExpectMap(root, "the sweep", top);
     SweepSpec sweep;
@@ -54,7 +54,8 @@ class SweepParser : public YamlReader {
       }
     }
     defaults.line = 1;
-    if (auto* v = root.Find("worlds")) ExpandWorlds(*v, root.Find("vary"), defaults, sweep);
+    if (auto* v = root.Find("worlds"))
+      ExpandWorlds(*v, root.Find("vary"), defaults, sweep);
     else if (auto* key = root.FindKey("vary")) {
       Fail(*key, "`vary` varies the jobs of `worlds`, but the sweep has no `worlds`");
     }
@@ -81,7 +82,9 @@ class SweepParser : public YamlReader {
       try {
         ParseComm(job.comm);
       } catch (const std::invalid_argument& error) {
-        Fail(node, what + ": " + error.what());
+        std::string_view why = error.what();
+        if (why.starts_with("--comm ")) why.remove_prefix(7);  // the flag's name is not ours
+        Fail(node, what + ": " + std::string(why));
       }
     } else if (key == "believed_end") {
       job.believed_end = OneOf(node, what, kBelievedEndNames);
@@ -175,8 +178,9 @@ class SweepParser : public YamlReader {
   void Add(SweepJob job, SweepSpec& sweep) {
     if (job.policy != "min_dependency" && job.correlation_weight) {
       job.correlation_weight.reset();
-      Warn(sweep, "correlation_weight applies to min_dependency only: the other policies run "
-                  "once per remaining setting");
+      Warn(sweep,
+           "correlation_weight applies to min_dependency only: the other policies run "
+           "once per remaining setting");
     }
     const std::string key = JobKeyWithoutWorldBytes(job);
     if (!keys_.insert(key).second) {
@@ -267,8 +271,8 @@ WorldSpec JobWorld(const SweepJob& job) {
 }
 
 std::string JobKey(const SweepJob& job, SweepOutputs outputs) {
-  return SweepParser::JobKeyWithoutWorldBytes(job) + ";world_fnv1a=" +
-         Fnv1aHex(ReadBytes(job.world)) +
+  return SweepParser::JobKeyWithoutWorldBytes(job) +
+         ";world_fnv1a=" + Fnv1aHex(ReadBytes(job.world)) +
          ";outputs=" + std::string(SettingNameOf(kSweepOutputNames, outputs)) +
          ";hush=" HUSH_VERSION;
 }

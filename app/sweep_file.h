@@ -35,18 +35,18 @@ inline constexpr std::array<SettingName<SweepOutputs>, 2> kSweepOutputNames{
 
 // One job; unset parameters are the world's own.
 struct SweepJob {
-  std::filesystem::path world;         // resolved against the sweep file's directory
-  std::string policy;                  // baseline | min_dependency | a policy CSV (resolved)
+  std::filesystem::path world;               // resolved against the sweep file's directory
+  std::string policy;                        // baseline | min_dependency | a policy CSV (resolved)
   std::optional<double> correlation_weight;  // beta (min_dependency only; unset for the others)
   std::string comm;                          // a --comm text (api/hush.h); empty: the world's
   std::optional<BelievedEndSetting> believed_end;
-  std::optional<double> slip;           // the world's slip (grid.slip, or abstraction.slip
-                                        // and the physics' slip_probability)
-  std::optional<std::uint64_t> seed;    // evaluation seed
-  long long episodes = 1000;            // physics episodes, and as many on the grid
+  std::optional<double> slip;         // the world's slip (grid.slip, or abstraction.slip
+                                      // and the physics' slip_probability)
+  std::optional<std::uint64_t> seed;  // evaluation seed
+  long long episodes = 1000;          // physics episodes, and as many on the grid
   std::optional<int> max_epochs;
-  std::optional<int> calibrate;         // trials per (cell, action), as --calibrate
-  int line = 0;                         // where the job comes from in the sweep file
+  std::optional<int> calibrate;  // trials per (cell, action), as --calibrate
+  int line = 0;                  // where the job comes from in the sweep file
 };
 
 struct SweepSpec {

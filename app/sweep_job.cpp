@@ -7,10 +7,10 @@
 #include <mutex>
 #include <sstream>
 
+#include "abstraction/world_settings.h"
 #include "api/hush.h"
 #include "app/evaluate.h"
 #include "app/output_directory.h"
-#include "abstraction/world_settings.h"
 #include "app/run_page.h"
 #include "render/heatmap.h"
 #include "render/scene.h"
@@ -20,7 +20,10 @@ namespace hush {
 namespace {
 
 Json FractionJson(const Fraction& f) {
-  return {{"count", f.count}, {"episodes", f.episodes}, {"rate", f.value}, {"low", f.low},
+  return {{"count", f.count},
+          {"episodes", f.episodes},
+          {"rate", f.value},
+          {"low", f.low},
           {"high", f.high}};
 }
 
@@ -46,11 +49,16 @@ Json ParametersJson(const SweepJob& job, const WorldSpec& world, const WorldStat
 
 Json RowJson(const SweepJob& job, const WorldSpec& world, const WorldStatistics& s) {
   Json row = ParametersJson(job, world, s);
-  for (const auto& [name, metric] :
-       {std::pair{"success", "success"}, {"grid_success", "success.grid"},
-        {"collision", "collision_rate"}, {"grid_collision", "collision_rate.grid"},
-        {"failure", "failure_rate"}, {"separation", "separation_rate"}, {"water", "water_rate"},
-        {"stuck", "stuck_rate"}, {"timeout", "timeout_rate"}, {"swap", "swap_rate"}}) {
+  for (const auto& [name, metric] : {std::pair{"success", "success"},
+                                     {"grid_success", "success.grid"},
+                                     {"collision", "collision_rate"},
+                                     {"grid_collision", "collision_rate.grid"},
+                                     {"failure", "failure_rate"},
+                                     {"separation", "separation_rate"},
+                                     {"water", "water_rate"},
+                                     {"stuck", "stuck_rate"},
+                                     {"timeout", "timeout_rate"},
+                                     {"swap", "swap_rate"}}) {
     row[name] = FractionJson(FigureOf(s, metric));
   }
   row["contacts_per_episode"] = s.physics.contacts_per_episode;
@@ -77,10 +85,10 @@ void WriteMedia(const OutputDirectory& output, const WorldSpec& world, const Wor
   for (int i = 0; i < problem.game.num_agents(); ++i) {
     HeatmapOptions options;
     options.robot = i;
-    options.title = s.policy + ", " + problem.physics.physics.robots[i].name +
-                    ": occupancy x(s) on the grid";
-    WriteOccupancyHeatmap(output.path() / ("heatmap_robot" + std::to_string(i + 1) + ".png"),
-                          scene, CellOccupancy(problem, s.joint_policy, i), options);
+    options.title =
+        s.policy + ", " + problem.physics.physics.robots[i].name + ": occupancy x(s) on the grid";
+    WriteOccupancyHeatmap(output.path() / ("heatmap_robot" + std::to_string(i + 1) + ".png"), scene,
+                          CellOccupancy(problem, s.joint_policy, i), options);
   }
   const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
                         problem.analysis, s.joint_policy);
@@ -162,7 +170,7 @@ double EstimatedSeconds(const SweepJob& job, const WorldSpec& world) {
     synthesis *= starts * world.synthesis.iterations;
   }
   const int epochs = job.max_epochs.value_or(world.evaluation.max_steps);
-  const double physics = 1e-5 * static_cast<double>(job.episodes) * agents *
+  const double physics = 3.5e-7 * static_cast<double>(job.episodes) * agents *
                          std::min(epochs, 40) * form.physics.rate;
   const double calibration =
       job.calibrate ? 2e-4 * static_cast<double>(*job.calibrate) * cells * 5.0 : 0.0;

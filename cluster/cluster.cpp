@@ -63,7 +63,7 @@ std::vector<std::filesystem::path> ModuleCandidates() {
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
   if (error) return {kMpiModuleName};  // the loader's search path
   const std::filesystem::path dir = exe.parent_path();
-  return {dir / kMpiModuleName, dir.parent_path() / "lib" / "hush" / kMpiModuleName};
+  return {dir / kMpiModuleName, dir.parent_path() / HUSH_MPI_MODULE_DIR / kMpiModuleName};
 }
 
 }  // namespace

@@ -59,8 +59,8 @@ bool LaunchedByMpi();
 
 // The MPI ranks of this launch (MPI_Init_thread with MPI_THREAD_MULTIPLE),
 // from libhush_mpi.so: $HUSH_MPI_MODULE when set, else the module beside
-// the executable or in ../lib/hush/. Throws std::runtime_error saying what
-// is missing. Destroying it finalizes MPI. Call once, from the main thread.
+// the executable (the build tree) or in ../<libdir>/hush/ (installed). Throws std::runtime_error
+// saying what is missing. Destroying it finalizes MPI. Call once, from the main thread.
 std::unique_ptr<Cluster> ConnectMpi(int* argc, char*** argv);
 
 // The entry point libhush_mpi.so exports (C linkage, resolved by dlsym).

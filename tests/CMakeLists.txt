@@ -89,6 +89,8 @@ hush_test(errors_test SOURCES app/errors_test.cpp LIBS hush_app)
 hush_test(abstract_test SOURCES app/abstract_test.cpp LIBS hush_app CLI)
 hush_test(evaluate_test SOURCES app/evaluate_test.cpp LIBS hush_app CLI)
 hush_test(run_test SOURCES app/run_test.cpp LIBS hush_app CLI)
+hush_test(sweep_file_test SOURCES app/sweep_file_test.cpp LIBS hush_app)
+hush_test(sweep_test SOURCES app/sweep_test.cpp LIBS hush_app CLI)
 
 if(HUSH_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)
@@ -110,4 +112,24 @@ if(HUSH_HAVE_MPI)
            COMMAND ${MPIEXEC_EXECUTABLE} ${HUSH_MPIEXEC_FLAGS} -n 2 $<TARGET_FILE:mpi_ranks> 2)
   set_tests_properties(MpiRanks.TwoRanksShareTheTasks PROPERTIES LABELS "quick;mpi" TIMEOUT 120
                        ENVIRONMENT "${HUSH_MPI_ENVIRONMENT}")
+  target_compile_definitions(sweep_test PRIVATE HUSH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
+# docs/api.md shows tests/consumer/ verbatim and every metric.
+hush_test(api_doc_test SOURCES docs/api_doc_test.cpp LIBS hush_api)
+
+# The installed package (cmake/HushInstall.cmake) as a user builds against it:
+# tests/package_test.cmake installs this build tree into a fresh prefix and
+# builds and runs tests/consumer/ there. Not in sanitizer or fuzzer builds,
+# whose libraries need their instrumentation flags in the consumer's link.
+if(NOT HUSH_SANITIZE AND NOT HUSH_FUZZ)
+  add_test(NAME package.InstallBuildAndRunTheConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                   "-DGENERATOR=${CMAKE_GENERATOR}" -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                   "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+  set_tests_properties(package.InstallBuildAndRunTheConsumer PROPERTIES LABELS package TIMEOUT 1200)
 endif()

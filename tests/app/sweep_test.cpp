@@ -1,0 +1,241 @@
+// `hush sweep` as a user runs it: the table, resumption after a kill or a
+// lost job, the same table whatever the threads and MPI ranks, dry runs,
+// failed jobs, and bad input that writes nothing.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "tests/fixture.h"
+
+namespace hush {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout then stderr
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Runs `prefix hush sweep arguments` in `dir`.
+Result Sweep(const testing::TempDir& dir, const std::string& arguments,
+             const std::string& prefix = "") {
+  const fs::path out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
+  const std::string command = "cd " + dir.path().string() + " && " + prefix + " " + HUSH_BINARY +
+                              " sweep " + arguments + " > " + out.string() + " 2> " + err.string();
+  Result r;
+  const int status = std::system(command.c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = ReadFile(out) + ReadFile(err);
+  return r;
+}
+
+// A sweep of four small jobs on a copy of paper_two_agent.
+class SweepCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    fs::copy_file(testing::WorldPath("paper_two_agent"), dir_.path() / "world.yaml");
+    dir_.Write("small.yaml",
+               "name: small\n"
+               "worlds: [world.yaml]\n"
+               "vary:\n"
+               "  policy: [baseline, min_dependency]\n"
+               "  comm: [none, \"bernoulli:0.5\"]\n"
+               "episodes: 40\n");
+  }
+  fs::path Out(const std::string& name) const { return dir_.path() / name; }
+  std::string Table(const std::string& out, const char* file = "results.csv") const {
+    return ReadFile(Out(out) / "results" / file);
+  }
+  testing::TempDir dir_;
+};
+
+int Lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST_F(SweepCommand, WritesOneRowPerJobAndACompleteDirectoryEach) {
+  const Result r = Sweep(dir_, "small.yaml --out a --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string table = Table("a");
+  EXPECT_EQ(Lines(table), 5) << table;  // header and 4 jobs
+  EXPECT_TRUE(table.starts_with("job,id,world,world_file,policy,"));
+  EXPECT_NE(table.find(",baseline,,none,"), std::string::npos) << table;
+  EXPECT_NE(table.find(",min_dependency,0.4,bernoulli:0.5,"), std::string::npos) << table;
+  EXPECT_EQ(Lines(Table("a", "results.dat")), 5);
+  int jobs = 0;
+  for (const auto& entry : fs::directory_iterator(Out("a") / "jobs")) {
+    ++jobs;
+    for (const char* file : {"report.json", "summary.md", "policy.csv", "result.json"}) {
+      EXPECT_TRUE(fs::exists(entry.path() / file)) << entry.path() << " " << file;
+    }
+  }
+  EXPECT_EQ(jobs, 4);
+  // q = 1 (none) and 0.5 for each policy: a plot of success against q.
+  EXPECT_TRUE(fs::exists(Out("a") / "results" / "success_vs_q_world.png"));
+  EXPECT_TRUE(fs::exists(Out("a") / "results" / "success_vs_q_world.dat"));
+}
+
+TEST_F(SweepCommand, TheTableDoesNotDependOnTheThreads) {
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out one --threads 1 --quiet").code, 0);
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out two --threads 2 --quiet").code, 0);
+  EXPECT_EQ(Table("one"), Table("two"));
+  EXPECT_EQ(Table("one", "results.dat"), Table("two", "results.dat"));
+}
+
+TEST_F(SweepCommand, ARerunSkipsCompleteJobsAndRedoesLostOnes) {
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out a --quiet").code, 0);
+  const std::string before = Table("a");
+  fs::path lost;
+  for (const auto& entry : fs::directory_iterator(Out("a") / "jobs")) lost = entry.path();
+  fs::remove_all(lost);
+  // What a killed run leaves: a staging directory whose writer is gone.
+  fs::create_directories(lost.string() + ".partial-999999");
+  std::ofstream(lost.string() + ".partial-999999/.hush-staging");
+  const Result r = Sweep(dir_, "small.yaml --out a");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("3 complete from an earlier run, 1 to run"), std::string::npos) << r.out;
+  EXPECT_EQ(Table("a"), before);
+  EXPECT_TRUE(fs::exists(lost / "result.json"));
+  EXPECT_FALSE(fs::exists(lost.string() + ".partial-999999"));
+}
+
+TEST_F(SweepCommand, AKilledSweepResumesToTheSameTable) {
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out whole --threads 1 --quiet").code, 0);
+  // Kill a run with SIGTERM as soon as its first job is complete.
+  const std::string hush = std::string(HUSH_BINARY);
+  const std::string script =
+      "cd " + dir_.path().string() + " && (" + hush +
+      " sweep small.yaml --out cut --threads 1 --quiet 2>/dev/null & pid=$!; "
+      "until [ -n \"$(ls cut/jobs 2>/dev/null | grep -v partial)\" ]; do sleep 0.02; done; "
+      "kill -TERM $pid; wait $pid; echo $? > killed.txt)";
+  std::system(script.c_str());
+  const std::string killed = ReadFile(dir_.path() / "killed.txt");
+  // Either the signal ended it (143) or it had just finished (0).
+  EXPECT_TRUE(killed == "143\n" || killed == "0\n") << killed;
+  for (const auto& entry : fs::directory_iterator(Out("cut") / "jobs")) {
+    EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << entry.path();
+    EXPECT_TRUE(fs::exists(entry.path() / "result.json")) << entry.path();
+  }
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out cut --threads 1 --quiet").code, 0);
+  EXPECT_EQ(Table("cut"), Table("whole"));
+}
+
+TEST_F(SweepCommand, ADryRunListsTheJobsAndWritesNothing) {
+  const Result r = Sweep(dir_, "small.yaml --out a --dry-run");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("4 jobs, 0 done"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("to run"), std::string::npos);
+  EXPECT_FALSE(fs::exists(Out("a")));
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out a --quiet").code, 0);
+  EXPECT_NE(Sweep(dir_, "small.yaml --out a --dry-run").out.find("4 jobs, 4 done"),
+            std::string::npos);
+}
+
+TEST_F(SweepCommand, AFailedJobIsReportedTheOthersKeptAndARerunRetriesIt) {
+  dir_.Write("bad_policy.csv", "state,action,probability\n0,0,2\n");
+  dir_.Write("mixed.yaml",
+             "worlds: [world.yaml]\n"
+             "vary: {policy: [baseline, bad_policy.csv]}\n"
+             "episodes: 30\n");
+  const Result r = Sweep(dir_, "mixed.yaml --out m --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("job 1"), std::string::npos) << r.out;
+  EXPECT_EQ(Lines(Table("m")), 2);  // header and the baseline
+  EXPECT_NE(ReadFile(Out("m") / "results" / "summary.md").find("Failed jobs"), std::string::npos);
+  const Result again = Sweep(dir_, "mixed.yaml --out m");
+  EXPECT_EQ(again.code, 1);
+  EXPECT_NE(again.out.find("1 complete from an earlier run, 1 to run"), std::string::npos)
+      << again.out;
+}
+
+TEST_F(SweepCommand, BadInputExitsWith2AndWritesNothing) {
+  dir_.Write("typo.yaml", "worlds: [world.yaml]\nvary:\n  sead: [1]\n");
+  Result r = Sweep(dir_, "typo.yaml --out a");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("typo.yaml:3:3: unknown key `sead`"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(Out("a")));
+  dir_.Write("missing.yaml", "worlds: [nowhere.yaml]\n");
+  r = Sweep(dir_, "missing.yaml --out a");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("nowhere.yaml"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(Out("a")));
+  // A directory of someone else's files is not a sweep's.
+  fs::create_directories(Out("theirs"));
+  std::ofstream(Out("theirs") / "notes.txt") << "mine\n";
+  r = Sweep(dir_, "small.yaml --out theirs");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("holds files hush did not write"), std::string::npos) << r.out;
+  EXPECT_EQ(ReadFile(Out("theirs") / "notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(Out("theirs") / "jobs"));
+}
+
+TEST_F(SweepCommand, FullOutputsAddHeatmapsAndAVideo) {
+  dir_.Write("full.yaml", "worlds: [world.yaml]\nepisodes: 20\noutputs: full\ncomm: none\n");
+  ASSERT_EQ(Sweep(dir_, "full.yaml --out f --quiet").code, 0);
+  int jobs = 0;
+  for (const auto& entry : fs::directory_iterator(Out("f") / "jobs")) {
+    ++jobs;
+    for (const char* file :
+         {"heatmap_robot1.png", "heatmap_robot2.png", "video.mp4", "video.png"}) {
+      EXPECT_GT(fs::file_size(entry.path() / file), 1000u) << file;
+    }
+  }
+  EXPECT_EQ(jobs, 1);
+}
+
+#ifdef HUSH_MPIEXEC
+// mpirun as the tests launch it (tests/CMakeLists.txt): root allowed, no
+// single-copy shared memory, oversubscribed.
+std::string Mpirun(int ranks) {
+  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+         "OMPI_MCA_btl_vader_single_copy_mechanism=none " HUSH_MPIEXEC " --oversubscribe -n " +
+         std::to_string(ranks);
+}
+
+TEST_F(SweepCommand, OneAndTwoMpiRanksGiveTheTableOfOneProcess) {
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out local --quiet").code, 0);
+  const Result one = Sweep(dir_, "small.yaml --out rank1 --quiet --threads 1", Mpirun(1));
+  ASSERT_EQ(one.code, 0) << one.out;
+  const Result two = Sweep(dir_, "small.yaml --out rank2 --quiet --threads 1", Mpirun(2));
+  ASSERT_EQ(two.code, 0) << two.out;
+  EXPECT_EQ(Table("rank1"), Table("local"));
+  EXPECT_EQ(Table("rank2"), Table("local"));
+  EXPECT_EQ(Table("rank2", "results.dat"), Table("local", "results.dat"));
+  const nlohmann::json timings =
+      nlohmann::json::parse(ReadFile(Out("rank2") / "results" / "timings.json"));
+  EXPECT_EQ(timings["ranks"], 2);
+  // Rank 0 alone prints the sweep's lines.
+  EXPECT_EQ(two.out.find("jobs complete"), two.out.rfind("jobs complete")) << two.out;
+}
+
+TEST_F(SweepCommand, EvaluateOverTwoRanksGivesTheReportOfOneProcess) {
+  const std::string args =
+      " evaluate world.yaml --policy baseline --comm bernoulli:0.5 "
+      "--episodes 101 --quiet --out ";
+  const std::string hush = std::string(HUSH_BINARY);
+  const std::string cd = "cd " + dir_.path().string() + " && ";
+  ASSERT_EQ(std::system((cd + hush + args + "e1 > /dev/null 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system((cd + Mpirun(2) + " " + hush + args + "e2 > mpi.txt 2>&1").c_str()), 0)
+      << ReadFile(dir_.path() / "mpi.txt");
+  EXPECT_EQ(ReadFile(Out("e1") / "report.json"), ReadFile(Out("e2") / "report.json"));
+  const std::string printed = ReadFile(dir_.path() / "mpi.txt");
+  EXPECT_EQ(printed.find("101 episodes"), printed.rfind("101 episodes")) << printed;
+}
+#endif
+
+}  // namespace
+}  // namespace hush
