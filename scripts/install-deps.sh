@@ -13,6 +13,7 @@ packages=(
   libopencv-contrib-dev fonts-dejavu-core    # render/: cv::freetype text with DejaVu Sans
   libplplot-dev plplot-driver-cairo          # render/: plots as PNG (PLplot's pngcairo device)
   libavformat-dev libavcodec-dev libavutil-dev  # render/: MP4 index moved to the front
+  openmpi-bin libopenmpi-dev  # hush sweep / evaluate over MPI ranks (libhush_mpi.so, mpirun tests)
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
 )
 
