@@ -28,6 +28,13 @@ std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& 
   return cells;
 }
 
+std::string FileName(std::string text) {
+  for (char& c : text) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return text;
+}
+
 namespace {
 
 // The grid figure of a policy under a link of the sweep.
@@ -43,13 +50,6 @@ const SuccessEstimate& GridFigure(const PolicyFigures& figures, const Evaluation
 
 const PolicyFigures& FiguresOf(const SynthesisReport& report, size_t policy) {
   return policy == 0 ? report.baseline : *report.min_dependency_figures;
-}
-
-std::string FileName(std::string text) {
-  for (char& c : text) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return text;
 }
 
 void WriteHeatmaps(const OutputDirectory& output, const GridAbstraction& problem,

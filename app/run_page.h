@@ -54,6 +54,9 @@ struct RunPhysics {
 // expected visits (and the end), numbered as problem.cells.
 std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy, int agent);
 
+// `text` as a file name: every character but letters and digits made '_'.
+std::string FileName(std::string text);
+
 // heatmaps/, plots/, videos/, records/ and world.yaml; fills the file lists.
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include "app/errors.h"
 #include "app/output_directory.h"
 #include "app/progress.h"
+#include "app/run_page.h"
 #include "app/sweep_job.h"
 #include "cluster/work_queue.h"
 #include "planning/execution.h"
@@ -243,6 +245,13 @@ struct Pooled {
   long long episodes = 0;
 };
 
+// The paper's names of the two policies; a policy file by its name.
+std::string PolicyName(const std::string& policy) {
+  if (policy == "baseline") return "pi_base";
+  if (policy == "min_dependency") return "pi_MD";
+  return std::filesystem::path(policy).filename().string();
+}
+
 // The label of a series: the fields of `axis.series_by` that differ among
 // the world's rows (the policy always).
 std::string SeriesLabel(const Axis& axis, const Json& row, const std::set<std::string>& varying) {
@@ -251,7 +260,11 @@ std::string SeriesLabel(const Axis& axis, const Json& row, const std::set<std::s
     if (!varying.contains(field) && field != "policy") continue;
     const std::string value = Cell(row[field], "%.6g");
     if (value.empty()) continue;
-    label += (label.empty() ? "" : ", ") + (field == "policy" ? value : field + " " + value);
+    label += label.empty() ? "" : ", ";
+    if (field == "policy")
+      label += PolicyName(value);
+    else
+      label += (field == "correlation_weight" ? std::string("beta") : field) + " " + value;
   }
   return label.empty() ? "all jobs" : label;
 }
@@ -267,51 +280,107 @@ std::set<std::string> VaryingFields(const std::vector<const Json*>& rows) {
   return varying;
 }
 
+using PooledSeries = std::map<std::string, std::map<double, Pooled>>;  // label -> x -> pooled
+
+void Pool(const Json& row, Pooled& p) {
+  p.successes += row["success"]["count"].get<long long>();
+  p.episodes += row["success"]["episodes"].get<long long>();
+}
+
+PlotSeries SeriesOf(const std::string& label, const std::map<double, Pooled>& points) {
+  PlotSeries s;
+  s.label = label;
+  for (const auto& [x, p] : points) {
+    double low = 0.0, high = 0.0;
+    WilsonInterval(p.successes, p.episodes, low, high);
+    s.x.push_back(x);
+    s.y.push_back(static_cast<double>(p.successes) / static_cast<double>(p.episodes));
+    s.low.push_back(low);
+    s.high.push_back(high);
+  }
+  return s;
+}
+
+// Where the legend goes: the corner of the panel (y from 0 to 1) that no
+// series passes through, sampled along its lines; when every corner is
+// crossed, beside the axes.
+void PlaceLegend(PlotPanel& panel) {
+  double x_min = 1e300, x_max = -1e300;
+  for (const PlotSeries& s : panel.series) {
+    for (double x : s.x) x_min = std::min(x_min, x), x_max = std::max(x_max, x);
+  }
+  const double width = std::max(x_max - x_min, 1e-12);
+  const std::array<LegendPlace, 4> corners = {LegendPlace::kBottomRight, LegendPlace::kBottomLeft,
+                                              LegendPlace::kTopRight, LegendPlace::kTopLeft};
+  std::array<int, 4> crowd{};
+  // The legend's box, in axis fractions: half the width, ~7% of the height per entry.
+  const double high = std::min(0.9, 0.075 * static_cast<double>(panel.series.size() + 1));
+  for (const PlotSeries& s : panel.series) {
+    for (std::size_t k = 0; k + 1 < s.x.size(); ++k) {
+      for (int step = 0; step <= 20; ++step) {
+        const double t = step / 20.0;
+        const double u = ((1 - t) * s.x[k] + t * s.x[k + 1] - x_min) / width;
+        const double v = (1 - t) * s.y[k] + t * s.y[k + 1];
+        const bool left = u<0.55, right = u> 0.45, low = v<high, top = v> 1 - high;
+        crowd[0] += right && low;
+        crowd[1] += left && low;
+        crowd[2] += right && top;
+        crowd[3] += left && top;
+      }
+    }
+  }
+  const std::size_t best = std::min_element(crowd.begin(), crowd.end()) - crowd.begin();
+  panel.legend = corners[best];
+  if (crowd[best] > 0) panel.legend = LegendPlace::kRight;
+}
+
 // The plot of `axis` for one world's rows, when some series has two x values.
+// Against beta, the policies without one (the baseline) are dashed lines
+// across the range, in the colour of the pi_MD line of the same setting.
 std::optional<PlotFigure> AxisPlot(const Axis& axis, const std::string& world,
                                    const std::vector<const Json*>& rows) {
   const std::set<std::string> varying = VaryingFields(rows);
-  std::map<std::string, std::map<double, Pooled>> series;  // label -> x -> pooled
+  PooledSeries series, flat;  // flat: rows without x on the beta axis
   for (const Json* row : rows) {
-    const std::optional<double> x = axis.x(*row);
-    if (!x) continue;
-    Pooled& p = series[SeriesLabel(axis, *row, varying)][*x];
-    p.successes += (*row)["success"]["count"].get<long long>();
-    p.episodes += (*row)["success"]["episodes"].get<long long>();
+    const std::string label = SeriesLabel(axis, *row, varying);
+    if (const std::optional<double> x = axis.x(*row)) {
+      Pool(*row, series[axis.name == "beta" ? "pi_MD, " + label : label][*x]);
+    } else if (axis.name == "beta") {
+      Pool(*row, flat[PolicyName((*row)["policy"].get<std::string>()) + ", " + label][0.0]);
+    }
   }
   PlotPanel panel;
-  panel.title = world + ": physics success versus " + axis.name + " (seeds pooled)";
+  panel.title = world + ": success versus " + axis.name;
   panel.x_label = axis.label;
-  panel.y_label = "success rate";
+  panel.y_label = "physics success rate (seeds pooled)";
   panel.y_min = 0.0;
   panel.y_max = 1.0;
-  panel.legend = LegendPlace::kBottomLeft;
   bool worth_plotting = false;
+  double x_min = 1e300, x_max = -1e300;
+  std::map<std::string, int> colours;
   for (const auto& [label, points] : series) {
-    PlotSeries s;
-    s.label = label;
-    for (const auto& [x, p] : points) {
-      double low = 0.0, high = 0.0;
-      WilsonInterval(p.successes, p.episodes, low, high);
-      s.x.push_back(x);
-      s.y.push_back(static_cast<double>(p.successes) / static_cast<double>(p.episodes));
-      s.low.push_back(low);
-      s.high.push_back(high);
-    }
-    worth_plotting = worth_plotting || s.x.size() >= 2;
-    panel.series.push_back(std::move(s));
+    panel.series.push_back(SeriesOf(label, points));
+    panel.series.back().colour = colours[label] = static_cast<int>(colours.size() % 10);
+    worth_plotting = worth_plotting || points.size() >= 2;
+    x_min = std::min(x_min, points.begin()->first);
+    x_max = std::max(x_max, points.rbegin()->first);
   }
   if (!worth_plotting) return std::nullopt;
+  for (const auto& [label, points] : flat) {
+    PlotSeries s = SeriesOf(label, points);
+    s.x = {x_min, x_max};
+    s.y.push_back(s.y[0]), s.low.push_back(s.low[0]), s.high.push_back(s.high[0]);
+    s.style = LineStyle::kDashed;
+    s.markers = false;
+    const std::string setting = "pi_MD" + label.substr(label.find(", "));
+    if (colours.contains(setting)) s.colour = colours[setting];
+    panel.series.push_back(std::move(s));
+  }
+  PlaceLegend(panel);
   PlotFigure figure;
+  if (panel.legend == LegendPlace::kRight) figure.width = 1400;  // the axes keep their width
   figure.panels.push_back(std::move(panel));
   return figure;
-}
-
-std::string FileStem(std::string text) {
-  for (char& c : text) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '_';
-  }
-  return text;
 }
 
 // The plots of every world; their file names.
@@ -328,7 +397,7 @@ std::vector<std::string> WritePlots(const OutputDirectory& output,
       const std::optional<PlotFigure> figure = AxisPlot(axis, world, rows);
       if (!figure) continue;
       const std::string name = "success_vs_" + axis.name + "_" +
-                               FileStem(std::filesystem::path(file).stem().string()) + ".png";
+                               FileName(std::filesystem::path(file).stem().string()) + ".png";
       WritePlot(output.path() / name, *figure);
       files.push_back(name);
     }
@@ -451,7 +520,7 @@ void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
 }  // namespace
 
 std::filesystem::path DefaultSweepOut(const SweepSpec& sweep) {
-  return std::filesystem::path("runs") / ("sweep-" + FileStem(sweep.name));
+  return std::filesystem::path("runs") / ("sweep-" + FileName(sweep.name));
 }
 
 int RunSweep(const SweepOptions& options, Cluster& cluster) {

@@ -184,7 +184,7 @@ class SweepParser : public YamlReader {
     }
     const std::string key = JobKeyWithoutWorldBytes(job);
     if (!keys_.insert(key).second) {
-      Warn(sweep, "jobs equal to an earlier one are run once (first: line " +
+      Warn(sweep, "jobs equal to an earlier one are run once (the first such comes from line " +
                       std::to_string(job.line) + ")");
       return;
     }

@@ -118,11 +118,7 @@ std::string ReadText(const std::filesystem::path& path) {
 }  // namespace
 
 std::string JobId(const SweepJob& job, const std::string& key) {
-  std::string stem = job.world.stem().string();
-  for (char& c : stem) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
-  }
-  return stem + "-" + Fnv1aHex(key).substr(0, 12);
+  return FileName(job.world.stem().string()) + "-" + Fnv1aHex(key).substr(0, 12);
 }
 
 Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,

@@ -160,6 +160,8 @@ PLINT LegendPosition(LegendPlace place) {
       return inside | PL_POSITION_BOTTOM | PL_POSITION_RIGHT;
     case LegendPlace::kBottomLeft:
       return inside | PL_POSITION_BOTTOM | PL_POSITION_LEFT;
+    case LegendPlace::kRight:
+      return PL_POSITION_VIEWPORT | PL_POSITION_OUTSIDE | PL_POSITION_RIGHT;
     default:
       break;
   }
@@ -213,7 +215,7 @@ void DrawPanel(const PlotPanel& panel) {
   const Range x = AxisRange(panel.series, true, panel.x_min, panel.x_max);
   const Range y = AxisRange(panel.series, false, panel.y_min, panel.y_max);
   pladv(0);
-  plvpor(0.1, 0.96, 0.15, 0.89);
+  plvpor(0.1, panel.legend == LegendPlace::kRight ? 0.6 : 0.96, 0.15, 0.89);
   plwind(x.min, x.max, y.min, y.max);
   // Grid first, so the data lies over it; then bands, lines, frame, labels.
   plcol0(kGridColour);

@@ -29,7 +29,8 @@ struct PlotSeries {
   bool markers = true;  // a dot at every point
 };
 
-enum class LegendPlace { kTopRight, kTopLeft, kBottomRight, kBottomLeft, kNone };
+// kRight: beside the axes, which then end at 60% of the panel's width.
+enum class LegendPlace { kTopRight, kTopLeft, kBottomRight, kBottomLeft, kRight, kNone };
 
 struct PlotPanel {
   std::string title{};
