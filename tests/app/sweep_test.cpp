@@ -197,6 +197,18 @@ TEST_F(SweepCommand, FullOutputsAddHeatmapsAndAVideo) {
   EXPECT_EQ(jobs, 1);
 }
 
+// MPI comes in only under mpirun, from libhush_mpi.so: the binary itself
+// needs no MPI library, so it runs where none is installed.
+TEST(SweepBinary, LinksNoMpiLibrary) {
+  testing::TempDir dir;
+  const fs::path libraries = dir.path() / "ldd.txt";
+  ASSERT_EQ(std::system(("ldd " + std::string(HUSH_BINARY) + " > " + libraries.string()).c_str()),
+            0);
+  const std::string text = ReadFile(libraries);
+  EXPECT_NE(text.find("libc.so"), std::string::npos) << text;  // ldd did list them
+  EXPECT_EQ(text.find("libmpi"), std::string::npos) << text;
+}
+
 #ifdef HUSH_MPIEXEC
 // mpirun as the tests launch it (tests/CMakeLists.txt): root allowed, no
 // single-copy shared memory, oversubscribed.
@@ -220,6 +232,18 @@ TEST_F(SweepCommand, OneAndTwoMpiRanksGiveTheTableOfOneProcess) {
   EXPECT_EQ(timings["ranks"], 2);
   // Rank 0 alone prints the sweep's lines.
   EXPECT_EQ(two.out.find("jobs complete"), two.out.rfind("jobs complete")) << two.out;
+}
+
+TEST_F(SweepCommand, OtherCommandsRefuseSeveralRanksOnce) {
+  const std::string cd = "cd " + dir_.path().string() + " && ";
+  const int status = std::system((cd + Mpirun(2) + " " + HUSH_BINARY +
+                                  " abstract world.yaml > refused.txt 2>&1")
+                                     .c_str());
+  EXPECT_NE(status, 0);
+  const std::string printed = ReadFile(dir_.path() / "refused.txt");
+  const std::string message = "only `hush sweep` and `hush evaluate` share their work";
+  EXPECT_NE(printed.find(message), std::string::npos) << printed;
+  EXPECT_EQ(printed.find(message), printed.rfind(message)) << printed;
 }
 
 TEST_F(SweepCommand, EvaluateOverTwoRanksGivesTheReportOfOneProcess) {
