@@ -45,12 +45,14 @@ std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
   std::vector<PlannedJob> planned;
   std::map<std::filesystem::path, WorldSpec> worlds;  // each world file read once
   for (const SweepJob& job : sweep.jobs) {
-    if (!worlds.contains(job.world)) worlds.emplace(job.world, LoadWorld(job.world));
+    auto it = worlds.find(job.world);
+    if (it == worlds.end()) it = worlds.emplace(job.world, LoadWorld(job.world)).first;
     if (job.policy != "baseline" && job.policy != "min_dependency" &&
         !std::filesystem::is_regular_file(job.policy)) {
       throw WorldError(sweep.source, job.line, "the policy file " + job.policy + " does not exist");
     }
-    WorldSpec world = JobWorld(job);
+    WorldSpec world = it->second;
+    ApplyJob(job, world);
     const std::string key = JobKey(job, sweep.outputs);
     planned.push_back({job, key, JobId(job, key), EstimatedSeconds(job, world), {}, {}, 0.0, -1});
   }
@@ -76,13 +78,19 @@ std::string Seconds(double seconds) {
   return text;
 }
 
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 std::string Describe(const SweepJob& job) {
   std::string text = job.world.stem().string() + " " + job.policy;
-  if (job.correlation_weight) text += " beta=" + std::to_string(*job.correlation_weight);
+  if (job.correlation_weight) text += " beta=" + Number(*job.correlation_weight);
   if (!job.comm.empty()) text += " comm=" + job.comm;
   if (job.believed_end)
     text += " believed_end=" + std::string(SettingNameOf(kBelievedEndNames, *job.believed_end));
-  if (job.slip) text += " slip=" + std::to_string(*job.slip);
+  if (job.slip) text += " slip=" + Number(*job.slip);
   if (job.seed) text += " seed=" + std::to_string(*job.seed);
   return text + " episodes=" + std::to_string(job.episodes);
 }
@@ -112,7 +120,9 @@ std::string Cell(const Json& value, const char* format) {
   if (value.is_null()) return "";
   if (value.is_string()) return value.get<std::string>();
   char text[48];
-  if (value.is_number_integer() || value.is_number_unsigned()) {
+  if (value.is_number_unsigned()) {
+    std::snprintf(text, sizeof text, "%llu", value.get<unsigned long long>());
+  } else if (value.is_number_integer()) {
     std::snprintf(text, sizeof text, "%lld", value.get<long long>());
   } else {
     std::snprintf(text, sizeof text, format, value.get<double>());
@@ -244,13 +254,6 @@ struct Pooled {
   long long successes = 0;
   long long episodes = 0;
 };
-
-// The paper's names of the two policies; a policy file by its name.
-std::string PolicyName(const std::string& policy) {
-  if (policy == "baseline") return "pi_base";
-  if (policy == "min_dependency") return "pi_MD";
-  return std::filesystem::path(policy).filename().string();
-}
 
 // The label of a series: the fields of `axis.series_by` that differ among
 // the world's rows (the policy always).

@@ -18,7 +18,7 @@ constexpr char kKind[] = "sweep file";
 // The keys a job may set, in `vary`, in `jobs` items and at the top level
 // (there as every job's default).
 const std::set<std::string> kVaryKeys = {
-    "policy", "correlation_weight", "comm", "believed_end", "slip", "seed", "episodes"};
+    "policy", "correlation_weight", "comm", "q", "believed_end", "slip", "seed", "episodes"};
 const std::set<std::string> kJobOnlyKeys = {"world", "max_epochs", "calibrate"};
 
 std::string Number(double value) {
@@ -86,6 +86,8 @@ class SweepParser : public YamlReader {
         if (why.starts_with("--comm ")) why.remove_prefix(7);  // the flag's name is not ours
         Fail(node, what + ": " + std::string(why));
       }
+    } else if (key == "q") {
+      job.comm = "bernoulli:" + Number(Probability(node, what));
     } else if (key == "believed_end") {
       job.believed_end = OneOf(node, what, kBelievedEndNames);
     } else if (key == "slip") {
@@ -127,6 +129,9 @@ class SweepParser : public YamlReader {
     std::vector<std::pair<std::string, std::vector<const YamlNode*>>> axes;
     if (vary) {
       ExpectMap(*vary, "vary", kVaryKeys);
+      if (vary->Find("comm") && vary->Find("q")) {
+        Fail(*vary->FindKey("q"), "vary sets both `comm` and `q` (q is the link bernoulli:Q)");
+      }
       std::size_t product = 1;
       for (size_t k = 0; k < vary->items.size(); k += 2) {
         const std::string& key = vary->items[k].scalar;
@@ -257,6 +262,11 @@ SweepSpec LoadSweep(const std::filesystem::path& path) {
 
 WorldSpec JobWorld(const SweepJob& job) {
   WorldSpec world = LoadWorld(job.world);
+  ApplyJob(job, world);
+  return world;
+}
+
+void ApplyJob(const SweepJob& job, WorldSpec& world) {
   if (job.correlation_weight) world.synthesis.correlation_weight = *job.correlation_weight;
   if (job.believed_end) world.evaluation.believed_end = *job.believed_end;
   if (job.slip) {
@@ -267,7 +277,6 @@ WorldSpec JobWorld(const SweepJob& job) {
       world.grid.slip = *job.slip;
     }
   }
-  return world;
 }
 
 std::string JobKey(const SweepJob& job, SweepOutputs outputs) {

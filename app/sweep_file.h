@@ -7,7 +7,7 @@
 //   vary:                                       # the cross product, per world
 //     policy: [baseline, min_dependency]
 //     correlation_weight: [0.1, 0.4]
-//     comm: [none, bernoulli:0.5, full]
+//     comm: [none, bernoulli:0.5, full]          # or q: [0, 0.5, 1]
 //     seed: [1, 2]
 //   jobs:                                       # explicit jobs, besides
 //     - {world: ../worlds/lake_bridge.yaml, comm: los}
@@ -71,6 +71,8 @@ SweepSpec ParseSweep(std::string_view text, const std::filesystem::path& name);
 // The world of `job` loaded and edited as the job says (correlation weight,
 // slip, believed end). Throws WorldError for a bad world file.
 WorldSpec JobWorld(const SweepJob& job);
+// The same edits on a loaded world.
+void ApplyJob(const SweepJob& job, WorldSpec& world);
 
 // The job's parameters as one canonical line "key=value;..." (the world by
 // its path and the FNV-1a hash of its bytes, so an edited world is another

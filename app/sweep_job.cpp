@@ -85,8 +85,8 @@ void WriteMedia(const OutputDirectory& output, const WorldSpec& world, const Wor
   for (int i = 0; i < problem.game.num_agents(); ++i) {
     HeatmapOptions options;
     options.robot = i;
-    options.title =
-        s.policy + ", " + problem.physics.physics.robots[i].name + ": occupancy x(s) on the grid";
+    options.title = PolicyName(s.policy) + ", " + problem.physics.physics.robots[i].name +
+                    ": occupancy x(s) on the grid";
     WriteOccupancyHeatmap(output.path() / ("heatmap_robot" + std::to_string(i + 1) + ".png"), scene,
                           CellOccupancy(problem, s.joint_policy, i), options);
   }
@@ -103,7 +103,7 @@ void WriteMedia(const OutputDirectory& output, const WorldSpec& world, const Wor
   frame.width = 960;
   frame.height = 540;
   SceneRenderer renderer(scene, frame);
-  const Caption caption{world.name, s.policy, s.comm.text, ToString(episode.outcome)};
+  const Caption caption{world.name, PolicyName(s.policy), s.comm.text, ToString(episode.outcome)};
   WriteEpisodeVideo(output.path() / "video.mp4", renderer, {{&record, caption}}, {});
   WriteFramePng(output.path() / "video.png", renderer, record, record.frame_count - 1, caption);
 }
@@ -116,6 +116,12 @@ std::string ReadText(const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+std::string PolicyName(const std::string& policy) {
+  if (policy == "baseline") return "pi_base";
+  if (policy == "min_dependency") return "pi_MD";
+  return std::filesystem::path(policy).filename().string();
+}
 
 std::string JobId(const SweepJob& job, const std::string& key) {
   return FileName(job.world.stem().string()) + "-" + Fnv1aHex(key).substr(0, 12);

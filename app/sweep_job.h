@@ -28,6 +28,10 @@ Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
 // the directory is absent, incomplete, or of other parameters.
 std::optional<Json> CompletedRow(const std::filesystem::path& dir, const std::string& key);
 
+// The paper's names of the two policies (pi_base, pi_MD); a policy file by
+// its file name.
+std::string PolicyName(const std::string& policy);
+
 // A rough cost of the job in seconds on one core, for the order in which
 // jobs are handed out (the costliest first) and for --dry-run.
 double EstimatedSeconds(const SweepJob& job, const WorldSpec& world);

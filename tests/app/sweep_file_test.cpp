@@ -112,10 +112,21 @@ TEST_F(SweepFile, TheKeyChangesWithTheParametersAndTheWorldFilesBytes) {
   EXPECT_NE(a, JobKey(s.jobs[0], SweepOutputs::kReport));
 }
 
+TEST_F(SweepFile, QIsTheBernoulliLink) {
+  const SweepSpec s = Parse("worlds: [world.yaml]\nvary: {q: [0, 0.25, 1]}\n");
+  ASSERT_EQ(s.jobs.size(), 3u);
+  EXPECT_EQ(s.jobs[0].comm, "bernoulli:0");
+  EXPECT_EQ(s.jobs[1].comm, "bernoulli:0.25");
+  EXPECT_EQ(s.jobs[2].comm, "bernoulli:1");
+  EXPECT_EQ(ErrorOf("worlds: [world.yaml]\nvary: {q: [0.5], comm: [none]}\n"),
+            "2:8: vary sets both `comm` and `q` (q is the link bernoulli:Q)");
+  EXPECT_EQ(ErrorOf("worlds: [world.yaml]\nq: 1.5\n"), "2:4: q must be a probability in [0, 1]");
+}
+
 TEST_F(SweepFile, MistakesSayWhatAndWhere) {
   EXPECT_EQ(ErrorOf("worlds: [world.yaml]\nvary:\n  sead: [1]\n"),
             "3:3: unknown key `sead` in vary (allowed: believed_end, comm, correlation_weight, "
-            "episodes, policy, seed, slip)");
+            "episodes, policy, q, seed, slip)");
   EXPECT_EQ(ErrorOf("worlds: [world.yaml]\nvary:\n  comm: [none, bernoulli:2]\n"),
             "3:16: vary.comm: `bernoulli:2`: the parameter must be a number between 0 and 1, "
             "not `2` (full, none, bernoulli:Q, loss:P, los or los:RANGE)");
