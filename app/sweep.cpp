@@ -549,6 +549,9 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
     // The other ranks start only once --out is known to be good.
     try {
       PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep), {"jobs"});
+      // results/ can be written (and the file system renames atomically),
+      // before any job runs: its staging directory is made and removed.
+      OutputDirectory probe(dir / "results", {"sweep", false});
     } catch (...) {
       Broadcast(cluster, kStartTag, "stop");
       throw;
