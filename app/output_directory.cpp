@@ -348,28 +348,33 @@ Names StagedFiles(const fs::path& staging) {
 
 }  // namespace
 
-fs::path PrepareOutputTree(const fs::path& out, const OutputOptions& options,
-                           const std::string& marker_name, std::string_view marker_text,
-                           const std::vector<std::string>& subdirectories) {
+fs::path CheckOutputTree(const fs::path& out, const OutputOptions& options,
+                         const std::string& marker_name) {
   if (out.empty()) Refuse(out, "the path is empty");
   const fs::path dir = Resolve(out);
   RefuseProtected(out, dir);
   RefuseBadParent(out, dir.parent_path());
   std::error_code error;
   const fs::file_status status = fs::symlink_status(dir, error);
-  if (fs::exists(status)) {
-    if (!fs::is_directory(status)) {
-      Refuse(out, dir.string() + " exists and is not a directory; hush writes a directory there");
-    }
-    const bool ours = fs::is_regular_file(fs::symlink_status(dir / marker_name, error));
-    if (!ours && !fs::is_empty(dir, error) && !options.force) {
-      Refuse(out, dir.string() +
-                      " holds files hush did not write; hush never deletes them. Choose a new "
-                      "directory, or pass --force to add hush's files beside them");
-    }
-  } else if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) {
-    Fail("cannot create", dir, errno);
+  if (!fs::exists(status)) return dir;
+  if (!fs::is_directory(status)) {
+    Refuse(out, dir.string() + " exists and is not a directory; hush writes a directory there");
   }
+  const bool ours = fs::is_regular_file(fs::symlink_status(dir / marker_name, error));
+  if (!ours && !fs::is_empty(dir, error) && !options.force) {
+    Refuse(out, dir.string() +
+                    " holds files hush did not write; hush never deletes them. Choose a new "
+                    "directory, or pass --force to add hush's files beside them");
+  }
+  return dir;
+}
+
+fs::path PrepareOutputTree(const fs::path& out, const OutputOptions& options,
+                           const std::string& marker_name, std::string_view marker_text,
+                           const std::vector<std::string>& subdirectories) {
+  const fs::path dir = CheckOutputTree(out, options, marker_name);
+  if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) Fail("cannot create", dir, errno);
+  std::error_code error;
   for (const std::string& name : subdirectories) {
     const fs::path sub = dir / name;
     if (::mkdir(sub.c_str(), 0777) == 0) continue;

@@ -114,6 +114,9 @@ class OutputDirectory {
 // touched). Creates DIR and the subdirectories `subdirectories` when absent
 // (an entry of that name that is not a directory is refused) and returns DIR,
 // absolute. Throws OutputError.
+// PrepareOutputTree's checks alone: nothing is created (for --dry-run).
+std::filesystem::path CheckOutputTree(const std::filesystem::path& out,
+                                      const OutputOptions& options, const std::string& marker_name);
 std::filesystem::path PrepareOutputTree(const std::filesystem::path& out,
                                         const OutputOptions& options,
                                         const std::string& marker_name,

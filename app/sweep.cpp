@@ -41,15 +41,29 @@ struct PlannedJob {
   int rank = -1;
 };
 
+// A file a job names that is missing, as an error of the sweep file.
+void RequireFile(const SweepSpec& sweep, const SweepJob& job, const std::filesystem::path& path,
+                 const std::string& what) {
+  std::error_code error;
+  if (std::filesystem::is_regular_file(path, error)) return;
+  throw WorldError(
+      sweep.source, job.line, job.column,
+      what + " " + path.string() +
+          (std::filesystem::exists(path, error) ? " is not a file" : " does not exist"));
+}
+
 std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
   std::vector<PlannedJob> planned;
   std::map<std::filesystem::path, WorldSpec> worlds;  // each world file read once
   for (const SweepJob& job : sweep.jobs) {
     auto it = worlds.find(job.world);
-    if (it == worlds.end()) it = worlds.emplace(job.world, LoadWorld(job.world)).first;
-    if (job.policy != "baseline" && job.policy != "min_dependency" &&
-        !std::filesystem::is_regular_file(job.policy)) {
-      throw WorldError(sweep.source, job.line, "the policy file " + job.policy + " does not exist");
+    if (it == worlds.end()) {
+      RequireFile(sweep, job, job.world, "the world file");
+      it = worlds.emplace(job.world, LoadWorld(job.world)).first;
+    }
+    if (job.policy != "baseline" && job.policy != "min_dependency") {
+      RequireFile(sweep, job, job.policy,
+                  "policy is baseline, min_dependency or a policy CSV, but the file");
     }
     WorldSpec world = it->second;
     ApplyJob(job, world);
@@ -85,7 +99,7 @@ std::string Number(double value) {
 }
 
 std::string Describe(const SweepJob& job) {
-  std::string text = job.world.stem().string() + " " + job.policy;
+  std::string text = job.world.stem().string() + " " + job.policy_text;
   if (job.correlation_weight) text += " beta=" + Number(*job.correlation_weight);
   if (!job.comm.empty()) text += " comm=" + job.comm;
   if (job.believed_end)
@@ -148,7 +162,7 @@ std::vector<Column> Columns() {
     columns.push_back({std::string(figure) + "_low", {figure, "low"}});
     columns.push_back({std::string(figure) + "_high", {figure, "high"}});
   }
-  for (const char* figure : {"separation", "water", "stuck", "timeout", "swap"}) {
+  for (const char* figure : {"separation", "water", "stuck", "timeout", "swap", "grid_swap"}) {
     columns.push_back({std::string(figure) + "_rate", {figure, "rate"}});
   }
   columns.push_back({"contacts_per_episode", {"contacts_per_episode"}});
@@ -356,8 +370,8 @@ std::optional<PlotFigure> AxisPlot(const Axis& axis, const std::string& world,
   panel.title = world + ": success versus " + axis.name;
   panel.x_label = axis.label;
   panel.y_label = "physics success rate (seeds pooled)";
-  panel.y_min = 0.0;
-  panel.y_max = 1.0;
+  panel.y_min = -0.02;  // lines at 0 and 1 clear of the frame
+  panel.y_max = 1.02;
   bool worth_plotting = false;
   double x_min = 1e300, x_max = -1e300;
   std::map<std::string, int> colours;
@@ -394,13 +408,18 @@ std::vector<std::string> WritePlots(const OutputDirectory& output,
     if (j.row) by_world[(*j.row)["world_file"].get<std::string>()].push_back(&*j.row);
   }
   std::vector<std::string> files;
+  std::map<std::string, int> stems;  // worlds of one file stem get -2, -3, ...
+  std::map<std::string, int> names;  // world names of several files
+  for (const auto& [file, rows] : by_world) ++names[(*rows.front())["world"].get<std::string>()];
   for (const auto& [file, rows] : by_world) {
-    const std::string world = (*rows.front())["world"].get<std::string>();
+    std::string world = (*rows.front())["world"].get<std::string>();
+    if (names[world] > 1) world += " (" + file + ")";
+    std::string stem = FileName(std::filesystem::path(file).stem().string());
+    if (const int n = ++stems[stem]; n > 1) stem += "-" + std::to_string(n);
     for (const Axis& axis : Axes()) {
       const std::optional<PlotFigure> figure = AxisPlot(axis, world, rows);
       if (!figure) continue;
-      const std::string name = "success_vs_" + axis.name + "_" +
-                               FileName(std::filesystem::path(file).stem().string()) + ".png";
+      const std::string name = "success_vs_" + axis.name + "_" + stem + ".png";
       WritePlot(output.path() / name, *figure);
       files.push_back(name);
     }
@@ -409,6 +428,27 @@ std::vector<std::string> WritePlots(const OutputDirectory& output,
 }
 
 // ---- results/ --------------------------------------------------------------
+
+// Jobs whose grid episodes often end with two robots passing through each
+// other: a policy planned under a rule that allows it (same_cell), which the
+// physics counts as contact.
+std::vector<std::string> SwapWarnings(const std::vector<PlannedJob>& jobs) {
+  std::vector<std::string> warnings;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (!jobs[k].row) continue;
+    const Json& rate = At(*jobs[k].row, {"grid_swap", "rate"});
+    const double swaps = rate.is_number() ? rate.get<double>() : 0.0;
+    if (swaps < 0.05) continue;
+    char text[96];
+    std::snprintf(text, sizeof text, "%.0f%%", 100 * swaps);
+    warnings.push_back(
+        "job " + std::to_string(k) + " (" + Describe(jobs[k].job) + "): " + text +
+        " of its grid episodes end with two robots swapping cells, through each "
+        "other; its world's collision rule lets the planner do so, the physics "
+        "counts it as contact (grid worlds: `collision: adjacent` plans against it)");
+  }
+  return warnings;
+}
 
 std::string SummaryText(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
                         const std::vector<std::string>& plots) {
@@ -426,6 +466,11 @@ std::string SummaryText(const SweepSpec& sweep, const std::vector<PlannedJob>& j
   text += std::to_string(complete) + " of " + std::to_string(jobs.size()) +
           " jobs complete; one row each in results.csv and results.dat.\n";
   if (!failures.empty()) text += "\n## Failed jobs (run the sweep again to retry)\n\n" + failures;
+  const std::vector<std::string> swaps = SwapWarnings(jobs);
+  if (!swaps.empty()) {
+    text += "\n## Policies that pass robots through each other\n\n";
+    for (const std::string& w : swaps) text += "- " + w + "\n";
+  }
   if (!plots.empty()) {
     text += "\n## Plots\n\n";
     for (const std::string& p : plots) text += "- " + p + "\n";
@@ -451,8 +496,8 @@ Json TimingsJson(const std::vector<PlannedJob>& jobs, double total_seconds, int 
 }
 
 void WriteResults(const std::filesystem::path& dir, const SweepSpec& sweep,
-                  const std::vector<PlannedJob>& jobs, const Json& timings) {
-  OutputDirectory output(dir / "results", {"sweep", false});
+                  const std::vector<PlannedJob>& jobs, const Json& timings, bool force) {
+  OutputDirectory output(dir / "results", {"sweep", force});
   output.Write("results.csv", Table(jobs, true));
   output.Write("results.dat", Table(jobs, false));
   const std::vector<std::string> plots = WritePlots(output, jobs);
@@ -520,6 +565,50 @@ void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
   if (bar) bar->Finish();
 }
 
+// The sweep a DIR's marker names, when DIR has one.
+std::optional<std::string> MarkedSweep(const std::filesystem::path& dir) {
+  std::ifstream in(dir / kMarkerName);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  const Json marker = Json::parse(text.str(), nullptr, false);
+  if (marker.is_discarded() || !marker.contains("sweep") || !marker["sweep"].is_string()) {
+    return std::nullopt;
+  }
+  return marker["sweep"].get<std::string>();
+}
+
+// --out for this sweep: hush's rules for output directories, and not the
+// directory of another sweep. Creates runs/ for the default.
+std::filesystem::path CheckOut(const SweepOptions& options, const SweepSpec& sweep,
+                               bool create_default_parent) {
+  const std::filesystem::path out = options.out.value_or(DefaultSweepOut(sweep));
+  if (out.empty()) throw std::invalid_argument("--out: the path is empty");
+  if (!options.out && create_default_parent) std::filesystem::create_directories(out.parent_path());
+  const std::filesystem::path dir = CheckOutputTree(out, {"sweep", options.force}, kMarkerName);
+  const std::optional<std::string> other = MarkedSweep(dir);
+  if (other && *other != sweep.name) {
+    throw OutputError("--out " + out.string() + ": " + dir.string() + " holds the sweep `" +
+                      *other + "`; give the sweep `" + sweep.name + "` a directory of its own");
+  }
+  return dir;
+}
+
+// Directories in jobs/ that are no job of this sweep (earlier parameters or
+// world files): left alone, and counted.
+std::size_t ForeignJobDirectories(const std::filesystem::path& dir,
+                                  const std::vector<PlannedJob>& jobs) {
+  std::set<std::string> ids;
+  for (const PlannedJob& j : jobs) ids.insert(j.id);
+  std::size_t count = 0;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "jobs", error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".partial-") == std::string::npos && !ids.contains(name)) ++count;
+  }
+  return count;
+}
+
 }  // namespace
 
 std::filesystem::path DefaultSweepOut(const SweepSpec& sweep) {
@@ -536,22 +625,24 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
   }
   std::vector<PlannedJob> jobs = Plan(sweep);
   const std::filesystem::path out = options.out.value_or(DefaultSweepOut(sweep));
-  const std::filesystem::path dir = std::filesystem::absolute(out).lexically_normal();
   const int workers = options.threads > 0 ? options.threads : DefaultWorkers();
   if (options.dry_run) {
     if (!root) return kExitDone;
+    const std::filesystem::path dir = CheckOut(options, sweep, false);
     for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
     PrintDryRun(sweep, jobs, out);
     return kExitDone;
   }
+  const std::filesystem::path dir = std::filesystem::absolute(out).lexically_normal();
   std::vector<std::size_t> order;
   if (root) {
     // The other ranks start only once --out is known to be good.
     try {
+      CheckOut(options, sweep, true);
       PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep), {"jobs"});
       // results/ can be written (and the file system renames atomically),
       // before any job runs: its staging directory is made and removed.
-      OutputDirectory probe(dir / "results", {"sweep", false});
+      OutputDirectory probe(dir / "results", {"sweep", options.force});
     } catch (...) {
       Broadcast(cluster, kStartTag, "stop");
       throw;
@@ -564,6 +655,12 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
         "worker{} per rank)",
         sweep.name, jobs.size(), jobs.size() - order.size(), order.size(), cluster.Description(),
         workers, workers == 1 ? "" : "s");
+    if (const std::size_t stale = ForeignJobDirectories(dir, jobs)) {
+      spdlog::warn(
+          "{} directories in {} are of no job of this sweep (earlier parameters or "
+          "world files); hush leaves them alone",
+          stale, (out / "jobs").string());
+    }
   } else if (Broadcast(cluster, kStartTag, "") != "go") {
     return kExitBadInput;  // rank 0 says why
   }
@@ -575,7 +672,12 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
   if (!root) return kExitDone;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteResults(dir, sweep, jobs, TimingsJson(jobs, seconds, cluster.size(), workers));
+  WriteResults(dir, sweep, jobs, TimingsJson(jobs, seconds, cluster.size(), workers),
+               options.force);
+  if (const std::size_t swaps = SwapWarnings(jobs).size()) {
+    spdlog::warn("{} jobs end often with robots swapping cells through each other (see {})", swaps,
+                 (out / "results" / "summary.md").string());
+  }
   const auto failed = std::count_if(jobs.begin(), jobs.end(),
                                     [](const PlannedJob& j) { return j.failure.has_value(); });
   std::printf("sweep %s: %zu jobs complete, %td failed; table %s\n", sweep.name.c_str(),

@@ -45,8 +45,9 @@ class SweepParser : public YamlReader {
     if (sweep.name.empty()) sweep.name = file_.stem().string();
     if (auto* v = root.Find("description")) sweep.description = Text(*v, "description", true);
     if (auto* v = root.Find("outputs")) sweep.outputs = OneOf(*v, "outputs", kSweepOutputNames);
+    CommOrQ(root, "the sweep");
     SweepJob defaults;
-    defaults.policy = "min_dependency";
+    defaults.policy = defaults.policy_text = "min_dependency";
     for (size_t k = 0; k < root.items.size(); k += 2) {
       const std::string& key = root.items[k].scalar;
       if (kVaryKeys.count(key) || key == "max_epochs" || key == "calibrate") {
@@ -61,20 +62,33 @@ class SweepParser : public YamlReader {
     }
     if (auto* v = root.Find("jobs")) AddExplicitJobs(*v, defaults, sweep);
     if (sweep.jobs.empty()) Fail(root, "the sweep has no jobs: give `worlds` or `jobs`");
+    if (duplicates_ > 0) {
+      sweep.warnings.push_back(std::to_string(duplicates_) +
+                               " jobs equal to earlier ones are run once");
+    }
     return sweep;
   }
 
  private:
+  // One mapping may give the link as `comm` or as `q`, not both.
+  void CommOrQ(const YamlNode& map, const std::string& what) const {
+    if (map.Find("comm") && map.Find("q")) {
+      Fail(*map.FindKey("q"), what + " sets both `comm` and `q` (q is the link bernoulli:Q)");
+    }
+  }
+
   // Sets parameter `key` of `job` from `node`.
   void Set(SweepJob& job, const std::string& key, const YamlNode& node,
            const std::string& what) const {
     if (key == "world") {
-      job.world = Resolve(Text(node, what, false), node, what);
+      const std::string text = Text(node, what, false);
+      job.world = Resolve(text, node, what);
+      job.world_text = std::filesystem::path(text).lexically_normal().string();
     } else if (key == "policy") {
       const std::string policy = Text(node, what, false);
-      job.policy = policy == "baseline" || policy == "min_dependency"
-                       ? policy
-                       : Resolve(policy, node, what).string();
+      const bool named = policy == "baseline" || policy == "min_dependency";
+      job.policy = named ? policy : Resolve(policy, node, what).string();
+      job.policy_text = named ? policy : std::filesystem::path(policy).lexically_normal().string();
     } else if (key == "correlation_weight") {
       job.correlation_weight = Weight(node, what);
     } else if (key == "comm") {
@@ -129,9 +143,7 @@ class SweepParser : public YamlReader {
     std::vector<std::pair<std::string, std::vector<const YamlNode*>>> axes;
     if (vary) {
       ExpectMap(*vary, "vary", kVaryKeys);
-      if (vary->Find("comm") && vary->Find("q")) {
-        Fail(*vary->FindKey("q"), "vary sets both `comm` and `q` (q is the link bernoulli:Q)");
-      }
+      CommOrQ(*vary, "vary");
       std::size_t product = 1;
       for (size_t k = 0; k < vary->items.size(); k += 2) {
         const std::string& key = vary->items[k].scalar;
@@ -144,6 +156,7 @@ class SweepParser : public YamlReader {
       SweepJob job = defaults;
       Set(job, "world", *world, "worlds");
       job.line = world->line;
+      job.column = world->column;
       Cross(axes, 0, job, sweep);
     }
   }
@@ -170,12 +183,14 @@ class SweepParser : public YamlReader {
       const YamlNode& item = jobs.items[k];
       const std::string what = "jobs[" + std::to_string(k) + "]";
       ExpectMap(item, what, allowed);
+      CommOrQ(item, what);
       if (!item.Find("world")) Fail(item, what + " has no `world`");
       SweepJob job = defaults;
       for (size_t i = 0; i < item.items.size(); i += 2) {
         Set(job, item.items[i].scalar, item.items[i + 1], what + "." + item.items[i].scalar);
       }
       job.line = item.line;
+      job.column = item.column;
       Add(job, sweep);
     }
   }
@@ -189,8 +204,7 @@ class SweepParser : public YamlReader {
     }
     const std::string key = JobKeyWithoutWorldBytes(job);
     if (!keys_.insert(key).second) {
-      Warn(sweep, "jobs equal to an earlier one are run once (the first such comes from line " +
-                      std::to_string(job.line) + ")");
+      ++duplicates_;
       return;
     }
     if (sweep.jobs.size() >= kMaxSweepJobs) {
@@ -212,7 +226,7 @@ class SweepParser : public YamlReader {
 
  public:
   static std::string JobKeyWithoutWorldBytes(const SweepJob& job) {
-    std::string key = "world=" + job.world.string() + ";policy=" + job.policy;
+    std::string key = "world=" + job.world_text + ";policy=" + job.policy_text;
     if (job.correlation_weight) key += ";correlation_weight=" + Number(*job.correlation_weight);
     if (!job.comm.empty()) key += ";comm=" + job.comm;
     if (job.believed_end) {
@@ -228,11 +242,12 @@ class SweepParser : public YamlReader {
 
  private:
   std::set<std::string> keys_;
+  std::size_t duplicates_ = 0;  // jobs dropped as equal to an earlier one
 };
 
 std::string ReadBytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw WorldError(path, 1, "cannot open the world file");
+  if (!in) throw WorldError(path, 1, "cannot open the file");
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();
@@ -280,8 +295,11 @@ void ApplyJob(const SweepJob& job, WorldSpec& world) {
 }
 
 std::string JobKey(const SweepJob& job, SweepOutputs outputs) {
-  return SweepParser::JobKeyWithoutWorldBytes(job) +
-         ";world_fnv1a=" + Fnv1aHex(ReadBytes(job.world)) +
+  std::string files = ";world_fnv1a=" + Fnv1aHex(ReadBytes(job.world));
+  if (job.policy != "baseline" && job.policy != "min_dependency") {
+    files += ";policy_fnv1a=" + Fnv1aHex(ReadBytes(job.policy));
+  }
+  return SweepParser::JobKeyWithoutWorldBytes(job) + files +
          ";outputs=" + std::string(SettingNameOf(kSweepOutputNames, outputs)) +
          ";hush=" HUSH_VERSION;
 }

@@ -35,8 +35,12 @@ inline constexpr std::array<SettingName<SweepOutputs>, 2> kSweepOutputNames{
 
 // One job; unset parameters are the world's own.
 struct SweepJob {
-  std::filesystem::path world;               // resolved against the sweep file's directory
-  std::string policy;                        // baseline | min_dependency | a policy CSV (resolved)
+  std::filesystem::path world;  // resolved against the sweep file's directory
+  std::string policy;           // baseline | min_dependency | a policy CSV (resolved)
+  // The world and policy files as written (normalized), relative to the
+  // sweep file: keys and the table do not depend on the working directory.
+  std::string world_text;
+  std::string policy_text;
   std::optional<double> correlation_weight;  // beta (min_dependency only; unset for the others)
   std::string comm;                          // a --comm text (api/hush.h); empty: the world's
   std::optional<BelievedEndSetting> believed_end;
@@ -47,6 +51,7 @@ struct SweepJob {
   std::optional<int> max_epochs;
   std::optional<int> calibrate;  // trials per (cell, action), as --calibrate
   int line = 0;                  // where the job comes from in the sweep file
+  int column = 0;
 };
 
 struct SweepSpec {
@@ -74,9 +79,10 @@ WorldSpec JobWorld(const SweepJob& job);
 // The same edits on a loaded world.
 void ApplyJob(const SweepJob& job, WorldSpec& world);
 
-// The job's parameters as one canonical line "key=value;..." (the world by
-// its path and the FNV-1a hash of its bytes, so an edited world is another
-// job): what a completed job directory is matched by on resumption.
+// The job's parameters as one canonical line "key=value;..." (the world and
+// a policy file by their paths as written and the FNV-1a hashes of their
+// bytes, so an edited file makes another job): what a completed job
+// directory is matched by on resumption.
 std::string JobKey(const SweepJob& job, SweepOutputs outputs);
 
 // FNV-1a, 64 bits, as 16 hex digits.

@@ -35,8 +35,8 @@ double Slip(const WorldSpec& world) {
 Json ParametersJson(const SweepJob& job, const WorldSpec& world, const WorldStatistics& s) {
   Json row;
   row["world"] = world.name;
-  row["world_file"] = job.world.string();
-  row["policy"] = job.policy;
+  row["world_file"] = job.world_text;
+  row["policy"] = job.policy_text;
   row["correlation_weight"] =
       job.policy == "min_dependency" ? Json(world.synthesis.correlation_weight) : Json(nullptr);
   row["comm"] = s.comm.text;
@@ -58,7 +58,8 @@ Json RowJson(const SweepJob& job, const WorldSpec& world, const WorldStatistics&
                                      {"water", "water_rate"},
                                      {"stuck", "stuck_rate"},
                                      {"timeout", "timeout_rate"},
-                                     {"swap", "swap_rate"}}) {
+                                     {"swap", "swap_rate"},
+                                     {"grid_swap", "swap_rate.grid"}}) {
     row[name] = FractionJson(FigureOf(s, metric));
   }
   row["contacts_per_episode"] = s.physics.contacts_per_episode;

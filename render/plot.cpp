@@ -131,6 +131,14 @@ PLINT LineStyleCode(LineStyle style) {
 }
 
 void DrawBand(const PlotSeries& series, int colour) {
+  if (series.x.size() < 2) {  // a band of one point: its interval as a bar
+    plcol0(kBandColour + colour);
+    plwidth(6.0);
+    PLFLT xs[2] = {series.x[0], series.x[0]}, ys[2] = {series.low[0], series.high[0]};
+    plline(2, xs, ys);
+    plwidth(1.0);
+    return;
+  }
   // x forward along high, back along low.
   std::vector<PLFLT> xs(series.x.begin(), series.x.end()),
       ys(series.high.begin(), series.high.end());

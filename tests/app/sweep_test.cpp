@@ -162,6 +162,63 @@ TEST_F(SweepCommand, AFailedJobIsReportedTheOthersKeptAndARerunRetriesIt) {
       << again.out;
 }
 
+TEST_F(SweepCommand, ResumingDoesNotDependOnTheWorkingDirectory) {
+  fs::create_directories(Out("study"));
+  fs::rename(dir_.path() / "world.yaml", Out("study") / "world.yaml");
+  fs::rename(dir_.path() / "small.yaml", Out("study") / "small.yaml");
+  ASSERT_EQ(Sweep(dir_, "study/small.yaml --out out --quiet").code, 0);
+  const std::string before = Table("out");
+  EXPECT_NE(before.find(",world.yaml,"), std::string::npos) << before;  // as written
+  // The same sweep and --out named from inside study/.
+  const Result r = Sweep(dir_, "small.yaml --out ../out", "cd study &&");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("4 complete from an earlier run, 0 to run"), std::string::npos) << r.out;
+  EXPECT_EQ(Table("out"), before);
+}
+
+TEST_F(SweepCommand, AnEditedPolicyFileRunsItsJobAgain) {
+  ASSERT_EQ(std::system(("cd " + dir_.path().string() + " && " + HUSH_BINARY +
+                         " synthesize world.yaml --out syn > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  fs::copy_file(Out("syn") / "policy_baseline.csv", Out("mine.csv"));
+  dir_.Write("mine.yaml", "jobs: [{world: world.yaml, policy: mine.csv}]\nepisodes: 20\n");
+  ASSERT_EQ(Sweep(dir_, "mine.yaml --out p --quiet").code, 0);
+  EXPECT_NE(Sweep(dir_, "mine.yaml --out p --dry-run").out.find("1 jobs, 1 done"),
+            std::string::npos);
+  fs::copy_file(Out("syn") / "policy_min_dependency.csv", Out("mine.csv"),
+                fs::copy_options::overwrite_existing);
+  EXPECT_NE(Sweep(dir_, "mine.yaml --out p --dry-run").out.find("1 jobs, 0 done"),
+            std::string::npos);
+}
+
+TEST_F(SweepCommand, TheDefaultOutputDirectoryIsMadeAndAnotherSweepsIsRefused) {
+  const Result first = Sweep(dir_, "small.yaml --quiet");
+  ASSERT_EQ(first.code, 0) << first.out;
+  EXPECT_TRUE(fs::exists(Out("runs") / "sweep-small" / "results" / "results.csv"));
+  dir_.Write("other.yaml", "name: other\nworlds: [world.yaml]\nepisodes: 20\n");
+  const Result r = Sweep(dir_, "other.yaml --out runs/sweep-small");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("holds the sweep `small`"), std::string::npos) << r.out;
+}
+
+TEST_F(SweepCommand, MissingFilesAreErrorsOfTheSweepFile) {
+  dir_.Write("missing.yaml", "episodes: 20\njobs:\n  - {world: world.yaml, policy: basline}\n");
+  Result r = Sweep(dir_, "missing.yaml --out a");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("missing.yaml:3:5: policy is baseline, min_dependency or a policy CSV"),
+            std::string::npos)
+      << r.out;
+  dir_.Write("nowhere.yaml", "worlds:\n  - world.yaml\n  - elsewhere.yaml\n");
+  r = Sweep(dir_, "nowhere.yaml --out a --dry-run");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("nowhere.yaml:3:5: the world file"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(Out("a")));
+  // --dry-run checks --out as a run would.
+  std::ofstream(Out("afile")) << "x\n";
+  EXPECT_EQ(Sweep(dir_, "small.yaml --out afile --dry-run").code, 2);
+}
+
 TEST_F(SweepCommand, BadInputExitsWith2AndWritesNothing) {
   dir_.Write("typo.yaml", "worlds: [world.yaml]\nvary:\n  sead: [1]\n");
   Result r = Sweep(dir_, "typo.yaml --out a");
@@ -236,9 +293,8 @@ TEST_F(SweepCommand, OneAndTwoMpiRanksGiveTheTableOfOneProcess) {
 
 TEST_F(SweepCommand, OtherCommandsRefuseSeveralRanksOnce) {
   const std::string cd = "cd " + dir_.path().string() + " && ";
-  const int status = std::system((cd + Mpirun(2) + " " + HUSH_BINARY +
-                                  " abstract world.yaml > refused.txt 2>&1")
-                                     .c_str());
+  const int status = std::system(
+      (cd + Mpirun(2) + " " + HUSH_BINARY + " abstract world.yaml > refused.txt 2>&1").c_str());
   EXPECT_NE(status, 0);
   const std::string printed = ReadFile(dir_.path() / "refused.txt");
   const std::string message = "only `hush sweep` and `hush evaluate` share their work";
