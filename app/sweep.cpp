@@ -441,11 +441,8 @@ std::vector<std::string> SwapWarnings(const std::vector<PlannedJob>& jobs) {
     if (swaps < 0.05) continue;
     char text[96];
     std::snprintf(text, sizeof text, "%.0f%%", 100 * swaps);
-    warnings.push_back(
-        "job " + std::to_string(k) + " (" + Describe(jobs[k].job) + "): " + text +
-        " of its grid episodes end with two robots swapping cells, through each "
-        "other; its world's collision rule lets the planner do so, the physics "
-        "counts it as contact (grid worlds: `collision: adjacent` plans against it)");
+    warnings.push_back("job " + std::to_string(k) + " (" + Describe(jobs[k].job) + "): " + text +
+                       " of the grid episodes");
   }
   return warnings;
 }
@@ -468,7 +465,12 @@ std::string SummaryText(const SweepSpec& sweep, const std::vector<PlannedJob>& j
   if (!failures.empty()) text += "\n## Failed jobs (run the sweep again to retry)\n\n" + failures;
   const std::vector<std::string> swaps = SwapWarnings(jobs);
   if (!swaps.empty()) {
-    text += "\n## Policies that pass robots through each other\n\n";
+    text +=
+        "\n## Policies that pass robots through each other\n\n"
+        "These jobs' grid episodes often end with two robots swapping cells, through each "
+        "other: the world's collision rule (`same_cell`) lets the planner do so, and the "
+        "physics counts it as contact. A grid world's `collision: adjacent`, a continuous "
+        "world's `no_swap`, plans against it.\n\n";
     for (const std::string& w : swaps) text += "- " + w + "\n";
   }
   if (!plots.empty()) {
