@@ -191,7 +191,12 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
   if (request.progress) {
     progress = [&](long long done) { request.progress("physics episodes", done, stats.episodes); };
   }
-  spdlog::info("physics: {} episodes, comm {}", stats.episodes, stats.comm.text);
+  if (stats.first_episode == 0) {
+    spdlog::info("physics: {} episodes, comm {}", stats.episodes, stats.comm.text);
+  } else {
+    spdlog::info("physics: episodes {} to {}, comm {}", stats.first_episode,
+                 stats.first_episode + stats.episodes - 1, stats.comm.text);
+  }
   const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
                         problem.analysis, stats.joint_policy);
   stats.physics_episodes = loop.RunEpisodes(stats.comm.link,

@@ -209,6 +209,7 @@ WorldStatistics EvaluateOverRanks(const WorldSpec& world, const EvaluationReques
   const long long ranks = std::min<long long>(cluster.size(), n);
   const long long r = cluster.rank();
   if (r >= ranks) return {};
+  if (r == 0) spdlog::info("the episodes split over {} ranks (rank 0 runs the first share)", ranks);
   EvaluationRequest share = request;
   share.first_episode = request.first_episode + n * r / ranks;
   share.episodes = n * (r + 1) / ranks - n * r / ranks;

@@ -113,10 +113,12 @@ void PrintDryRun(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
                  const std::filesystem::path& out) {
   double pending = 0.0;
   std::size_t done = 0;
-  std::printf("%5s  %-32s %-7s %9s  %s\n", "job", "id", "state", "estimate", "parameters");
+  int width = 2;
+  for (const PlannedJob& j : jobs) width = std::max(width, static_cast<int>(j.id.size()));
+  std::printf("%5s  %-*s %-7s %9s  %s\n", "job", width, "id", "state", "estimate", "parameters");
   for (std::size_t k = 0; k < jobs.size(); ++k) {
     const PlannedJob& j = jobs[k];
-    std::printf("%5zu  %-32s %-7s %9s  %s\n", k, j.id.c_str(), j.row ? "done" : "to run",
+    std::printf("%5zu  %-*s %-7s %9s  %s\n", k, width, j.id.c_str(), j.row ? "done" : "to run",
                 Seconds(j.estimate).c_str(), Describe(j.job).c_str());
     if (j.row)
       ++done;
@@ -152,11 +154,12 @@ struct Column {
 
 std::vector<Column> Columns() {
   std::vector<Column> columns = {
-      {"world", {"world"}},       {"world_file", {"world_file"}},
-      {"policy", {"policy"}},     {"correlation_weight", {"correlation_weight"}, "%.6g"},
-      {"comm", {"comm"}},         {"believed_end", {"believed_end"}},
-      {"slip", {"slip"}, "%.6g"}, {"seed", {"seed"}},
-      {"episodes", {"episodes"}}};
+      {"world", {"world"}},        {"world_file", {"world_file"}},
+      {"policy", {"policy"}},      {"correlation_weight", {"correlation_weight"}, "%.6g"},
+      {"comm", {"comm"}},          {"believed_end", {"believed_end"}},
+      {"slip", {"slip"}, "%.6g"},  {"seed", {"seed"}},
+      {"episodes", {"episodes"}},  {"max_epochs", {"max_epochs"}},
+      {"calibrate", {"calibrate"}}};
   for (const char* figure : {"success", "collision", "failure", "grid_success", "grid_collision"}) {
     columns.push_back({figure, {figure, "rate"}});
     columns.push_back({std::string(figure) + "_low", {figure, "low"}});

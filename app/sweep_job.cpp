@@ -44,6 +44,8 @@ Json ParametersJson(const SweepJob& job, const WorldSpec& world, const WorldStat
   row["slip"] = Slip(world);
   row["seed"] = s.seed;
   row["episodes"] = s.episodes;
+  row["max_epochs"] = s.max_epochs;
+  row["calibrate"] = job.calibrate ? Json(*job.calibrate) : Json(nullptr);
   return row;
 }
 
