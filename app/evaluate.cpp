@@ -238,20 +238,13 @@ int RunEvaluate(const EvaluateOptions& options, Cluster* cluster) {
     expectations.push_back(ParseExpectation(text));
   const bool root = cluster == nullptr || cluster->rank() == 0;
   std::optional<OutputDirectory> output;
-  if (cluster && cluster->size() > 1) {
-    if (root) {
-      try {
-        if (options.out) output.emplace(*options.out, OutputOptions{"evaluate", options.force});
-      } catch (...) {
-        Broadcast(*cluster, kStartTag, "stop");
-        throw;
-      }
-      Broadcast(*cluster, kStartTag, "go");
-    } else if (Broadcast(*cluster, kStartTag, "") != "go") {
-      return kExitBadInput;  // rank 0 says why
-    }
-  } else if (options.out) {
-    output.emplace(*options.out, OutputOptions{"evaluate", options.force});
+  const auto open = [&] {
+    if (options.out) output.emplace(*options.out, OutputOptions{"evaluate", options.force});
+  };
+  if (!cluster) {
+    open();
+  } else if (!PrepareOnRoot(*cluster, kStartTag, open)) {
+    return kExitBadInput;  // rank 0 says why
   }
   WorldSpec world = LoadWorld(options.world);
   ApplyOverrides(options.overrides, world);

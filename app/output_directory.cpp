@@ -14,9 +14,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <system_error>
 #include <thread>
 #include <utility>
@@ -390,6 +392,13 @@ fs::path PrepareOutputTree(const fs::path& out, const OutputOptions& options,
     if (::rename(temporary.c_str(), marker.c_str()) != 0) Fail("cannot write", marker, errno);
   }
   return dir;
+}
+
+std::string ReadFileText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 void WriteFileChecked(const fs::path& path, std::string_view text) {

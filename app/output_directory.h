@@ -123,6 +123,9 @@ std::filesystem::path PrepareOutputTree(const std::filesystem::path& out,
                                         std::string_view marker_text,
                                         const std::vector<std::string>& subdirectories);
 
+// The bytes of the file at `path`; empty when it cannot be read.
+std::string ReadFileText(const std::filesystem::path& path);
+
 // Writes `text` to `path` (created or truncated), then fsyncs and closes it,
 // checking every step; throws OutputError naming the path and the reason.
 void WriteFileChecked(const std::filesystem::path& path, std::string_view text);

@@ -187,13 +187,6 @@ void WriteVideos(const OutputDirectory& output, const WorldSpec& world, const Sc
   }
 }
 
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::string Rate(double rate, double low, double high) {
   char text[64];
   std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", rate, low, high);
@@ -384,7 +377,7 @@ void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
   WriteHeatmaps(output, problem, scene, physics);
   WritePlots(output, report, physics);
   WriteVideos(output, world, scene, physics, options);
-  output.Write("world.yaml", ReadText(world.source));
+  output.Write("world.yaml", ReadFileText(world.source));
 }
 
 void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,

@@ -508,10 +508,7 @@ void WriteResults(const std::filesystem::path& dir, const SweepSpec& sweep,
   const std::vector<std::string> plots = WritePlots(output, jobs);
   output.Write("summary.md", SummaryText(sweep, jobs, plots));
   output.Write("timings.json", timings.dump(2) + "\n");
-  std::ifstream in(sweep.source, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  output.Write("sweep.yaml", text.str());
+  output.Write("sweep.yaml", ReadFileText(sweep.source));
   output.Commit();
 }
 
@@ -572,11 +569,7 @@ void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
 
 // The sweep a DIR's marker names, when DIR has one.
 std::optional<std::string> MarkedSweep(const std::filesystem::path& dir) {
-  std::ifstream in(dir / kMarkerName);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  const Json marker = Json::parse(text.str(), nullptr, false);
+  const Json marker = Json::parse(ReadFileText(dir / kMarkerName), nullptr, false);
   if (marker.is_discarded() || !marker.contains("sweep") || !marker["sweep"].is_string()) {
     return std::nullopt;
   }
@@ -640,19 +633,16 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
   }
   const std::filesystem::path dir = std::filesystem::absolute(out).lexically_normal();
   std::vector<std::size_t> order;
+  // The other ranks start only once --out is known to be good.
+  const bool prepared = PrepareOnRoot(cluster, kStartTag, [&] {
+    CheckOut(options, sweep, true);
+    PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep), {"jobs"});
+    // results/ can be written (and the file system renames atomically),
+    // before any job runs: its staging directory is made and removed.
+    OutputDirectory probe(dir / "results", {"sweep", options.force});
+  });
+  if (!prepared) return kExitBadInput;  // rank 0 says why
   if (root) {
-    // The other ranks start only once --out is known to be good.
-    try {
-      CheckOut(options, sweep, true);
-      PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep), {"jobs"});
-      // results/ can be written (and the file system renames atomically),
-      // before any job runs: its staging directory is made and removed.
-      OutputDirectory probe(dir / "results", {"sweep", options.force});
-    } catch (...) {
-      Broadcast(cluster, kStartTag, "stop");
-      throw;
-    }
-    Broadcast(cluster, kStartTag, "go");
     for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
     order = Pending(jobs);
     spdlog::info(
@@ -666,8 +656,6 @@ int RunSweep(const SweepOptions& options, Cluster& cluster) {
           "world files); hush leaves them alone",
           stale, (out / "jobs").string());
     }
-  } else if (Broadcast(cluster, kStartTag, "") != "go") {
-    return kExitBadInput;  // rank 0 says why
   }
   // The jobs' own messages would drown the sweep's: warnings and errors only.
   const spdlog::level::level_enum level = spdlog::get_level();

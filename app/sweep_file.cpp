@@ -62,6 +62,11 @@ class SweepParser : public YamlReader {
     }
     if (auto* v = root.Find("jobs")) AddExplicitJobs(*v, defaults, sweep);
     if (sweep.jobs.empty()) Fail(root, "the sweep has no jobs: give `worlds` or `jobs`");
+    if (beta_dropped_) {
+      sweep.warnings.push_back(
+          "correlation_weight applies to min_dependency only: the other policies run once per "
+          "remaining setting");
+    }
     if (duplicates_ > 0) {
       sweep.warnings.push_back(std::to_string(duplicates_) +
                                " jobs equal to earlier ones are run once");
@@ -198,9 +203,7 @@ class SweepParser : public YamlReader {
   void Add(SweepJob job, SweepSpec& sweep) {
     if (job.policy != "min_dependency" && job.correlation_weight) {
       job.correlation_weight.reset();
-      Warn(sweep,
-           "correlation_weight applies to min_dependency only: the other policies run "
-           "once per remaining setting");
+      beta_dropped_ = true;
     }
     const std::string key = JobKeyWithoutWorldBytes(job);
     if (!keys_.insert(key).second) {
@@ -215,13 +218,6 @@ class SweepParser : public YamlReader {
 
   [[noreturn]] void TooMany(const YamlNode& node) const {
     Fail(node, "the cross product has more than " + std::to_string(kMaxSweepJobs) + " jobs");
-  }
-
-  static void Warn(SweepSpec& sweep, const std::string& warning) {
-    for (const std::string& w : sweep.warnings) {
-      if (w.starts_with(warning.substr(0, 40))) return;  // once per kind
-    }
-    sweep.warnings.push_back(warning);
   }
 
  public:
@@ -243,6 +239,7 @@ class SweepParser : public YamlReader {
  private:
   std::set<std::string> keys_;
   std::size_t duplicates_ = 0;  // jobs dropped as equal to an earlier one
+  bool beta_dropped_ = false;   // a job of another policy than pi_MD named a beta
 };
 
 std::string ReadBytes(const std::filesystem::path& path) {

@@ -111,13 +111,6 @@ void WriteMedia(const OutputDirectory& output, const WorldSpec& world, const Wor
   WriteFramePng(output.path() / "video.png", renderer, record, record.frame_count - 1, caption);
 }
 
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
 std::string PolicyName(const std::string& policy) {
@@ -157,7 +150,7 @@ Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
 std::optional<Json> CompletedRow(const std::filesystem::path& dir, const std::string& key) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(dir / "result.json", error)) return std::nullopt;
-  Json row = Json::parse(ReadText(dir / "result.json"), nullptr, false);
+  Json row = Json::parse(ReadFileText(dir / "result.json"), nullptr, false);
   if (row.is_discarded() || !row.is_object() || row.value("key", "") != key) return std::nullopt;
   return row;
 }

@@ -83,6 +83,18 @@ std::string Broadcast(Cluster& cluster, int tag, std::string bytes) {
   return bytes;
 }
 
+bool PrepareOnRoot(Cluster& cluster, int tag, const std::function<void()>& prepare) {
+  if (cluster.rank() != 0) return Broadcast(cluster, tag, "") == "go";
+  try {
+    prepare();
+  } catch (...) {
+    Broadcast(cluster, tag, "stop");
+    throw;
+  }
+  Broadcast(cluster, tag, "go");
+  return true;
+}
+
 std::vector<std::unique_ptr<Cluster>> InProcessCluster(int size) {
   if (size < 1) throw std::invalid_argument("a cluster needs at least one rank");
   auto mail = std::make_shared<Mailboxes>();

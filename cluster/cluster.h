@@ -12,6 +12,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -48,6 +49,12 @@ ClusterMessage Receive(Cluster& cluster, int tag,
 // Rank 0's `bytes` on every rank: rank 0 sends them to the others under
 // `tag`, which wait for them (with Receive). Call it on every rank.
 std::string Broadcast(Cluster& cluster, int tag, std::string bytes);
+
+// Runs `prepare` on rank 0 only, then lets every rank go on: true on every
+// rank when it returned. When it threw, rank 0 rethrows and the others
+// return false (rank 0 reports why), so no rank waits for a rank 0 that
+// gave up. Call it on every rank.
+bool PrepareOnRoot(Cluster& cluster, int tag, const std::function<void()>& prepare);
 
 // `size` ranks in this process that message each other through shared
 // mailboxes; element r is rank r.

@@ -94,3 +94,40 @@ TEST(WorkQueue, PayloadsMayHoldAnyBytes) {
 }
 
 }  // namespace
+
+namespace {
+
+// PrepareOnRoot on two in-process ranks; returns each rank's answer
+// (-1: it threw).
+std::vector<int> PrepareOnTwoRanks(bool fail) {
+  auto cluster = hush::InProcessCluster(2);
+  std::vector<int> answers(2, 0);
+  std::vector<std::jthread> threads;
+  for (int r = 0; r < 2; ++r) {
+    threads.emplace_back([&, r] {
+      try {
+        answers[r] = hush::PrepareOnRoot(*cluster[r], 8,
+                                         [&] {
+                                           EXPECT_EQ(r, 0);  // rank 0 alone prepares
+                                           if (fail) throw std::runtime_error("bad --out");
+                                         })
+                         ? 1
+                         : 0;
+      } catch (const std::runtime_error&) {
+        answers[r] = -1;
+      }
+    });
+  }
+  threads.clear();
+  return answers;
+}
+
+TEST(PrepareOnRoot, EveryRankGoesOnWhenRankZeroPrepared) {
+  EXPECT_EQ(PrepareOnTwoRanks(false), (std::vector<int>{1, 1}));
+}
+
+TEST(PrepareOnRoot, WhenRankZeroFailsItThrowsAndTheOthersStop) {
+  EXPECT_EQ(PrepareOnTwoRanks(true), (std::vector<int>{-1, 0}));
+}
+
+}  // namespace
