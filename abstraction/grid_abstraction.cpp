@@ -306,6 +306,8 @@ CollisionRule ToCollisionRule(AbstractionCollisionSetting setting) {
   switch (setting) {
     case AbstractionCollisionSetting::kSameCell:
       return CollisionRule::kSameCell;
+    case AbstractionCollisionSetting::kSameCellOrSwap:
+      return CollisionRule::kSameCellOrSwap;
     case AbstractionCollisionSetting::kAdjacent:
       return CollisionRule::kAdjacent;
     case AbstractionCollisionSetting::kCentreDistance:

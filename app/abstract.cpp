@@ -11,7 +11,14 @@ namespace {
 
 // The grid.collision of the printed file: the grid rule closest to the world's.
 const char* GridCollision(AbstractionCollisionSetting collision) {
-  return collision == AbstractionCollisionSetting::kSameCell ? "same_cell" : "adjacent";
+  switch (collision) {
+    case AbstractionCollisionSetting::kSameCell:
+      return "same_cell";
+    case AbstractionCollisionSetting::kSameCellOrSwap:
+      return "same_cell_or_swap";
+    default:
+      return "adjacent";
+  }
 }
 
 // "#   0.00/0.65  ..." per row: mountain/water fractions of each cell.

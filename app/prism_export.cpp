@@ -25,7 +25,11 @@ void CloseChecked(std::FILE* file, const std::filesystem::path& path) {
 void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                      const Policy& policy, const std::filesystem::path& tra,
                      const std::filesystem::path& lab) {
-  const int states = game.num_joint_states();
+  // A game whose swaps collide gets one more state: the collision sink that
+  // swapping steps enter (labelled avoid, absorbing).
+  const int joint_states = game.num_joint_states();
+  const int sink = joint_states;
+  const int states = joint_states + (game.swaps_collide() ? 1 : 0);
   const PolicyRowFn rows = RowsOf(policy);
   TransitionKernel kernel(game);
   std::vector<double> row(game.num_joint_actions());
@@ -39,9 +43,15 @@ void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
       kernel.Bind(s);
       next.resize(kernel.num_successors());
       kernel.PushForward(row, next);
+      double swapped = 0.0;
+      for (int k : kernel.swap_slots()) {
+        swapped += next[k];
+        next[k] = 0.0;
+      }
       for (int k = 0; k < kernel.num_successors(); ++k) {
         if (next[k] > 0.0) chain[s].emplace_back(kernel.successors()[k], next[k]);
       }
+      if (swapped > 0.0) chain[s].emplace_back(sink, swapped);
     } else {
       chain[s].emplace_back(s, 1.0);
     }
@@ -61,8 +71,8 @@ void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   for (int s = 0; s < states; ++s) {
     std::string labels;
     if (s == game.initial_state()) labels += " 0";
-    if (game.IsTarget(s)) labels += " 2";
-    if (game.IsAvoid(s)) labels += " 3";
+    if (s < joint_states && game.IsTarget(s)) labels += " 2";
+    if (s == sink || game.IsAvoid(s)) labels += " 3";
     if (!labels.empty()) std::fprintf(out, "%d:%s\n", s, labels.c_str());
   }
   CloseChecked(out, lab);

@@ -34,16 +34,20 @@ Json IntermittentJson(const PolicyFigures& figures, const EvaluationOptions& eva
 
 Json FiguresJson(const PolicyFigures& figures, const EvaluationOptions& evaluation) {
   const PolicyMetrics& m = figures.metrics;
-  return {{"reach_avoid_full", m.reach_avoid},
-          {"expected_length", m.expected_length},
-          {"expected_steps", m.expected_length - 1.0},
-          {"total_correlation_bound", m.total_correlation_bound},
-          {"bounds", BoundsJson(figures, evaluation)},
-          {"success",
-           {{"grid", IntermittentJson(figures, evaluation)},
-            {"no_comm", EstimateJson(figures.no_comm)},
-            {"full_comm", EstimateJson(figures.full_comm)},
-            {"geometric_loss", EstimateJson(figures.geometric_loss)}}}};
+  Json json = {{"reach_avoid_full", m.reach_avoid},
+               {"expected_length", m.expected_length},
+               {"expected_steps", m.expected_length - 1.0},
+               {"total_correlation_bound", m.total_correlation_bound},
+               {"bounds", BoundsJson(figures, evaluation)},
+               {"success",
+                {{"grid", IntermittentJson(figures, evaluation)},
+                 {"no_comm", EstimateJson(figures.no_comm)},
+                 {"full_comm", EstimateJson(figures.full_comm)},
+                 {"geometric_loss", EstimateJson(figures.geometric_loss)}}}};
+  if (figures.reach_avoid_swaps_counted) {
+    json["reach_avoid_full_swaps_counted"] = *figures.reach_avoid_swaps_counted;
+  }
+  return json;
 }
 
 Json BaselinePolicyJson(const BaselineSource& source) {

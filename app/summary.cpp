@@ -13,6 +13,27 @@ std::string Row(const std::string& name, const PolicyFigures& figures) {
   return buffer;
 }
 
+// Under a rule that does not count swaps (the paper's same-cell rule): v_full
+// of each policy with every swap a collision, as the physics counts them.
+std::string SwapsCountedNote(const SynthesisReport& report) {
+  const auto& base = report.baseline.reach_avoid_swaps_counted;
+  if (!base) return "";
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "\nThe collision rule does not count two robots swapping cells (the paper's "
+                "same-cell rule); with swaps counted as collisions, as the physics counts them, "
+                "v_full is %.4f (baseline)",
+                *base);
+  std::string text = buffer;
+  const auto& md = report.min_dependency_figures;
+  if (md && md->reach_avoid_swaps_counted) {
+    std::snprintf(buffer, sizeof buffer, " and %.4f (min-dependency)",
+                  *md->reach_avoid_swaps_counted);
+    text += buffer;
+  }
+  return text + ".\n";
+}
+
 }  // namespace
 
 std::string SummaryMarkdown(const SynthesisReport& report) {
@@ -27,6 +48,7 @@ std::string SummaryMarkdown(const SynthesisReport& report) {
     text += "\npi_MD from the best of " + std::to_string(md.multistart.starts.size()) +
             " CCP starts: " + (md.result.ok ? md.start : std::string("none")) + ".\n";
   }
+  text += SwapsCountedNote(report);
   for (const std::string& warning : report.warnings) text += "\n**Warning:** " + warning + "\n";
   text += "\nBelieved-end behaviour: " + std::string(ToString(rollouts.believed_end)) + "; " +
           std::to_string(rollouts.episodes) + " episodes per figure, Monte Carlo seed " +

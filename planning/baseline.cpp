@@ -25,6 +25,7 @@ void ActionValues(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
     const int slot = analysis.transient_slot[kernel.successors()[k]];
     next[k] = slot >= 0 ? value[slot] : 0.0;
   }
+  kernel.MaskSwaps(next, 0.0);
   kernel.PullBack(next, q);
   for (int a = 0; a < actions; ++a) q[a] += tables.target_probability[j * actions + a];
 }
@@ -115,6 +116,7 @@ std::vector<int> ProperChoice(const MarkovGame& game, const ReachAvoidAnalysis& 
           const int slot = analysis.transient_slot[next];
           settled[k] = game.IsTarget(next) || (slot >= 0 && chosen[slot] >= 0) ? 1.0 : 0.0;
         }
+        kernel.MaskSwaps(settled, 0.0);
         kernel.PullBack(settled, progress);
         pick[j] = FirstProgress(preferred, j, candidates, progress);
       }

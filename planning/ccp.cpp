@@ -185,19 +185,24 @@ std::vector<double> LinearizedReward(const MarkovGame& game, const ReachAvoidAna
     }
   }
 
-  // Terminal part: beta * sum_i log pi_i(epsilon | s'^i) on absorbing s'.
-  std::vector<double> terminal(game.num_joint_states(), 0.0);
+  // Terminal part: beta * sum_i log pi_i(epsilon | s'^i) on absorbing s', and
+  // on every s' whose collided copy a swap enters.
   std::vector<int> locals(agents);
-  for (int s : analysis.absorbing) {
+  auto end_value = [&](int s) {
     game.DecodeState(s, locals);
     double log_prior = 0.0;
     for (int i = 0; i < agents; ++i) {
       const int width = game.agent(i).num_actions() + 1;
       log_prior += log_local[i][locals[i] * width + width - 1];
     }
-    terminal[s] = beta * log_prior;
-  }
-  std::vector<double> reward = PullBackTerminal(game, analysis, terminal);
+    return beta * log_prior;
+  };
+  std::vector<double> terminal(game.num_joint_states(), 0.0);
+  for (int s : analysis.absorbing) terminal[s] = end_value(s);
+  std::vector<double> swap_terminal(game.swaps_collide() ? game.num_joint_states() : 0);
+  for (size_t s = 0; s < swap_terminal.size(); ++s)
+    swap_terminal[s] = end_value(static_cast<int>(s));
+  std::vector<double> reward = PullBackTerminal(game, analysis, terminal, swap_terminal);
 
   // c = reach * P(T) - delta * step_length + beta * log rho_k(a | s).
   for (size_t j = 0; j < analysis.transient.size(); ++j) {

@@ -16,6 +16,11 @@ PolicyFigures ComputePolicyFigures(const MarkovGame& game, const ReachAvoidAnaly
   figures.imaginary_play_bound = ImaginaryPlayBound(c, v);
   figures.geometric_loss_bound = GeometricLossBound(c, v, l, options.loss_probability);
   for (double q : options.q) figures.intermittent_bound.push_back(IntermittentBound(c, v, l, q));
+  if (!game.swaps_collide()) {
+    const MarkovGame swapping = game.WithSwapCollisions();
+    figures.reach_avoid_swaps_counted =
+        EvaluatePolicy(swapping, AnalyzeReachAvoid(swapping), policy).reach_avoid;
+  }
 
   // Monte Carlo: Algorithm 2 over the q list, then no, full and geometric loss.
   const PolicyExecutor executor(game, analysis, policy);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "planning/execution.h"
@@ -21,7 +22,11 @@ struct EvaluationOptions {
 };
 
 struct PolicyFigures {
-  PolicyMetrics metrics;                      // exact, full communication
+  PolicyMetrics metrics;  // exact, full communication
+  // v_full with every swap a collision (the same game WithSwapCollisions),
+  // for a game whose rule does not count swaps (the paper's same-cell rule);
+  // empty where the game counts them (then it is metrics.reach_avoid).
+  std::optional<double> reach_avoid_swaps_counted;
   double imaginary_play_bound = 0.0;          // Theorem 1
   double geometric_loss_bound = 0.0;          // Theorem 2 at loss_probability
   std::vector<double> intermittent_bound;     // Theorem 3, per q

@@ -56,16 +56,6 @@ bool LinkUp(const CommunicationModel& comm, int t, int loss_time, std::span<cons
   return true;
 }
 
-// Whether two agents exchanged their states between `before` and `after`.
-bool AnySwapped(std::span<const int> before, std::span<const int> after) {
-  for (size_t i = 0; i < before.size(); ++i) {
-    for (size_t j = i + 1; j < before.size(); ++j) {
-      if (Swapped(before[i], before[j], after[i], after[j])) return true;
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 PolicyExecutor::PolicyExecutor(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -116,11 +106,12 @@ EpisodeOutcome PolicyExecutor::RunEpisode(const CommunicationModel& comm,
     play.Step(truth, up, random, {stream_of.data(), n}, actions);
     if (custom) action_history.push_back(game_.EncodeAction(actions));
     std::array<int, kMaxAgents> before_storage;
-    if (options.swaps_collide) std::copy_n(truth.begin(), n, before_storage.begin());
+    const bool swaps_collide = options.swaps_collide || game_.swaps_collide();
+    if (swaps_collide) std::copy_n(truth.begin(), n, before_storage.begin());
     for (size_t i = 0; i < n; ++i) {
       truth[i] = world.Sample(static_cast<int>(i), truth[i], actions[i], random);
     }
-    if (options.swaps_collide && AnySwapped({before_storage.data(), n}, truth)) {
+    if (swaps_collide && AnySwapped({before_storage.data(), n}, truth)) {
       if (steps) *steps = t + 1;
       return EpisodeOutcome::kSwap;
     }

@@ -48,15 +48,10 @@ struct RolloutOptions {
   BelievedEnd believed_end = BelievedEnd::kResample;
   // Count a step in which two agents exchange cells (each moves to the other's
   // state) as a collision, as bodies in the physics that pass through each
-  // other would be. The game's avoid set is of states and cannot see it; off
-  // by default (the paper's rule).
+  // other would be, also where the game's rule does not (the paper's
+  // same-cell rule). Games with MarkovGame::swaps_collide count swaps always.
   bool swaps_collide = false;
 };
-
-// Whether two agents in cells a and b exchanged them: a went to b and b to a.
-inline bool Swapped(int a_before, int b_before, int a_after, int b_after) {
-  return a_before != b_before && a_after == b_before && b_after == a_before;
-}
 
 enum class EpisodeOutcome : std::uint8_t { kSuccess, kCollision, kWater, kTimeout, kSwap };
 

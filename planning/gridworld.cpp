@@ -42,6 +42,7 @@ class CollisionTest {
     const int dc = std::abs(cell_i % cols_ - cell_j % cols_);
     switch (model_.rule) {
       case CollisionRule::kSameCell:
+      case CollisionRule::kSameCellOrSwap:
         return false;
       case CollisionRule::kAdjacent:
         return dr + dc == 1;
@@ -196,7 +197,8 @@ MarkovGame MakeGridGame(const GridMap& map, const std::vector<GridAgent>& agents
       target[s] = 1;
     }
   }
-  return MarkovGame(std::move(local_mdps), std::move(starts), std::move(target), std::move(avoid));
+  return MarkovGame(std::move(local_mdps), std::move(starts), std::move(target), std::move(avoid),
+                    collision.rule == CollisionRule::kSameCellOrSwap);
 }
 
 }  // namespace hush

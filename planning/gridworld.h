@@ -32,6 +32,7 @@ struct GridMap {
 // Which joint states count as collisions.
 enum class CollisionRule : std::uint8_t {
   kSameCell,        // two agents in one cell (the paper's rule)
+  kSameCellOrSwap,  // kSameCell, and a step in which two agents exchange cells
   kAdjacent,        // two agents in one cell or in 4-neighbouring cells
   kCentreDistance,  // agents whose cell centres are closer than their discs plus a margin
   kNoSwap,          // kCentreDistance, and also 4-neighbouring cells (see CollisionModel)
@@ -44,10 +45,15 @@ enum class CollisionRule : std::uint8_t {
 // centres would touch or violate the physics' minimum separation. Same cell
 // always collides then; adjacent cells when the threshold exceeds the cell size.
 // Swaps (two agents exchanging cells in one step) are transitions, not
-// states: no rule sees them as such. A swap can only begin from 4-neighbouring
-// cells, so kNoSwap, which adds those to kCentreDistance, rules every swap
-// out (and with it every plan that passes a teammate at one cell's distance).
-// kCentreDistance and kNoSwap take the geometry below.
+// states: kSameCellOrSwap makes them collisions of the game's transitions
+// (MarkovGame::swaps_collide), the vertex and edge conflicts of multi-agent
+// path finding, which is what bodies in the physics see. The state rules do
+// not: a swap can only begin from 4-neighbouring cells, so kNoSwap, which
+// adds those to kCentreDistance, rules every swap out, and with it every plan
+// that passes a teammate at one cell's distance (on a four-robot crossing of
+// 17 open cells the maximum reach-avoid probability falls from 0.9963 under
+// kSameCellOrSwap to 0.7545). kCentreDistance and kNoSwap take the geometry
+// below.
 struct CollisionModel {
   CollisionRule rule = CollisionRule::kSameCell;
   double cell_width = 1.0;          // m, geometric rules only: extent of a column

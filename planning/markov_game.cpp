@@ -65,11 +65,13 @@ LocalMdp::LocalMdp(int num_states, int num_actions, const std::vector<std::vecto
 }
 
 MarkovGame::MarkovGame(std::vector<LocalMdp> agents, std::vector<int> initial_local_states,
-                       std::vector<std::uint8_t> target, std::vector<AvoidCause> avoid)
+                       std::vector<std::uint8_t> target, std::vector<AvoidCause> avoid,
+                       bool swaps_collide)
     : agents_(std::move(agents)),
       initial_local_states_(std::move(initial_local_states)),
       target_(std::move(target)),
-      avoid_(std::move(avoid)) {
+      avoid_(std::move(avoid)),
+      swaps_collide_(swaps_collide) {
   if (agents_.empty() || initial_local_states_.size() != agents_.size()) {
     throw std::invalid_argument("MarkovGame: need one initial state per agent");
   }
@@ -109,6 +111,22 @@ MarkovGame::MarkovGame(std::vector<LocalMdp> agents, std::vector<int> initial_lo
     }
   }
   initial_state_ = EncodeState(initial_local_states_);
+  CheckSwapStates();
+}
+
+void MarkovGame::CheckSwapStates() const {
+  for (int i = 1; swaps_collide_ && i < num_agents(); ++i) {
+    if (agents_[i].num_states() != agents_[0].num_states()) {
+      throw std::invalid_argument("MarkovGame: swap collisions need one local state space");
+    }
+  }
+}
+
+MarkovGame MarkovGame::WithSwapCollisions() const {
+  MarkovGame copy = *this;
+  copy.swaps_collide_ = true;
+  copy.CheckSwapStates();
+  return copy;
 }
 
 void MarkovGame::DecodeState(int joint_state, std::span<int> locals) const {

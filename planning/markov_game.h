@@ -64,15 +64,43 @@ class LocalMdp {
 // Why a joint state belongs to the avoid set.
 enum class AvoidCause : std::uint8_t { kNone = 0, kCollision = 1, kWater = 2 };
 
+// Whether two agents in local states a and b exchanged them in one step: a
+// went to b and b to a (the edge conflict of multi-agent path finding).
+inline bool Swapped(int a_before, int b_before, int a_after, int b_after) {
+  return a_before != b_before && a_after == b_before && b_after == a_before;
+}
+
+// Whether any two agents exchanged their local states from `from` to `to`.
+inline bool AnySwapped(std::span<const int> from, std::span<const int> to) {
+  for (size_t i = 0; i < from.size(); ++i) {
+    for (size_t j = i + 1; j < from.size(); ++j) {
+      if (Swapped(from[i], from[j], to[i], to[j])) return true;
+    }
+  }
+  return false;
+}
+
 // A cooperative Markov game with a reach-avoid objective: reach a target joint
 // state before any avoid joint state.
+//
+// With swaps_collide, a joint transition in which two agents exchange their
+// local states (Swapped) is a collision too: it is a property of the
+// transition (s, s'), not of a state. Such a step ends the episode in the
+// collided copy of s', an absorbing state outside T that takes the end action
+// like the avoid states (appendix B); every kernel that sums over successors
+// (TransitionKernel::swap_slots, ForEachJointNeighbour, ForEachJointSuccessor)
+// sends the step's probability there instead of to s'. The joint transition
+// stays a product of the local ones, only relabelled, so the transition
+// entropies still cancel in C-bar.
 class MarkovGame {
  public:
   // target[s] != 0 marks target joint states, avoid[s] gives the cause of each
   // avoid joint state (kNone: not in the avoid set). Throws std::invalid_argument
-  // on inconsistent sizes.
+  // on inconsistent sizes, or for swaps_collide when the agents' local state
+  // spaces differ (an exchange compares local states across agents).
   MarkovGame(std::vector<LocalMdp> agents, std::vector<int> initial_local_states,
-             std::vector<std::uint8_t> target, std::vector<AvoidCause> avoid);
+             std::vector<std::uint8_t> target, std::vector<AvoidCause> avoid,
+             bool swaps_collide = false);
 
   int num_agents() const { return static_cast<int>(agents_.size()); }
   const LocalMdp& agent(int i) const { return agents_[i]; }
@@ -84,6 +112,16 @@ class MarkovGame {
   bool IsTarget(int joint_state) const { return target_[joint_state] != 0; }
   bool IsAvoid(int joint_state) const { return avoid_[joint_state] != AvoidCause::kNone; }
   AvoidCause avoid_cause(int joint_state) const { return avoid_[joint_state]; }
+  // Whether a step that exchanges two agents' local states is a collision.
+  bool swaps_collide() const { return swaps_collide_; }
+  // A copy of this game in which swaps collide (the paper's worlds' figures
+  // with swaps counted). Throws as the constructor does.
+  MarkovGame WithSwapCollisions() const;
+  // Whether the step from locals `from` to locals `to` is a collision by a
+  // swap under this game's rule (always false without swaps_collide).
+  bool IsSwapCollision(std::span<const int> from, std::span<const int> to) const {
+    return swaps_collide_ && AnySwapped(from, to);
+  }
 
   // Mixed-radix strides: joint = sum_i local_i * stride_i.
   int state_stride(int agent) const { return state_stride_[agent]; }
@@ -117,6 +155,9 @@ class MarkovGame {
   int num_joint_states_ = 1;
   int num_joint_actions_ = 1;
   int initial_state_ = 0;
+  bool swaps_collide_ = false;
+
+  void CheckSwapStates() const;
 };
 
 }  // namespace hush

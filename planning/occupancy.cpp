@@ -94,14 +94,18 @@ std::vector<std::vector<double>> LocalOccupancies(const MarkovGame& game,
       }
     }
   }
-  for (int s : analysis.absorbing) {
-    const double visits = occupancy.state_visits[s];
-    if (visits == 0.0) continue;
+  // The end action epsilon in every absorbing state and collided copy.
+  auto add_end = [&](int s, double visits) {
+    if (visits == 0.0) return;
     game.DecodeState(s, locals);
     for (int i = 0; i < agents; ++i) {
       const int width = game.agent(i).num_actions() + 1;
       local[i][locals[i] * width + width - 1] += visits;
     }
+  };
+  for (int s : analysis.absorbing) add_end(s, occupancy.state_visits[s]);
+  for (size_t s = 0; s < occupancy.swap_end_visits.size(); ++s) {
+    add_end(static_cast<int>(s), occupancy.swap_end_visits[s]);
   }
   return local;
 }
@@ -169,6 +173,7 @@ PolicyMetrics EvaluatePolicy(const MarkovGame& game, const ReachAvoidAnalysis& a
     metrics.expected_length += occupancy.state_visits[s];
     if (game.IsTarget(s)) metrics.reach_avoid += occupancy.state_visits[s];
   }
+  for (double visits : occupancy.swap_end_visits) metrics.expected_length += visits;
   metrics.total_correlation_bound =
       LocalPolicyEntropySum(local, game) - JointPolicyEntropy(game, analysis, policy, occupancy);
   return metrics;
@@ -198,6 +203,7 @@ OccupancyMeasure OccupancyFromVisits(const MarkovGame& game, const ReachAvoidAna
                                      const PolicyRowFn& policy, const std::vector<double>& visits) {
   OccupancyMeasure result;
   result.state_visits.assign(game.num_joint_states(), 0.0);
+  if (game.swaps_collide()) result.swap_end_visits.assign(game.num_joint_states(), 0.0);
   if (!analysis.IsTransient(game.initial_state())) {
     result.state_visits[game.initial_state()] = 1.0;
     return result;
@@ -213,6 +219,11 @@ OccupancyMeasure OccupancyFromVisits(const MarkovGame& game, const ReachAvoidAna
     kernel.Bind(s);
     next.resize(kernel.num_successors());
     kernel.PushForward(row, next);
+    // A swap slot's probability ends in the collided copy of its successor.
+    for (int k : kernel.swap_slots()) {
+      result.swap_end_visits[kernel.successors()[k]] += visits[j] * next[k];
+      next[k] = 0.0;
+    }
     for (int k = 0; k < kernel.num_successors(); ++k) {
       const int target = kernel.successors()[k];
       if (analysis.IsAbsorbing(target)) result.state_visits[target] += visits[j] * next[k];

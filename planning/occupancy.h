@@ -38,8 +38,12 @@ PolicyRowFn RowsOf(const Policy& policy);
 // y(s) for every joint state: expected visits for transient states, the
 // probability of absorption (= x(s, epsilon)) for T u D' states, 0 otherwise.
 // x(s, a) = y(s) pi(a | s). Solved exactly (sparse LU / BiCGSTAB).
+// In a game whose swaps collide, swap_end_visits[s] is the probability of
+// ending in the collided copy of s (a swap into s, then the end action);
+// empty otherwise.
 struct OccupancyMeasure {
   std::vector<double> state_visits;
+  std::vector<double> swap_end_visits;
 };
 
 OccupancyMeasure ComputeOccupancy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,

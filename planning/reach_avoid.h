@@ -35,7 +35,8 @@ struct ReachAvoidAnalysis {
 ReachAvoidAnalysis AnalyzeReachAvoid(const MarkovGame& game);
 
 // Calls visit(successor) for every joint state that some joint action can
-// reach from `joint_state` (the product of the agents' neighbour sets).
+// reach from `joint_state` (the product of the agents' neighbour sets), but
+// for the steps that are collisions by a swap (MarkovGame::swaps_collide).
 template <typename Visit>
 void ForEachJointNeighbour(const MarkovGame& game, int joint_state, std::vector<int>& scratch,
                            Visit&& visit);

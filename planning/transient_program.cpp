@@ -5,7 +5,8 @@
 namespace hush {
 
 std::vector<double> PullBackTerminal(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                                     std::span<const double> terminal) {
+                                     std::span<const double> terminal,
+                                     std::span<const double> swap_terminal) {
   const int actions = game.num_joint_actions();
   std::vector<double> out(analysis.transient.size() * actions, 0.0);
   TransitionKernel kernel(game);
@@ -17,8 +18,9 @@ std::vector<double> PullBackTerminal(const MarkovGame& game, const ReachAvoidAna
     for (int k = 0; k < kernel.num_successors(); ++k) {
       const int next = kernel.successors()[k];
       values[k] = analysis.IsAbsorbing(next) ? terminal[next] : 0.0;
-      any = any || values[k] != 0.0;
     }
+    for (int k : kernel.swap_slots()) values[k] = swap_terminal[kernel.successors()[k]];
+    for (int k = 0; k < kernel.num_successors(); ++k) any = any || values[k] != 0.0;
     if (any) kernel.PullBack(values, std::span<double>(out.data() + j * actions, actions));
   }
   return out;
@@ -33,8 +35,11 @@ TransientTables BuildTransientTables(const MarkovGame& game, const ReachAvoidAna
     is_absorbing[s] = 1.0;
     is_target[s] = game.IsTarget(s) ? 1.0 : 0.0;
   }
-  tables.target_probability = PullBackTerminal(game, analysis, is_target);
-  tables.step_length = PullBackTerminal(game, analysis, is_absorbing);
+  // A collided copy (a swap) ends the episode outside T.
+  const std::vector<double> never(game.swaps_collide() ? game.num_joint_states() : 0, 0.0);
+  const std::vector<double> always(never.size(), 1.0);
+  tables.target_probability = PullBackTerminal(game, analysis, is_target, never);
+  tables.step_length = PullBackTerminal(game, analysis, is_absorbing, always);
   for (double& l : tables.step_length) l += 1.0;
 
   // Joint transition entropy is the sum of the local ones (independent agents).

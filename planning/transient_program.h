@@ -18,16 +18,21 @@ namespace hush {
 // Per (transient slot j, joint action a) tables of a game, layout j * |A| + a.
 struct TransientTables {
   int num_actions = 0;
-  std::vector<double> target_probability;  // P(s_{t+1} in T | s_j, a)
-  std::vector<double> step_length;         // 1 + P(s_{t+1} in T u D' | s_j, a)
+  std::vector<double> target_probability;  // P(s_{t+1} in T | s_j, a), swaps excluded
+  std::vector<double> step_length;         // 1 + P(the step ends the episode | s_j, a)
   std::vector<double> transition_entropy;  // H(T(s_j, a, .)) = sum_i H(T^i), nats
 };
 
 TransientTables BuildTransientTables(const MarkovGame& game, const ReachAvoidAnalysis& analysis);
 
 // out(j, a) = sum over absorbing successors s' of T(s_j, a, s') * terminal[s']
-// (terminal indexed by joint state; transient entries are ignored).
+// plus, for a game whose swaps collide, the sum over the steps that swap two
+// agents of T(s_j, a, s') * swap_terminal[s'] (the value of the collided copy
+// of s'; those steps count only there). Both are indexed by joint state;
+// transient entries of `terminal` are ignored, and swap_terminal may be empty
+// when the game has no swap collisions.
 std::vector<double> PullBackTerminal(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                                     std::span<const double> terminal);
+                                     std::span<const double> terminal,
+                                     std::span<const double> swap_terminal);
 
 }  // namespace hush

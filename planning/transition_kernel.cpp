@@ -98,7 +98,8 @@ TransitionKernel::TransitionKernel(const MarkovGame& game)
       locals_(game.num_agents()),
       neighbour_count_(game.num_agents()),
       blocks_(game.num_agents()),
-      dims_(game.num_agents()) {}
+      dims_(game.num_agents()),
+      slot_stride_(game.num_agents()) {}
 
 void TransitionKernel::Bind(int joint_state, bool with_successors) {
   game_.DecodeState(joint_state, locals_);
@@ -119,6 +120,7 @@ void TransitionKernel::BindDecoded(bool with_successors) {
     total *= neighbour_count_[i];
   }
   total_ = total;
+  FindSwapSlots();
   if (!with_successors) return;
   // Successor joint indices in odometer order, agent 0 most significant.
   // Built agent by agent: each step repeats the prefix for every neighbour.
@@ -136,6 +138,47 @@ void TransitionKernel::BindDecoded(bool with_successors) {
     }
     filled *= neighbour_count_[i];
   }
+}
+
+void TransitionKernel::FindSwapSlots() {
+  swap_slots_.clear();
+  if (!game_.swaps_collide()) return;
+  const int n = game_.num_agents();
+  slot_stride_[n - 1] = 1;
+  for (int i = n - 2; i >= 0; --i) slot_stride_[i] = slot_stride_[i + 1] * neighbour_count_[i + 1];
+  // The neighbour digit of agent i that moves it to local state `to`, or -1.
+  auto digit_of = [&](int i, int to) {
+    const auto around = game_.agent(i).Neighbours(locals_[i]);
+    const auto it = std::lower_bound(around.begin(), around.end(), to);
+    return it != around.end() && *it == to ? static_cast<int>(it - around.begin()) : -1;
+  };
+  int digit[16];
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (locals_[i] == locals_[j]) continue;
+      const int to_j = digit_of(i, locals_[j]);
+      const int to_i = digit_of(j, locals_[i]);
+      if (to_j < 0 || to_i < 0) continue;
+      // Every slot with i's digit at j's cell and j's at i's; the others free.
+      for (int m = 0; m < n; ++m) digit[m] = 0;
+      digit[i] = to_j;
+      digit[j] = to_i;
+      while (true) {
+        int slot = 0;
+        for (int m = 0; m < n; ++m) slot += digit[m] * slot_stride_[m];
+        swap_slots_.push_back(slot);
+        int m = n - 1;
+        for (; m >= 0; --m) {
+          if (m == i || m == j) continue;
+          if (++digit[m] < neighbour_count_[m]) break;
+          digit[m] = 0;
+        }
+        if (m < 0) break;
+      }
+    }
+  }
+  std::sort(swap_slots_.begin(), swap_slots_.end());
+  swap_slots_.erase(std::unique(swap_slots_.begin(), swap_slots_.end()), swap_slots_.end());
 }
 
 template <bool kForward>

@@ -23,6 +23,17 @@ class TransitionKernel {
   void BindLocal(std::span<const int> locals);
   int num_successors() const { return total_; }
   std::span<const int> successors() const { return successors_; }
+  // The successor slots k (ascending) whose step from the bound state is a
+  // collision by a swap (MarkovGame::swaps_collide; empty otherwise): their
+  // probability goes to the collided copy of successors()[k], which is
+  // absorbing, not to successors()[k] itself. Ready after every Bind.
+  std::span<const int> swap_slots() const { return swap_slots_; }
+  // values[k] = value for every swap slot k: what a successor value table
+  // filled from successors() must hold there (e.g. 0 for the probability of
+  // reaching T, or for the value of an absorbing state).
+  void MaskSwaps(std::span<double> values, double value) const {
+    for (int k : swap_slots_) values[k] = value;
+  }
 
   // out[k] = sum_a weights[a] * T(s, a, successor k)   (weights has |A| entries)
   void PushForward(std::span<const double> action_weights, std::span<double> out);
@@ -31,6 +42,7 @@ class TransitionKernel {
 
  private:
   void BindDecoded(bool with_successors);
+  void FindSwapSlots();
   template <bool kForward>
   void Contract(const double* input, double* output);
 
@@ -43,6 +55,8 @@ class TransitionKernel {
   std::vector<double> buffer_b_;
   std::vector<int> dims_;
   int total_ = 0;
+  std::vector<int> swap_slots_;
+  std::vector<int> slot_stride_;  // per agent: successor-slot stride of its neighbour digit
 };
 
 }  // namespace hush
@@ -50,12 +64,15 @@ class TransitionKernel {
 namespace hush {
 
 // Calls visit(next_joint_state, probability) for every joint successor of
-// (locals, joint_action) with positive probability (product of local rows).
+// (locals, joint_action) with positive probability (product of local rows),
+// but for the steps that are collisions by a swap (their probability ends in
+// a collided copy: see MarkovGame).
 template <typename Visit>
 void ForEachJointSuccessor(const MarkovGame& game, std::span<const int> locals, int joint_action,
                            Visit&& visit) {
   const int n = game.num_agents();
   int digit[16] = {0};
+  int to[16];
   std::span<const Successor> rows[16];
   for (int i = 0; i < n; ++i) {
     rows[i] = game.agent(i).Successors(locals[i], game.LocalAction(joint_action, i));
@@ -64,10 +81,11 @@ void ForEachJointSuccessor(const MarkovGame& game, std::span<const int> locals, 
     int next = 0;
     double p = 1.0;
     for (int i = 0; i < n; ++i) {
-      next += rows[i][digit[i]].state * game.state_stride(i);
+      to[i] = rows[i][digit[i]].state;
+      next += to[i] * game.state_stride(i);
       p *= rows[i][digit[i]].probability;
     }
-    visit(next, p);
+    if (!game.IsSwapCollision(locals, {to, static_cast<size_t>(n)})) visit(next, p);
     int i = n - 1;
     while (i >= 0 && ++digit[i] == static_cast<int>(rows[i].size())) digit[i--] = 0;
     if (i < 0) return;

@@ -768,10 +768,20 @@ ContinuousSpec ExpandGridShorthand(const GridSpec& grid) {
   cells.rows = grid.rows;
   cells.cols = grid.cols;
   cells.slip = grid.slip;
-  cells.collision = grid.collision == CollisionSetting::kAdjacent
-                        ? AbstractionCollisionSetting::kAdjacent
-                        : AbstractionCollisionSetting::kSameCell;
+  cells.collision = ToAbstractionCollision(grid.collision);
   return world;
+}
+
+AbstractionCollisionSetting ToAbstractionCollision(CollisionSetting grid) {
+  switch (grid) {
+    case CollisionSetting::kSameCell:
+      return AbstractionCollisionSetting::kSameCell;
+    case CollisionSetting::kSameCellOrSwap:
+      return AbstractionCollisionSetting::kSameCellOrSwap;
+    case CollisionSetting::kAdjacent:
+      return AbstractionCollisionSetting::kAdjacent;
+  }
+  return AbstractionCollisionSetting::kSameCell;
 }
 
 ContinuousSpec ContinuousForm(const WorldSpec& world) {

@@ -63,7 +63,7 @@ class WorldError : public std::runtime_error {
 
 // Settings that are names in a world file, parsed once into enums. Each has
 // one name table, used by the parser and the command line alike.
-enum class CollisionSetting { kSameCell, kAdjacent };
+enum class CollisionSetting { kSameCell, kSameCellOrSwap, kAdjacent };
 enum class BaselineSetting { kGreedy, kLp };
 enum class SolverSetting { kFast, kIpopt };
 enum class BelievedEndSetting { kUniform, kStay, kResample };
@@ -73,8 +73,10 @@ struct SettingName {
   std::string_view name;
   Enum value;
 };
-inline constexpr std::array<SettingName<CollisionSetting>, 2> kCollisionNames{
-    {{"same_cell", CollisionSetting::kSameCell}, {"adjacent", CollisionSetting::kAdjacent}}};
+inline constexpr std::array<SettingName<CollisionSetting>, 3> kCollisionNames{
+    {{"same_cell", CollisionSetting::kSameCell},
+     {"same_cell_or_swap", CollisionSetting::kSameCellOrSwap},
+     {"adjacent", CollisionSetting::kAdjacent}}};
 inline constexpr std::array<SettingName<BaselineSetting>, 2> kBaselineNames{
     {{"greedy", BaselineSetting::kGreedy}, {"lp", BaselineSetting::kLp}}};
 inline constexpr std::array<SettingName<SolverSetting>, 2> kSolverNames{
@@ -84,16 +86,24 @@ inline constexpr std::array<SettingName<BelievedEndSetting>, 3> kBelievedEndName
      {"stay", BelievedEndSetting::kStay},
      {"resample", BelievedEndSetting::kResample}}};
 
-// Continuous worlds: the collision rule of the abstraction (same cell,
-// 4-adjacent cells, centres closer than the sum of the radii plus
-// physics.min_separation, or that and 4-adjacent cells: no swaps; see
-// planning/gridworld.h) and the communication model.
-enum class AbstractionCollisionSetting { kSameCell, kAdjacent, kCentreDistance, kNoSwap };
+// Continuous worlds: the collision rule of the abstraction (same cell; same
+// cell or two robots exchanging cells in one step; 4-adjacent cells; centres
+// closer than the sum of the radii plus physics.min_separation; or that and
+// 4-adjacent cells: no swaps; see planning/gridworld.h) and the
+// communication model.
+enum class AbstractionCollisionSetting {
+  kSameCell,
+  kSameCellOrSwap,
+  kAdjacent,
+  kCentreDistance,
+  kNoSwap
+};
 enum class CommunicationSetting { kFull, kNone, kBernoulli, kLoss, kLineOfSight };
 inline constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
     {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
-inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 4> kAbstractionCollisionNames{
+inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 5> kAbstractionCollisionNames{
     {{"same_cell", AbstractionCollisionSetting::kSameCell},
+     {"same_cell_or_swap", AbstractionCollisionSetting::kSameCellOrSwap},
      {"adjacent", AbstractionCollisionSetting::kAdjacent},
      {"centre_distance", AbstractionCollisionSetting::kCentreDistance},
      {"no_swap", AbstractionCollisionSetting::kNoSwap}}};
@@ -194,7 +204,7 @@ struct AbstractionSpec {
   double coverage_threshold = 0.5;  // a cell whose area is covered more than this is terrain
   // Continuous worlds default to the rule that punishes what the physics
   // punishes; the grid shorthand keeps its grid's rule.
-  AbstractionCollisionSetting collision = AbstractionCollisionSetting::kNoSwap;
+  AbstractionCollisionSetting collision = AbstractionCollisionSetting::kSameCellOrSwap;
   double slip = 0.05;                           // given slip probability, when not calibrated
   std::optional<CalibrationSetting> calibrate;  // set: estimate slip from the physics instead
 };
@@ -243,6 +253,8 @@ inline constexpr double kDefaultMinSeparation = 0.05;
 // as a Box goal; the abstraction 1 m cells with the grid's slip and
 // collision rule; the other settings their defaults.
 ContinuousSpec ExpandGridShorthand(const GridSpec& grid);
+// The abstraction's collision setting of a grid world's `grid.collision`.
+AbstractionCollisionSetting ToAbstractionCollision(CollisionSetting grid);
 // world.continuous when given, else ExpandGridShorthand(world.grid).
 ContinuousSpec ContinuousForm(const WorldSpec& world);
 

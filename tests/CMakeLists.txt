@@ -42,6 +42,7 @@ hush_test(fast_math_test SOURCES planning/internal/fast_math_test.cpp LIBS ${pla
 hush_test(parallel_test SOURCES planning/internal/parallel_test.cpp LIBS ${planning})
 hush_test(gridworld_test SOURCES planning/gridworld_test.cpp LIBS ${planning})
 hush_test(reach_avoid_test SOURCES planning/reach_avoid_test.cpp LIBS ${planning})
+hush_test(swap_collision_test SOURCES planning/swap_collision_test.cpp LIBS ${planning})
 hush_test(occupancy_test SOURCES planning/occupancy_test.cpp LIBS ${planning})
 hush_test(baseline_test SOURCES planning/baseline_test.cpp LIBS ${planning})
 hush_test(bounds_test SOURCES planning/bounds_test.cpp LIBS ${planning})

@@ -4,8 +4,9 @@
 # what they imagine of each other. Each must cross the other's lane at one of
 # the two ends, and they must not pick the same end at the same time.
 # What the paper's worlds do not exercise: line-of-sight communication that
-# mountains cut, collisions by the no_swap rule (centre distance and
-# 4-neighbours, so the grid never plans two robots through each other), and
+# mountains cut, collisions by the same_cell_or_swap rule (the default: two
+# robots in one cell or exchanging cells, so the grid never plans two robots
+# through each other), and
 # slip as a physical disturbance (the target of an epoch moved by a cell).
 # By coverage at threshold 0.5 the 1 m cells read (row 0 at the top, y 4..5):
 #   S2 .  .  .  .  G1

@@ -26,6 +26,19 @@ double Dot(const double* a, const double* b, long long n) {
   return (lane[0] + lane[1]) + (lane[2] + lane[3]);
 }
 
+// The transient slot of each successor of the bound state, in kernel order:
+// -1 for absorbing successors and for swap slots (the step ends in a
+// collision there, whatever the successor).
+std::vector<int> TransientSuccessorSlots(const TransitionKernel& kernel,
+                                         const ReachAvoidAnalysis& analysis) {
+  std::vector<int> slots(kernel.num_successors());
+  for (int k = 0; k < kernel.num_successors(); ++k) {
+    slots[k] = analysis.transient_slot[kernel.successors()[k]];
+  }
+  for (int k : kernel.swap_slots()) slots[k] = -1;
+  return slots;
+}
+
 }  // namespace
 
 TransientChainSolver::TransientChainSolver(const MarkovGame& game,
@@ -37,8 +50,8 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
   for (long long j = 0; j < n_; ++j) {
     pattern.emplace_back(j, j, 1.0);
     kernel.Bind(analysis.transient[j]);
-    for (int next : kernel.successors()) {
-      const int slot = analysis.transient_slot[next];
+    const std::vector<int> slots = TransientSuccessorSlots(kernel, analysis);
+    for (int slot : slots) {
       if (slot >= 0) pattern.emplace_back(j, slot, 1.0);
     }
   }
@@ -62,8 +75,7 @@ TransientChainSolver::TransientChainSolver(const MarkovGame& game,
     game.DecodeState(analysis.transient[j],
                      std::span<int>(locals_.data() + j * game.num_agents(), game.num_agents()));
     kernel.Bind(analysis.transient[j]);
-    for (int next : kernel.successors()) {
-      const int slot = analysis.transient_slot[next];
+    for (int slot : TransientSuccessorSlots(kernel, analysis)) {
       position_.push_back(slot >= 0 ? index_of(j, slot) : -1);
       successor_slot_.push_back(slot);
     }

@@ -40,7 +40,8 @@ class TransientChainSolver {
   // which it never enters T u D' (a closed class of transient states), or -1
   // when P ends with probability 1. Exact: a graph search on P's support.
   long long NeverEndingSlot() const;
-  // Transient slot of each successor of slot j (kernel order), -1 if absorbing.
+  // Transient slot of each successor of slot j (kernel order), -1 if absorbing
+  // or reached by a swap collision (TransitionKernel::swap_slots).
   std::span<const int> SuccessorSlots(long long j) const {
     return {successor_slot_.data() + row_start_[j], successor_slot_.data() + row_start_[j + 1]};
   }

@@ -194,7 +194,7 @@ TEST(GridAbstractionChecks, CalibratedSlipGivesEachBodyItsOwnMatrix) {
   ASSERT_EQ(problem.calibration.size(), 3u);
   EXPECT_TRUE(std::isnan(problem.slip));
   EXPECT_EQ(problem.calibration[0].trials, 8);
-  EXPECT_EQ(problem.collision.rule, CollisionRule::kNoSwap);
+  EXPECT_EQ(problem.collision.rule, CollisionRule::kSameCellOrSwap);
   EXPECT_EQ(problem.collision.radius, (std::vector<double>{0.25, 0.2, 0.25}));
   // The shared body's calibration is the same run.
   auto flat = [](const SlipCalibration& c) {

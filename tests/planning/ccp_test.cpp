@@ -179,8 +179,11 @@ TEST_P(SolversAgreeOnWorld, SameSubproblemSameObjective) {
 INSTANTIATE_TEST_SUITE_P(TwoAgentWorlds, SolversAgreeOnWorld,
                          ::testing::Values("paper_two_agent", "long_valley"));
 
-// Random small games: two agents on random 3x3 maps, one CCP subproblem.
-TEST(SolversAgree, SubproblemOnRandomSmallGames) {
+// Random small games: two agents on random 3x3 maps, one CCP subproblem,
+// under the paper's rule and with swaps as collisions.
+class SolversAgreeUnderRule : public ::testing::TestWithParam<CollisionRule> {};
+
+TEST_P(SolversAgreeUnderRule, SubproblemOnRandomSmallGames) {
   std::mt19937_64 rng(3);
   int checked = 0;
   for (int trial = 0; trial < 40 && checked < 5; ++trial) {
@@ -190,7 +193,7 @@ TEST(SolversAgree, SubproblemOnRandomSmallGames) {
     auto cell = [](int c) { return GridCell{c / 3, c % 3}; };
     const MarkovGame game =
         MakeGridGame(map, {{cell(free[0]), cell(free[1])}, {cell(free[2]), cell(free[3])}},
-                     0.02 + 0.2 * (rng() % 100) / 100.0, CollisionRule::kSameCell);
+                     0.02 + 0.2 * (rng() % 100) / 100.0, GetParam());
     const ReachAvoidAnalysis analysis = AnalyzeReachAvoid(game);
     if (!analysis.IsTransient(game.initial_state())) continue;
     const TransientTables tables = BuildTransientTables(game, analysis);
@@ -209,6 +212,10 @@ TEST(SolversAgree, SubproblemOnRandomSmallGames) {
   }
   EXPECT_EQ(checked, 5);
 }
+
+INSTANTIATE_TEST_SUITE_P(Rules, SolversAgreeUnderRule,
+                         ::testing::Values(CollisionRule::kSameCell,
+                                           CollisionRule::kSameCellOrSwap));
 
 }  // namespace
 }  // namespace hush

@@ -74,7 +74,7 @@ TEST(WorldSpec, OtherMistakes) {
   EXPECT_EQ(ErrorOf("name: a\ngrid: [1, 2\nsynthesis: {}\n").substr(0, 22),
             ":3: YAML syntax error:");
   EXPECT_EQ(ErrorOf("grid:\n  layout: |\n    S1 G2 S2 G1\n  collision: swap\n"),
-            ":4: grid.collision must be one of adjacent, same_cell, not `swap`");
+            ":4: grid.collision must be one of adjacent, same_cell, same_cell_or_swap, not `swap`");
 }
 
 }  // namespace
