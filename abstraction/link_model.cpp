@@ -1,6 +1,5 @@
 #include "abstraction/link_model.h"
 
-#include <cmath>
 #include <stdexcept>
 
 namespace hush {
@@ -46,31 +45,6 @@ class LossChannel final : public CommChannel {
 };
 
 }  // namespace
-
-const char* ToString(LinkModel::Kind kind) {
-  switch (kind) {
-    case LinkModel::Kind::kPerfect:
-      return "perfect";
-    case LinkModel::Kind::kNever:
-      return "never";
-    case LinkModel::Kind::kBernoulli:
-      return "bernoulli";
-    case LinkModel::Kind::kGeometricLoss:
-      return "geometric_loss";
-    case LinkModel::Kind::kLineOfSight:
-      return "line_of_sight";
-  }
-  return "unknown";
-}
-
-void CheckLinkModel(const LinkModel& model) {
-  if (!(model.probability >= 0.0 && model.probability <= 1.0)) {
-    throw std::invalid_argument("link model: probability must lie in [0, 1]");
-  }
-  if (!std::isfinite(model.range) || model.range < 0.0) {
-    throw std::invalid_argument("link model: range must be finite and >= 0 m");
-  }
-}
 
 std::unique_ptr<CommChannel> MakeEpisodeChannel(const LinkModel& model, int max_epochs,
                                                 RandomStream& team) {

@@ -65,4 +65,8 @@ EvaluationOptions EvaluationOptionsFromWorld(const WorldSpec& world, int threads
   return evaluation;
 }
 
+LinkModel WorldLink(const WorldSpec& world) {
+  return world.continuous ? world.continuous->communication : LinkModel::Perfect();
+}
+
 }  // namespace hush

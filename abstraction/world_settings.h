@@ -29,4 +29,7 @@ RolloutOptions RolloutOptionsFromWorld(const WorldSpec& world, int threads);
 // Evaluation options (q list, loss probability, rollouts) from the world.
 EvaluationOptions EvaluationOptionsFromWorld(const WorldSpec& world, int threads);
 
+// The world's own link: its communication section (grid worlds: full).
+LinkModel WorldLink(const WorldSpec& world);
+
 }  // namespace hush

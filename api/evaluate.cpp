@@ -3,28 +3,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "abstraction/grid_link.h"
 #include "abstraction/world_settings.h"
 #include "api/hush.h"
 #include "api/policies.h"
-#include "sim/line_of_sight.h"
-#include "sim/physics_world.h"
-#include "sim/setting_text.h"
 
 namespace hush {
 namespace {
-
-[[noreturn]] void BadComm(std::string_view text, const std::string& why) {
-  throw std::invalid_argument("--comm " + Quoted(text) + ": " + why +
-                              " (full, none, bernoulli:Q, loss:P, los or los:RANGE)");
-}
-
-// The number after "name:" of a setting, in [min, max].
-double CommParameter(std::string_view text, std::string_view value, double min, double max) {
-  std::string error;
-  const std::optional<double> number = ParseReal(value, min, max, error);
-  if (!number) BadComm(text, "the parameter " + error);
-  return *number;
-}
 
 // Validates the request's numbers, naming the flag of each.
 void CheckRequest(const EvaluationRequest& request) {
@@ -66,92 +51,19 @@ Policy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
   return PolicyFromDense(problem.game, problem.analysis, md.result.policy);
 }
 
-// The grid's link: the same model; line of sight between the cells' centres.
-CommunicationModel GridComm(const LinkModel& link, const GridAbstraction& problem,
-                            const PhysicsWorld& terrain) {
-  switch (link.kind) {
-    case LinkModel::Kind::kPerfect:
-      return CommunicationModel::Full();
-    case LinkModel::Kind::kNever:
-      return CommunicationModel::Never();
-    case LinkModel::Kind::kBernoulli:
-      return CommunicationModel::Bernoulli(link.probability);
-    case LinkModel::Kind::kGeometricLoss:
-      return CommunicationModel::GeometricLoss(link.probability);
-    case LinkModel::Kind::kLineOfSight:
-      break;
-  }
-  CommunicationModel model;
-  model.kind = CommunicationModel::Kind::kCustom;
-  model.availability = [&problem, &terrain, range = link.range](std::span<const int> states,
-                                                                std::span<const int>) {
-    const MarkovGame& game = problem.game;
-    const int joint = states.back();
-    for (int i = 0; i < game.num_agents(); ++i) {
-      const Vec2 a = problem.cells.Centre(game.LocalState(joint, i));
-      for (int j = i + 1; j < game.num_agents(); ++j) {
-        const Vec2 b = problem.cells.Centre(game.LocalState(joint, j));
-        const Vec2 d = b - a;
-        if (d.x * d.x + d.y * d.y > range * range || terrain.MountainBetween(a, b)) return false;
-      }
-    }
-    return true;
-  };
-  return model;
-}
-
-// The terrain alone, for the grid's line-of-sight tests.
-PhysicsSpec TerrainOnly(const PhysicsSpec& physics) {
-  PhysicsSpec terrain = physics;
-  terrain.robots.clear();
-  return terrain;
-}
-
 }  // namespace
 
 CommSetting ParseComm(std::string_view text, double default_range) {
-  const size_t colon = text.find(':');
-  const std::string_view name = text.substr(0, colon);
-  const bool has_value = colon != std::string_view::npos;
-  const std::string_view value = has_value ? text.substr(colon + 1) : std::string_view{};
-  CommSetting setting{std::string(text), {}};
-  if (name == "full" || name == "none") {
-    if (has_value) BadComm(text, "`" + std::string(name) + "` takes no parameter");
-    setting.link = name == "full" ? LinkModel::Perfect() : LinkModel::Never();
-  } else if (name == "bernoulli" || name == "loss") {
-    if (!has_value) BadComm(text, "`" + std::string(name) + "` needs its probability");
-    const double p = CommParameter(text, value, 0.0, 1.0);
-    setting.link = name == "bernoulli" ? LinkModel::Bernoulli(p) : LinkModel::GeometricLoss(p);
-  } else if (name == "los") {
-    const double range =
-        has_value ? CommParameter(text, value, 0.0, 2.0 * limits::kCoordinate) : default_range;
-    setting.link = LinkModel::LineOfSight(range);
-  } else {
-    BadComm(text, "unknown setting");
+  try {
+    return {std::string(text), ParseLinkModel(text, default_range)};
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("--comm ") + error.what());
   }
-  return setting;
 }
 
 CommSetting WorldComm(const WorldSpec& world) {
-  if (!world.continuous) return ParseComm("full");
-  const CommunicationSpec& c = world.continuous->communication;
-  char text[64];
-  switch (c.model) {
-    case CommunicationSetting::kFull:
-      return ParseComm("full");
-    case CommunicationSetting::kNone:
-      return ParseComm("none");
-    case CommunicationSetting::kBernoulli:
-      std::snprintf(text, sizeof text, "bernoulli:%.17g", c.q);
-      break;
-    case CommunicationSetting::kLoss:
-      std::snprintf(text, sizeof text, "loss:%.17g", c.p);
-      break;
-    case CommunicationSetting::kLineOfSight:
-      std::snprintf(text, sizeof text, "los:%.17g", c.range);
-      break;
-  }
-  return ParseComm(text);
+  const LinkModel link = WorldLink(world);
+  return {LinkSpelling(link), link};
 }
 
 WorldStatistics EvaluateWorld(const std::filesystem::path& path, const EvaluationRequest& request) {
@@ -161,11 +73,11 @@ WorldStatistics EvaluateWorld(const std::filesystem::path& path, const Evaluatio
 
 WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request) {
   CheckRequest(request);
-  const double range = world.continuous ? world.continuous->communication.range : 10.0;
   WorldStatistics stats;
   stats.world = world.name;
   stats.policy = request.policy;
-  stats.comm = request.comm.empty() ? WorldComm(world) : ParseComm(request.comm, range);
+  stats.comm =
+      request.comm.empty() ? WorldComm(world) : ParseComm(request.comm, WorldLink(world).range);
   stats.episodes = request.episodes;
   stats.first_episode = request.first_episode;
   stats.seed = request.seed.value_or(world.evaluation.seed);
@@ -211,10 +123,9 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
   stats.physics = Summarize(stats.physics_episodes);
 
   spdlog::info("grid: {} episodes", stats.episodes);
-  const PhysicsWorld terrain(TerrainOnly(problem.physics.physics));
   const MarkovGame* dynamics = request.calibrate ? &stats.dynamics->game : nullptr;
   const PolicyExecutor executor(problem.game, problem.analysis, stats.joint_policy, dynamics);
-  stats.grid = executor.Estimate(GridComm(stats.comm.link, problem, terrain),
+  stats.grid = executor.Estimate(GridCommunication(stats.comm.link, problem),
                                  {.episodes = stats.episodes,
                                   .first_episode = stats.first_episode,
                                   .max_steps = stats.max_epochs,

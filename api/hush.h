@@ -30,23 +30,19 @@
 
 namespace hush {
 
-// A communication setting as text:
-//   full          the link is always up
-//   none          never up (imaginary play from the start, Algorithm 1)
-//   bernoulli:Q   down with probability Q at each decision epoch (the paper's q;
-//                 Algorithm 2), Q in [0, 1]
-//   loss:P        lost for good with probability P per epoch (geometric), P in [0, 1]
-//   los[:RANGE]   line of sight: up for a pair within RANGE m (default: the
-//                 world's communication.range, else 10) with no mountain on the
-//                 segment between the robots' centres (on the grid: between the
-//                 centres of their cells)
+// A communication setting: its text as given (or, for the world's own, its
+// LinkSpelling) and the typed model (sim/link_model.h lists the spellings:
+// full, none, bernoulli:Q, loss:P, los[:RANGE]; `los` alone takes the
+// world's communication.range when it is line of sight, else 10 m). On the
+// grid, line of sight is between the centres of the agents' cells
+// (GridCommunication).
 struct CommSetting {
   std::string text;  // as given
   LinkModel link;    // the physics' model; the grid's is derived from it
 };
 
-// Throws std::invalid_argument naming the text and what is wrong.
-CommSetting ParseComm(std::string_view text, double default_range = 10.0);
+// Throws std::invalid_argument naming the flag, the text and what is wrong.
+CommSetting ParseComm(std::string_view text, double default_range = kDefaultLineOfSightRange);
 
 // The world file's communication section as a setting ("full" for grid worlds).
 CommSetting WorldComm(const WorldSpec& world);

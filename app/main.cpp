@@ -215,8 +215,9 @@ CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
   evaluate->add_option(
       "--comm", eval.request.comm,
       "link: full | none | bernoulli:Q (down with probability Q per epoch) | loss:P (lost for "
-      "good with probability P per epoch) | los[:RANGE] (line of sight, m); default: the "
-      "world's communication section (grid worlds: full)");
+      "good with probability P per epoch) | los[:RANGE] (line of sight within RANGE m > 0, "
+      "default the world's range or 10; line_of_sight is the same); default: the world's "
+      "communication section (grid worlds: full)");
   evaluate
       ->add_option("--calibrate", eval.request.calibrate,
                    "calibrate the grid figure's transitions in the physics, with this many "

@@ -22,6 +22,7 @@
 #include "cluster/work_queue.h"
 #include "planning/execution.h"
 #include "render/plot.h"
+#include "sim/link_model.h"
 
 namespace hush {
 namespace {
@@ -244,10 +245,10 @@ std::optional<double> BetaOf(const Json& row) {
 
 // The paper's q, the probability that the link is down: full is 0, none 1.
 std::optional<double> QOf(const Json& row) {
-  const std::string comm = row["comm"].get<std::string>();
-  if (comm == "full") return 0.0;
-  if (comm == "none") return 1.0;
-  if (comm.starts_with("bernoulli:")) return std::stod(comm.substr(10));
+  const LinkModel link = ParseLinkModel(row["comm"].get<std::string>());
+  if (link.kind == LinkModel::Kind::kPerfect) return 0.0;
+  if (link.kind == LinkModel::Kind::kNever) return 1.0;
+  if (link.kind == LinkModel::Kind::kBernoulli) return link.probability;
   return std::nullopt;
 }
 

@@ -97,14 +97,8 @@ class SweepParser : public YamlReader {
     } else if (key == "correlation_weight") {
       job.correlation_weight = Weight(node, what);
     } else if (key == "comm") {
-      job.comm = Text(node, what, false);
-      try {
-        ParseComm(job.comm);
-      } catch (const std::invalid_argument& error) {
-        std::string_view why = error.what();
-        if (why.starts_with("--comm ")) why.remove_prefix(7);  // the flag's name is not ours
-        Fail(node, what + ": " + std::string(why));
-      }
+      job.comm = Text(node, what, false);  // run as written: the job's key has it
+      Link(node, what);                    // refused here, with its line
     } else if (key == "q") {
       job.comm = "bernoulli:" + Number(Probability(node, what));
     } else if (key == "believed_end") {

@@ -5,6 +5,7 @@ add_library(hush_sim
   physics_world.cpp
   waypoint_controller.cpp
   line_of_sight.cpp
+  link_model.cpp
   episode_record.cpp
   epoch.cpp
   setting_text.cpp)

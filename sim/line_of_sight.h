@@ -4,6 +4,7 @@
 // on the segment between their centres; water and robots do not block).
 #pragma once
 
+#include "sim/link_model.h"
 #include "sim/physics_world.h"
 
 namespace hush {
@@ -19,7 +20,7 @@ class CommChannel {
 };
 
 struct LineOfSightOptions {
-  double range = 10.0;  // m, largest centre distance at which a link can be up
+  double range = kDefaultLineOfSightRange;  // m, largest centre distance at which a link can be up
 };
 
 // True iff |c_a - c_b| <= range and PhysicsWorld::MountainBetween(c_a, c_b) is false.

@@ -524,28 +524,58 @@ class Parser : public YamlReader {
     return calibration;
   }
 
-  void ParseCommunication(const YamlNode& node, CommunicationSpec& out) const {
+  // `communication:` as one spelling (`los:4`, as --comm), or as a mapping
+  // {model, q, p, range} whose model is a name (its parameter from its own
+  // key or the default) or a spelling.
+  LinkModel ParseCommunication(const YamlNode& node) const {
+    if (node.kind == YamlNode::Kind::kScalar) return Link(node, "communication");
     ExpectMap(node, "communication", {"model", "q", "p", "range"});
-    if (auto* v = node.Find("model")) {
-      out.model = OneOf(*v, "communication.model", kCommunicationNames);
+    LinkModel link;
+    const YamlNode* model = node.Find("model");
+    const bool spelled =
+        model && Scalar(*model, "communication.model").find(':') != std::string::npos;
+    if (spelled) {
+      link = Link(*model, "communication.model");
+    } else if (model) {
+      link = DefaultLink(OneOf(*model, "communication.model", kCommunicationNames));
     }
-    // Each parameter belongs to one model.
-    const std::array<std::pair<const char*, CommunicationSetting>, 3> kOwners{
-        {{"q", CommunicationSetting::kBernoulli},
-         {"p", CommunicationSetting::kLoss},
-         {"range", CommunicationSetting::kLineOfSight}}};
-    for (const auto& [key, model] : kOwners) {
-      if (node.Find(key) && out.model != model) {
-        Fail(*node.FindKey(key), std::string("communication.") + key + " applies to model " +
-                                     std::string(SettingNameOf(kCommunicationNames, model)) +
-                                     " only");
+    // Each parameter belongs to one model, and is given once.
+    const std::array<std::pair<const char*, LinkModel::Kind>, 3> kOwners{
+        {{"q", LinkModel::Kind::kBernoulli},
+         {"p", LinkModel::Kind::kGeometricLoss},
+         {"range", LinkModel::Kind::kLineOfSight}}};
+    for (const auto& [key, kind] : kOwners) {
+      if (!node.Find(key)) continue;
+      const YamlNode& at = *node.FindKey(key);
+      if (link.kind != kind) {
+        Fail(at, std::string("communication.") + key + " applies to model " +
+                     std::string(SettingNameOf(kCommunicationNames, kind)) + " only");
       }
+      if (spelled) Fail(at, std::string("communication.") + key + " is given by the model already");
     }
-    if (auto* v = node.Find("q")) out.q = Probability(*v, "communication.q");
-    if (auto* v = node.Find("p")) out.p = Probability(*v, "communication.p");
+    if (auto* v = node.Find("q")) link.probability = Probability(*v, "communication.q");
+    if (auto* v = node.Find("p")) link.probability = Probability(*v, "communication.p");
     if (auto* v = node.Find("range")) {
-      out.range = Positive(*v, "communication.range", 2.0 * limits::kCoordinate);
+      link.range = Positive(*v, "communication.range", kMaxLineOfSightRange);
     }
+    return link;
+  }
+
+  // The model of a name, with the file's default parameter.
+  static LinkModel DefaultLink(LinkModel::Kind kind) {
+    switch (kind) {
+      case LinkModel::Kind::kBernoulli:
+        return LinkModel::Bernoulli(kDefaultWorldBernoulliQ);
+      case LinkModel::Kind::kGeometricLoss:
+        return LinkModel::GeometricLoss(kDefaultWorldLossP);
+      case LinkModel::Kind::kLineOfSight:
+        return LinkModel::LineOfSight(kDefaultLineOfSightRange);
+      case LinkModel::Kind::kNever:
+        return LinkModel::Never();
+      case LinkModel::Kind::kPerfect:
+        break;
+    }
+    return LinkModel::Perfect();
   }
 
   // One robot, checked against the bounds, the terrain and the cells.
@@ -661,7 +691,7 @@ class Parser : public YamlReader {
     if (auto* v = root.Find("terrain")) ParseTerrain(*v, world);
     if (auto* v = root.Find("physics")) ParsePhysics(*v, world);
     ParseAbstraction(root.Find("abstraction"), bounds, world);
-    if (auto* v = root.Find("communication")) ParseCommunication(*v, world.communication);
+    if (auto* v = root.Find("communication")) world.communication = ParseCommunication(*v);
     const YamlNode* robots = root.FindKey("robots");
     if (!robots) Fail(root, "a continuous world: missing `robots`");
     world.line = robots->line;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sim/geometry.h"
+#include "sim/link_model.h"
 #include "sim/physics_world.h"
 
 namespace hush {
@@ -31,16 +32,17 @@ inline constexpr int kThreads = 1024;                  // --threads
 inline constexpr int kQValues = 1000;                  // entries of evaluation.q, --betas
 inline constexpr double kMinWeight = 1e-6;             // every objective weight and beta
 inline constexpr double kMaxWeight = 1e6;
-inline constexpr double kMaxLength = 1e9;               // max_length caps (>= 1)
-inline constexpr std::size_t kFileBytes = 1 << 20;      // size of a world file
-inline constexpr int kNesting = 32;                     // YAML nesting depth
-inline constexpr double kCoordinate = 1e5;              // m, |x| and |y| of every point (100 km)
-inline constexpr int kTerrainItems = 1024;              // items of terrain:
-inline constexpr int kPolygonVertices = 256;            // vertices of one terrain polygon
-inline constexpr int kCells = 10'000;                   // abstraction rows and columns, each
-inline constexpr double kRate = 10'000.0;               // Hz, physics.rate
-inline constexpr double kEpoch = 3600.0;                // s, physics.epoch
-inline constexpr int kCalibrationSamples = 10'000'000;  // abstraction.calibrate.samples
+inline constexpr double kMaxLength = 1e9;                  // max_length caps (>= 1)
+inline constexpr std::size_t kFileBytes = 1 << 20;         // size of a world file
+inline constexpr int kNesting = 32;                        // YAML nesting depth
+inline constexpr double kCoordinate = 1e5;                 // m, |x| and |y| of every point (100 km)
+static_assert(kMaxLineOfSightRange == 2.0 * kCoordinate);  // communication.range, --comm los:R
+inline constexpr int kTerrainItems = 1024;                 // items of terrain:
+inline constexpr int kPolygonVertices = 256;               // vertices of one terrain polygon
+inline constexpr int kCells = 10'000;                      // abstraction rows and columns, each
+inline constexpr double kRate = 10'000.0;                  // Hz, physics.rate
+inline constexpr double kEpoch = 3600.0;                   // s, physics.epoch
+inline constexpr int kCalibrationSamples = 10'000'000;     // abstraction.calibrate.samples
 }  // namespace limits
 
 // A problem in a world file: what and where. what() reads "file:line: message",
@@ -87,9 +89,8 @@ inline constexpr std::array<SettingName<BelievedEndSetting>, 3> kBelievedEndName
 // Continuous worlds: the collision rule of the abstraction (same cell,
 // 4-adjacent cells, centres closer than the sum of the radii plus
 // physics.min_separation, or that and 4-adjacent cells: no swaps; see
-// planning/gridworld.h) and the communication model.
+// planning/gridworld.h) and the communication model's names.
 enum class AbstractionCollisionSetting { kSameCell, kAdjacent, kCentreDistance, kNoSwap };
-enum class CommunicationSetting { kFull, kNone, kBernoulli, kLoss, kLineOfSight };
 inline constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
     {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
 inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 4> kAbstractionCollisionNames{
@@ -97,12 +98,15 @@ inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 4> kAbstra
      {"adjacent", AbstractionCollisionSetting::kAdjacent},
      {"centre_distance", AbstractionCollisionSetting::kCentreDistance},
      {"no_swap", AbstractionCollisionSetting::kNoSwap}}};
-inline constexpr std::array<SettingName<CommunicationSetting>, 5> kCommunicationNames{
-    {{"full", CommunicationSetting::kFull},
-     {"none", CommunicationSetting::kNone},
-     {"bernoulli", CommunicationSetting::kBernoulli},
-     {"loss", CommunicationSetting::kLoss},
-     {"line_of_sight", CommunicationSetting::kLineOfSight}}};
+// communication.model; `los` is a synonym of `line_of_sight`, as on the
+// command line.
+inline constexpr std::array<SettingName<LinkModel::Kind>, 6> kCommunicationNames{
+    {{"full", LinkModel::Kind::kPerfect},
+     {"none", LinkModel::Kind::kNever},
+     {"bernoulli", LinkModel::Kind::kBernoulli},
+     {"loss", LinkModel::Kind::kGeometricLoss},
+     {"line_of_sight", LinkModel::Kind::kLineOfSight},
+     {"los", LinkModel::Kind::kLineOfSight}}};
 
 // The value named `text` in `names`, or nothing.
 template <typename Enum, std::size_t N>
@@ -199,12 +203,10 @@ struct AbstractionSpec {
   std::optional<CalibrationSetting> calibrate;  // set: estimate slip from the physics instead
 };
 
-struct CommunicationSpec {
-  CommunicationSetting model = CommunicationSetting::kFull;
-  double q = 0.5;       // bernoulli: probability that the link is DOWN at an epoch (the paper's q)
-  double p = 0.1;       // loss: probability that a link is lost at an epoch (geometric)
-  double range = 10.0;  // m, line_of_sight: largest centre distance of a link
-};
+// The parameters of communication.model when the file names the model
+// without them.
+inline constexpr double kDefaultWorldBernoulliQ = 0.5;  // bernoulli: q
+inline constexpr double kDefaultWorldLossP = 0.1;       // loss: p
 
 // A continuous world: the PhysicsSpec plus what the abstraction and the
 // closed loop need. goals[i], robot_marks[i] belong to physics.robots[i].
@@ -216,7 +218,7 @@ struct ContinuousSpec {
   double epoch = 0.0;
   unsigned long long seed = 1;  // seed of the physics disturbances and calibration rollouts
   AbstractionSpec abstraction;
-  CommunicationSpec communication;
+  LinkModel communication;              // the world's own link (default full)
   std::vector<SourceMark> robot_marks;  // where each robot is written; zeros when expanded
   int line = 0;                         // line of `robots:` (0 when expanded from a grid)
 };

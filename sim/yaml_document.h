@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sim/link_model.h"
 #include "sim/setting_text.h"
 #include "sim/world_file.h"
 
@@ -157,6 +158,17 @@ class YamlReader {
     }
     return text;
   }
+  // A communication setting spelled as on the command line (sim/link_model.h).
+  LinkModel Link(const YamlNode& node, const std::string& what,
+                 double default_range = kDefaultLineOfSightRange) const {
+    const std::string& text = Scalar(node, what);
+    try {
+      return ParseLinkModel(text, default_range);
+    } catch (const std::invalid_argument& error) {
+      Fail(node, what + ": " + error.what());
+    }
+  }
+
   template <typename Enum, std::size_t N>
   Enum OneOf(const YamlNode& node, const std::string& what,
              const std::array<SettingName<Enum>, N>& names) const {

@@ -56,6 +56,7 @@ hush_test(constrained_test SOURCES planning/constrained_test.cpp LIBS ${planning
 hush_test(world_file_test SOURCES sim/world_file_test.cpp LIBS hush_sim)
 hush_test(world_file_continuous_test SOURCES sim/world_file_continuous_test.cpp LIBS hush_sim)
 hush_test(setting_text_test SOURCES sim/setting_text_test.cpp LIBS hush_sim)
+hush_test(link_model_test SOURCES sim/link_model_test.cpp LIBS hush_sim)
 hush_test(world_file_errors_test SOURCES sim/world_file_errors_test.cpp LIBS hush_abstraction)
 hush_test(geometry_test SOURCES sim/geometry_test.cpp LIBS hush_sim)
 hush_test(physics_world_test SOURCES sim/physics_world_test.cpp LIBS hush_sim)
@@ -65,6 +66,7 @@ hush_test(episode_record_test SOURCES sim/episode_record_test.cpp LIBS hush_sim)
 
 hush_test(grid_abstraction_test SOURCES abstraction/grid_abstraction_test.cpp
           LIBS hush_abstraction)
+hush_test(grid_link_test SOURCES abstraction/grid_link_test.cpp LIBS hush_abstraction hush_sim)
 
 hush_test(cell_grid_test SOURCES abstraction/cell_grid_test.cpp LIBS hush_abstraction hush_sim)
 hush_test(cell_classification_test SOURCES abstraction/cell_classification_test.cpp

@@ -84,10 +84,24 @@ TEST(ParseComm, ReadsEveryModel) {
   EXPECT_EQ(ParseComm("loss:0.1").link.kind, LinkModel::Kind::kGeometricLoss);
   EXPECT_EQ(ParseComm("los", 4.0).link.range, 4.0);
   EXPECT_EQ(ParseComm("los:2.5", 4.0).link.range, 2.5);
+  EXPECT_EQ(ParseComm("line_of_sight", 4.0).link, LinkModel::LineOfSight(4.0));
   for (const char* bad :
-       {"", "radio", "full:1", "bernoulli", "bernoulli:1.5", "loss:x", "los:-1"}) {
+       {"", "radio", "full:1", "bernoulli", "bernoulli:1.5", "loss:x", "los:-1", "los:0"}) {
     EXPECT_THROW(ParseComm(bad), std::invalid_argument) << bad;
   }
+}
+
+// The world's own link keeps the spelling that tables and keys had.
+TEST(WorldComm, SpellsTheWorldsLinkAsBefore) {
+  WorldSpec world;
+  EXPECT_EQ(WorldComm(world).text, "full");
+  world.continuous.emplace();
+  world.continuous->communication = LinkModel::LineOfSight(8.0);
+  const CommSetting comm = WorldComm(world);
+  EXPECT_EQ(comm.text, "los:8");
+  EXPECT_EQ(comm.link, LinkModel::LineOfSight(8.0));
+  world.continuous->communication = LinkModel::Bernoulli(0.25);
+  EXPECT_EQ(WorldComm(world).text, "bernoulli:0.25");
 }
 
 }  // namespace

@@ -131,8 +131,7 @@ TEST(WorldFileContinuous, GoodWorldParsesIntoItsPhysicsSpec) {
   ASSERT_TRUE(c.abstraction.calibrate.has_value());
   EXPECT_EQ(c.abstraction.calibrate->samples, 50);
   EXPECT_EQ(c.abstraction.calibrate->seed, 1u);
-  EXPECT_EQ(c.communication.model, CommunicationSetting::kLineOfSight);
-  EXPECT_EQ(c.communication.range, 2.5);
+  EXPECT_EQ(c.communication, LinkModel::LineOfSight(2.5));
   EXPECT_NO_THROW(PhysicsWorld{p});
 }
 
@@ -161,7 +160,7 @@ TEST(WorldFileContinuous, DefaultsOfTheOptionalSections) {
   EXPECT_EQ(c.abstraction.cols, 4);
   EXPECT_EQ(c.abstraction.slip, 0.05);
   EXPECT_FALSE(c.abstraction.calibrate.has_value());
-  EXPECT_EQ(c.communication.model, CommunicationSetting::kFull);
+  EXPECT_EQ(c.communication, LinkModel::Perfect());
 }
 
 TEST(WorldFileContinuous, ConcavePolygonsAreAcceptedAndBuild) {
@@ -346,14 +345,39 @@ TEST(WorldFileContinuous, SettingsOfTheWrongModelOrOutOfRange) {
   EXPECT_EQ(ErrorOf(WithLine(8, "communication: {model: full, q: 0.5}")),
             "8:30: communication.q applies to model bernoulli only");
   EXPECT_EQ(ErrorOf(WithLine(8, "communication: {model: radio}")),
-            "8:24: communication.model must be one of bernoulli, full, line_of_sight, loss, "
+            "8:24: communication.model must be one of bernoulli, full, line_of_sight, los, loss, "
             "none, not `radio`");
+  EXPECT_EQ(ErrorOf(WithLine(8, "communication: {model: bernoulli:0.3, q: 0.2}")),
+            "8:39: communication.q is given by the model already");
+  EXPECT_EQ(ErrorOf(WithLine(8, "communication: los:0")),
+            "8:16: communication: `los:0`: the range must be above 0 m, not `0` (full, none, "
+            "bernoulli:Q, loss:P, los or los:RANGE)");
+  EXPECT_EQ(ErrorOf(WithLine(8, "communication: {model: line_of_sight, range: 0}")),
+            "8:46: communication.range must be > 0, not `0`");
   EXPECT_EQ(ErrorOf(WithLine(8, "physics: {rate: 10, epoch: 0.05}")),
             "8:28: physics.epoch 0.05 s is shorter than one physics step (1 / rate = 0.1 s)");
   EXPECT_EQ(ErrorOf(WithLine(8, "abstraction: {slip: 0.1, calibrate: {samples: 5}}")),
             "8:26: abstraction: give slip or calibrate, not both");
   EXPECT_EQ(ErrorOf(WithLine(8, "abstraction: {cell_size: 1, rows: 3}")),
             "8:29: abstraction: give cell_size or rows and cols, not both");
+}
+
+// The section takes the command line's spellings, as one value or as the
+// model, and the names with their own keys or defaults.
+TEST(WorldFileContinuous, CommunicationTakesTheCommandLineSpellings) {
+  const auto link = [](const std::string& line) {
+    return ParseWorld(WithLine(8, line), "w.yaml").continuous->communication;
+  };
+  EXPECT_EQ(link("communication: none"), LinkModel::Never());
+  EXPECT_EQ(link("communication: bernoulli:0.3"), LinkModel::Bernoulli(0.3));
+  EXPECT_EQ(link("communication: loss:0.2"), LinkModel::GeometricLoss(0.2));
+  EXPECT_EQ(link("communication: los"), LinkModel::LineOfSight(kDefaultLineOfSightRange));
+  EXPECT_EQ(link("communication: line_of_sight:3"), LinkModel::LineOfSight(3.0));
+  EXPECT_EQ(link("communication: {model: los:6}"), LinkModel::LineOfSight(6.0));
+  EXPECT_EQ(link("communication: {model: los, range: 7}"), LinkModel::LineOfSight(7.0));
+  EXPECT_EQ(link("communication: {model: bernoulli}"),
+            LinkModel::Bernoulli(kDefaultWorldBernoulliQ));
+  EXPECT_EQ(link("communication: {model: loss, p: 0.3}"), LinkModel::GeometricLoss(0.3));
 }
 
 // The grid of `world`'s terrain classified by area coverage: a cell is `M`
@@ -422,7 +446,7 @@ TEST(WorldFileContinuous, LakeBridgeClassifiesAsItsComment) {
       "......"
       "......";
   EXPECT_EQ(ClassifiedTerrain(world, 5, 6, 0.5), std::vector<char>(map.begin(), map.end()));
-  EXPECT_EQ(world.communication.model, CommunicationSetting::kLineOfSight);
+  EXPECT_EQ(world.communication, LinkModel::LineOfSight(4.0));
   EXPECT_FALSE(world.abstraction.calibrate.has_value());  // a given slip
   EXPECT_EQ(world.abstraction.slip, 0.05);
 }
