@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "abstraction/closed_loop.h"
+#include "abstraction/grid_link.h"
 #include "abstraction/world_settings.h"
 #include "app/errors.h"
 #include "app/output_directory.h"
@@ -40,18 +42,59 @@ std::filesystem::path DefaultOut(const WorldSpec& world) {
   return std::filesystem::path("runs") / (world.name + "-" + stamp);
 }
 
-// The links of the physics sweep: full, none, and each q of the world's list
-// strictly between them (q = 0 is full, q = 1 none).
+// The links of the physics sweep: full, none, each q of the world's list
+// strictly between them (q = 0 is full, q = 1 none), and the world's own
+// link unless it is one of these, which is then marked as the world's.
 std::vector<RunLink> SweepLinks(const WorldSpec& world) {
-  std::vector<RunLink> links = {{"full", 0.0, LinkModel::Perfect()},
-                                {"none", 1.0, LinkModel::Never()}};
+  std::vector<RunLink> links = {
+      {.name = "full", .q = 0.0, .model = LinkModel::Perfect(), .recorded = true, .file = "full"},
+      {.name = "none", .q = 1.0, .model = LinkModel::Never(), .recorded = true, .file = "none"}};
   for (double q : world.evaluation.q) {
     if (q <= 0.0 || q >= 1.0) continue;
     char name[48];
     std::snprintf(name, sizeof name, "q = %g", q);
-    links.push_back({name, q, LinkModel::Bernoulli(q)});
+    links.push_back({.name = name, .q = q, .model = LinkModel::Bernoulli(q)});
   }
+  const LinkModel own = Simplest(WorldLink(world));
+  auto same = std::find_if(links.begin(), links.end(),
+                           [&](const RunLink& link) { return link.model == own; });
+  if (same == links.end()) {
+    const bool bernoulli = own.kind == LinkModel::Kind::kBernoulli;
+    links.push_back({.name = LinkDescription(own),
+                     .q = bernoulli ? std::optional(own.probability) : std::nullopt,
+                     .model = own});
+    same = links.end() - 1;
+  }
+  same->world_own = true;
+  same->recorded = true;
+  same->file = LinkKindName(own.kind);
   return links;
+}
+
+// Each policy's grid figure per link: the synthesis report's for full, none
+// and the q list; the others (the world's own) run here on the grid game
+// with the report's rollout options.
+void GridFigures(const GridAbstraction& problem, const SynthesisReport& report,
+                 RunPhysics& physics) {
+  const EvaluationOptions& evaluation = report.evaluation;
+  for (size_t p = 0; p < physics.policies.size(); ++p) {
+    RunPolicy& policy = physics.policies[p];
+    const PolicyFigures& figures = p == 0 ? report.baseline : *report.min_dependency_figures;
+    const PolicyExecutor executor(problem.game, problem.analysis, *policy.policy);
+    for (const RunLink& link : physics.links) {
+      const auto q = std::find(evaluation.q.begin(), evaluation.q.end(), link.q.value_or(-1.0));
+      if (link.model == LinkModel::Perfect()) {
+        policy.grid.push_back(figures.full_comm);
+      } else if (link.model == LinkModel::Never()) {
+        policy.grid.push_back(figures.no_comm);
+      } else if (link.model.kind == LinkModel::Kind::kBernoulli && q != evaluation.q.end()) {
+        policy.grid.push_back(figures.intermittent[q - evaluation.q.begin()]);
+      } else {
+        policy.grid.push_back(
+            executor.Estimate(GridCommunication(link.model, problem), evaluation.rollouts));
+      }
+    }
+  }
 }
 
 ClosedLoopOptions LoopOptions(const WorldSpec& world, const GridAbstraction& problem,
@@ -85,20 +128,23 @@ void SweepPhysics(const WorldSpec& world, const GridAbstraction& problem, const 
   }
 }
 
-// Episode 0 of each policy with full and with no communication, recorded for
-// the videos; and records of more episodes without communication, for the
-// physics heatmaps (epochs only: one frame in 10^6 steps).
+// Episode 0 of each policy under each recorded link (full, none, the
+// world's own), for the videos; and records of more episodes without
+// communication, for the physics heatmaps (epochs only: one frame in 10^6
+// steps).
 void RecordEpisodes(const WorldSpec& world, const GridAbstraction& problem,
                     const RunOptions& options, RunPhysics& physics) {
   ClosedLoopOptions loop = LoopOptions(world, problem, options, 1);
   for (RunPolicy& policy : physics.policies) {
     const ClosedLoop closed(problem.physics.physics, problem.cells, problem.map, problem.game,
                             problem.analysis, *policy.policy);
-    for (const RunLink& link : {physics.links[0], physics.links[1]}) {
+    for (const RunLink& link : physics.links) {
+      if (!link.recorded) continue;
       SavedEpisode saved{policy.name, link.name, "", {}};
       const ClosedLoopEpisode e = closed.RunEpisode(link.model, loop, 0, &saved.record);
       saved.outcome = ToString(e.outcome);
       physics.episodes.push_back(std::move(saved));
+      physics.stems.push_back("video_" + FileName(policy.name + "_" + link.file));
     }
     loop.frame_every = 1'000'000;
     for (int e = 0; e < kHeatmapEpisodes; ++e) {
@@ -183,10 +229,12 @@ int RunRun(const RunOptions& options) {
   const SynthesisReport report = SynthesizeAndEvaluate(world, problem, synthesis, min_dependency);
   RunPhysics physics;
   physics.links = SweepLinks(world);
-  physics.policies.push_back({"pi_base", &report.baseline_source.synthesis.policy, {}, {}});
+  physics.policies.push_back(
+      {.name = "pi_base", .policy = &report.baseline_source.synthesis.policy});
   if (report.min_dependency.result.ok) {
-    physics.policies.push_back({"pi_MD", &min_dependency, {}, {}});
+    physics.policies.push_back({.name = "pi_MD", .policy = &min_dependency});
   }
+  GridFigures(problem, report, physics);
   physics.synthesis_seconds = Since(started);
   SweepPhysics(world, problem, options, physics);
   RecordEpisodes(world, problem, options, physics);

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <numeric>
 #include <sstream>
 
 #include "app/summary.h"
@@ -36,21 +35,6 @@ std::string FileName(std::string text) {
 }
 
 namespace {
-
-// The grid figure of a policy under a link of the sweep.
-const SuccessEstimate& GridFigure(const PolicyFigures& figures, const EvaluationOptions& evaluation,
-                                  const RunLink& link) {
-  if (link.name == "full") return figures.full_comm;
-  if (link.name == "none") return figures.no_comm;
-  for (size_t k = 0; k < evaluation.q.size(); ++k) {
-    if (evaluation.q[k] == link.q) return figures.intermittent[k];
-  }
-  return figures.no_comm;  // not reached: the sweep's q come from the same list
-}
-
-const PolicyFigures& FiguresOf(const SynthesisReport& report, size_t policy) {
-  return policy == 0 ? report.baseline : *report.min_dependency_figures;
-}
 
 void WriteHeatmaps(const OutputDirectory& output, const GridAbstraction& problem,
                    const SceneSpec& scene, RunPhysics& physics) {
@@ -89,37 +73,37 @@ void AddPoint(PlotSeries& s, double x, double rate, double low, double high) {
   s.high.push_back(high);
 }
 
-// The indices of `q` in increasing order, for lines that join the points in
-// order (the physics links run full, none, then the q list).
-std::vector<size_t> Ascending(const std::vector<double>& q) {
-  std::vector<size_t> order(q.size());
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return q[a] < q[b]; });
+// The links on the plot (those with a q) in increasing q, for lines that join
+// the points in order (the links run full, none, then the q list).
+std::vector<size_t> ByQ(const std::vector<RunLink>& links) {
+  std::vector<size_t> order;
+  for (size_t l = 0; l < links.size(); ++l) {
+    if (links[l].q) order.push_back(l);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return *links[a].q < *links[b].q; });
   return order;
 }
 
-// Success versus q, grid and physics, with 95% bands.
-PlotFigure SuccessVersusQ(const SynthesisReport& report, const RunPhysics& physics) {
+// Success versus q, grid and physics, with 95% bands: the table's figures
+// of the same links (q = 0 is the full row, q = 1 the none row).
+PlotFigure SuccessVersusQ(const RunPhysics& physics) {
   PlotPanel panel;
   panel.title = "Success versus q (link down with probability q per step)";
   panel.x_label = "q";
   panel.y_label = "success rate";
   panel.legend = LegendPlace::kBottomLeft;
   for (size_t p = 0; p < physics.policies.size(); ++p) {
-    const PolicyFigures& figures = FiguresOf(report, p);
-    PlotSeries grid =
-        Series(physics.policies[p].name + " grid", 2 * static_cast<int>(p), LineStyle::kSolid);
-    for (size_t k : Ascending(report.evaluation.q)) {
-      const SuccessEstimate& e = figures.intermittent[k];
-      AddPoint(grid, report.evaluation.q[k], e.rate, e.ci_low, e.ci_high);
-    }
-    PlotSeries box = Series(physics.policies[p].name + " physics", 2 * static_cast<int>(p) + 1,
-                            LineStyle::kDashed);
-    std::vector<double> link_q;
-    for (const RunLink& link : physics.links) link_q.push_back(link.q);
-    for (size_t l : Ascending(link_q)) {
-      const ClosedLoopStatistics& s = physics.policies[p].physics[l];
-      AddPoint(box, physics.links[l].q, s.rate, s.ci_low, s.ci_high);
+    const RunPolicy& policy = physics.policies[p];
+    PlotSeries grid = Series(policy.name + " grid", 2 * static_cast<int>(p), LineStyle::kSolid);
+    PlotSeries box =
+        Series(policy.name + " physics", 2 * static_cast<int>(p) + 1, LineStyle::kDashed);
+    for (size_t l : ByQ(physics.links)) {
+      const double q = *physics.links[l].q;
+      const SuccessEstimate& g = policy.grid[l];
+      AddPoint(grid, q, g.rate, g.ci_low, g.ci_high);
+      const ClosedLoopStatistics& s = policy.physics[l];
+      AddPoint(box, q, s.rate, s.ci_low, s.ci_high);
     }
     panel.series.push_back(std::move(grid));
     panel.series.push_back(std::move(box));
@@ -150,7 +134,7 @@ PlotFigure CcpTrace(const SynthesisReport& report) {
 }
 
 void WritePlots(const OutputDirectory& output, const SynthesisReport& report, RunPhysics& physics) {
-  WritePlot(output.path() / "plot_success_vs_q.png", SuccessVersusQ(report, physics));
+  WritePlot(output.path() / "plot_success_vs_q.png", SuccessVersusQ(physics));
   physics.plots.push_back(
       {"Success versus q, grid and physics (95% bands)", "plot_success_vs_q.png"});
   if (report.min_dependency.result.trace.size() >= 2) {
@@ -169,7 +153,7 @@ void WriteVideos(const OutputDirectory& output, const WorldSpec& world, const Sc
   for (size_t k = 0; k < physics.episodes.size(); ++k) {
     const SavedEpisode& e = physics.episodes[k];
     const Caption caption{world.name, e.policy, e.communication, e.outcome};
-    const std::string stem = "video_" + FileName(e.policy + "_" + e.communication);
+    const std::string& stem = physics.stems[k];
     const VideoResult result =
         WriteEpisodeVideo(output.path() / (stem + ".mp4"), renderer, {{&e.record, caption}}, video);
     spdlog::info("video {}/{}: {}.mp4, {} frames", k + 1, physics.episodes.size(), stem,
@@ -193,9 +177,13 @@ std::string Rate(double rate, double low, double high) {
   return text;
 }
 
+// A link's name in the table, the world's own marked.
+std::string RowName(const RunLink& link) {
+  return link.world_own ? link.name + " (the world's link)" : link.name;
+}
+
 // The summary table: one row per link, grid and physics per policy.
-std::vector<std::vector<std::string>> SummaryRows(const SynthesisReport& report,
-                                                  const RunPhysics& physics) {
+std::vector<std::vector<std::string>> SummaryRows(const RunPhysics& physics) {
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> header = {"link"};
   for (const RunPolicy& p : physics.policies) {
@@ -204,17 +192,49 @@ std::vector<std::vector<std::string>> SummaryRows(const SynthesisReport& report,
   }
   rows.push_back(header);
   for (size_t l = 0; l < physics.links.size(); ++l) {
-    std::vector<std::string> row = {physics.links[l].name};
-    for (size_t p = 0; p < physics.policies.size(); ++p) {
-      const SuccessEstimate& g =
-          GridFigure(FiguresOf(report, p), report.evaluation, physics.links[l]);
-      const ClosedLoopStatistics& s = physics.policies[p].physics[l];
+    std::vector<std::string> row = {RowName(physics.links[l])};
+    for (const RunPolicy& p : physics.policies) {
+      const SuccessEstimate& g = p.grid[l];
+      const ClosedLoopStatistics& s = p.physics[l];
       row.push_back(Rate(g.rate, g.ci_low, g.ci_high));
       row.push_back(Rate(s.rate, s.ci_low, s.ci_high));
     }
     rows.push_back(row);
   }
   return rows;
+}
+
+// Whether two physics figures count the same episodes by every outcome.
+bool SameOutcomes(const ClosedLoopStatistics& a, const ClosedLoopStatistics& b) {
+  return a.episodes == b.episodes && a.successes == b.successes && a.contact == b.contact &&
+         a.separation == b.separation && a.water == b.water && a.stuck == b.stuck &&
+         a.timeout == b.timeout;
+}
+
+// Where a policy's physics figures are the same on several links, the
+// sentence that says why they can be: the links share the episodes' random
+// streams. Empty where no figures repeat.
+std::string SharedStreamsLine(const RunPhysics& physics) {
+  std::string text;
+  for (const RunPolicy& p : physics.policies) {
+    std::vector<bool> told(physics.links.size(), false);
+    for (size_t a = 0; a < physics.links.size(); ++a) {
+      std::string list = physics.links[a].name;
+      int count = 1;
+      for (size_t b = a + 1; b < physics.links.size(); ++b) {
+        if (told[a] || told[b] || !SameOutcomes(p.physics[a], p.physics[b])) continue;
+        list += ", " + physics.links[b].name;
+        told[b] = true;
+        ++count;
+      }
+      if (count < 2) continue;
+      text += (text.empty() ? "" : " ") + p.name + "'s physics figures are the same on " + list +
+              ": episode k of every link draws from the same random streams "
+              "(disturbances, each robot's own choices), so where the robots act alike whatever "
+              "the link, the episodes are the same.";
+    }
+  }
+  return text;
 }
 
 std::string MarkdownTable(const std::vector<std::vector<std::string>>& rows) {
@@ -303,7 +323,10 @@ std::string SummaryText(const WorldSpec& world, const SynthesisReport& report,
           std::to_string(report.evaluation.rollouts.episodes) + " episodes per figure, physics: " +
           std::to_string(physics.policies[0].physics[0].episodes) +
           " Box2D episodes per figure.\n\n";
-  text += MarkdownTable(SummaryRows(report, physics)) + "\n";
+  text += MarkdownTable(SummaryRows(physics)) + "\n";
+  if (const std::string shared = SharedStreamsLine(physics); !shared.empty()) {
+    text += shared + "\n\n";
+  }
   text += FiguresLine(report) + "\n\n" + TimingLine(physics) + "\n\n" + VersionText() + "\n";
   return text;
 }
@@ -319,7 +342,10 @@ std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
       "vertical-align:top}img{max-width:640px}figcaption{font-size:90%;color:#333}"
       "</style></head><body>\n";
   html += "<h1>hush run: " + Escaped(world.name) + "</h1>\n<p>" + Escaped(world.description) +
-          "</p>\n<h2>Success</h2>\n" + HtmlTable(SummaryRows(report, physics));
+          "</p>\n<h2>Success</h2>\n" + HtmlTable(SummaryRows(physics));
+  if (const std::string shared = SharedStreamsLine(physics); !shared.empty()) {
+    html += "<p>" + Escaped(shared) + "</p>\n";
+  }
   html +=
       "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
   html += "<h2>Videos</h2>\n<p>Codec: " + Escaped(physics.codec) + ".</p>\n" +
@@ -339,16 +365,18 @@ Json FilesJson(const std::vector<RunFile>& files) {
   return list;
 }
 
-Json PhysicsJson(const SynthesisReport& report, const RunPhysics& physics) {
+Json PhysicsJson(const RunPhysics& physics) {
   Json json = Json::array();
   for (size_t p = 0; p < physics.policies.size(); ++p) {
     Json points = Json::array();
     for (size_t l = 0; l < physics.links.size(); ++l) {
       const ClosedLoopStatistics& s = physics.policies[p].physics[l];
-      const SuccessEstimate& g =
-          GridFigure(FiguresOf(report, p), report.evaluation, physics.links[l]);
-      points.push_back({{"link", physics.links[l].name},
-                        {"q", physics.links[l].q},
+      const SuccessEstimate& g = physics.policies[p].grid[l];
+      const RunLink& link = physics.links[l];
+      points.push_back({{"link", link.name},
+                        {"q", link.q ? Json(*link.q) : Json(nullptr)},
+                        {"comm", LinkSpelling(link.model)},
+                        {"world_link", link.world_own},
                         {"success",
                          {{"physics", {{"rate", s.rate}, {"ci95", {s.ci_low, s.ci_high}}}},
                           {"grid", {{"rate", g.rate}, {"ci95", {g.ci_low, g.ci_high}}}}}},
@@ -385,7 +413,7 @@ void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
                    const RunPhysics& physics) {
   Json json = ReportJson(report);
   json["command"] = "run";
-  json["physics"] = PhysicsJson(report, physics);
+  json["physics"] = PhysicsJson(physics);
   json["abstraction"] = AbstractionJson(problem);
   json["files"] = {{"heatmaps", FilesJson(physics.heatmaps)}, {"plots", FilesJson(physics.plots)},
                    {"videos", FilesJson(physics.videos)},     {"stills", FilesJson(physics.stills)},

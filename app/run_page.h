@@ -3,6 +3,7 @@
 // summary.md and index.html (pages).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,17 +21,27 @@ namespace hush {
 inline constexpr int kHeatmapEpisodes =
     50;  // recorded episodes per policy for the physics heatmaps
 
+// A link of the run's table and plots.
 struct RunLink {
-  std::string name;  // full | none | q = 0.3
-  double q = 0.0;    // probability that the link is down at an epoch
+  std::string name;         // full | none | q = 0.3 | the world's own: LinkDescription
+  std::optional<double> q;  // the paper's q (full 0, none 1, Bernoulli q); unset: not on the
+                            // success-versus-q plot
   LinkModel model;
+  bool world_own = false;  // the world's own link (its communication section)
+  bool recorded = false;   // episode 0 of each policy is recorded: video_<policy>_<file>.mp4
+  std::string file{};      // recorded: full | none | the kind of the world's own (los, loss,
+                           // bernoulli)
 };
 
 struct RunPolicy {
   std::string name;  // pi_base | pi_MD
   const Policy* policy = nullptr;
-  std::vector<ClosedLoopStatistics> physics;  // per RunPhysics::links
-  std::vector<EpisodeRecord> visits;          // no-communication episodes, for heatmaps
+  std::vector<ClosedLoopStatistics> physics{};  // per RunPhysics::links
+  // Per RunPhysics::links, one Monte Carlo run each, used by the table and
+  // the plot alike: full, none and each q from the synthesis report, the
+  // world's own link (when not one of those) run on the grid here.
+  std::vector<SuccessEstimate> grid{};
+  std::vector<EpisodeRecord> visits{};  // no-communication episodes, for heatmaps
 };
 
 // A file of the run with its caption.
@@ -43,6 +54,7 @@ struct RunPhysics {
   std::vector<RunLink> links;
   std::vector<RunPolicy> policies;
   std::vector<SavedEpisode> episodes;  // recorded for the videos
+  std::vector<std::string> stems;      // per episode: its files' stem, video_<policy>_<link file>
   std::vector<RunFile> heatmaps, plots, videos, stills, records;
   std::string codec;  // of the videos
   double synthesis_seconds = 0.0;

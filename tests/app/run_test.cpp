@@ -3,6 +3,7 @@
 // only to files that exist.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/fixture.h"
 
@@ -140,6 +142,101 @@ TEST_F(RunCommand, RenderDrawsTheSavedRecordsAgain) {
       2);
   EXPECT_FALSE(fs::exists(dir_->path() / "x"));
   EXPECT_FALSE(fs::exists(dir_->path() / "y"));
+}
+
+// The table's row of `link` in summary.md: its cells after the name.
+std::vector<std::string> SummaryRow(const std::string& summary, const std::string& link) {
+  const size_t at = summary.find("| " + link + " |");
+  if (at == std::string::npos) return {};
+  std::stringstream line(summary.substr(at + 1, summary.find('\n', at) - at - 1));
+  std::vector<std::string> cells;
+  for (std::string cell; std::getline(line, cell, '|');) cells.push_back(cell);
+  return cells;
+}
+
+// The plot's table: per series column, the value at x, from the .dat.
+double PlotValue(const fs::path& dat, const std::string& column, double x) {
+  std::ifstream in(dat);
+  std::vector<std::string> names;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream words(line);
+    std::vector<std::string> row;
+    for (std::string word; words >> word;) row.push_back(word);
+    if (names.empty()) {
+      names = row;
+    } else if (std::stod(row[0]) == x) {
+      const auto k = std::find(names.begin(), names.end(), column) - names.begin();
+      return std::stod(row.at(static_cast<size_t>(k)));
+    }
+  }
+  return -1.0;
+}
+
+TEST_F(RunCommand, TheWorldsOwnLinkIsMarkedAndThePlotIsTheTable) {
+  ASSERT_EQ(code_, 0);
+  const auto report = nlohmann::json::parse(std::ifstream(run_ / "report.json"));
+  // A grid world's link is full: that row is the world's, and no row is added.
+  for (const auto& policy : report["physics"]) {
+    for (const auto& point : policy["points"]) {
+      EXPECT_EQ(point["world_link"].get<bool>(), point["link"] == "full") << point["link"];
+    }
+  }
+  const std::string summary = Text(run_ / "summary.md");
+  EXPECT_FALSE(SummaryRow(summary, "full (the world's link)").empty()) << summary;
+  // The plot's q = 0 and q = 1 points are the full and none rows' figures.
+  for (const auto& policy : report["physics"]) {
+    const std::string name = policy["policy"];
+    for (const auto& point : policy["points"]) {
+      if (point["q"].is_null()) continue;
+      const double q = point["q"];
+      for (const char* side : {"grid", "physics"}) {
+        EXPECT_NEAR(PlotValue(run_ / "plot_success_vs_q.dat", name + "_" + side, q),
+                    point["success"][side]["rate"].get<double>(), 1e-6)
+            << name << " " << side << " at q = " << q;
+      }
+    }
+  }
+}
+
+// A continuous world whose own link is line of sight, which no other row is.
+TEST(RunCommandWorldLink, ALineOfSightWorldGetsItsRowAndVideos) {
+  testing::TempDir dir;
+  const fs::path world = dir.path() / "sight.yaml";
+  std::ofstream(world)
+      << "name: sight\n"
+         "bounds: {min: [0, 0], max: [3, 3]}\n"
+         "terrain:\n"
+         "  - {kind: mountain, box: {min: [1, 1], max: [2, 2]}}\n"
+         "robots:\n"
+         "  - {name: a, start: [0.5, 0.5], goal: {box: {min: [2, 2], max: [3, 3]}}}\n"
+         "  - {name: b, start: [2.5, 0.5], goal: {box: {min: [0, 2], max: [1, 3]}}}\n"
+         "communication: los:5\n"
+         "evaluation: {episodes: 200, q: [0.0, 0.5, 1.0]}\n"
+         "synthesis: {iterations: 5, multistart: false}\n";
+  const fs::path run = dir.path() / "run";
+  ASSERT_EQ(Hush("run " + world.string() + " --out " + run.string() +
+                     " --physics-episodes 10 --video-width 320 --video-height 180 --quiet",
+                 dir.path() / "run.log"),
+            0)
+      << Text(dir.path() / "run.log");
+  for (const char* name : {"video_pi_base_los.mp4", "video_pi_MD_los.mp4", "video_pi_MD_los.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(run / name)) << name;
+  }
+  const auto report = nlohmann::json::parse(std::ifstream(run / "report.json"));
+  for (const auto& policy : report["physics"]) {
+    ASSERT_EQ(policy["points"].size(), 4u) << policy["policy"];  // full, none, q = 0.5, los
+    const auto& own = policy["points"][3];
+    EXPECT_EQ(own["link"], "los 5 m");
+    EXPECT_EQ(own["comm"], "los:5");
+    EXPECT_TRUE(own["q"].is_null());
+    EXPECT_TRUE(own["world_link"].get<bool>());
+    EXPECT_FALSE(policy["points"][0]["world_link"].get<bool>());
+  }
+  EXPECT_EQ(report["files"]["videos"].size(), 6u);
+  const std::vector<std::string> row =
+      SummaryRow(Text(run / "summary.md"), "los 5 m (the world's link)");
+  EXPECT_EQ(row.size(), 5u);  // the name and, per policy, grid and physics
 }
 
 }  // namespace
