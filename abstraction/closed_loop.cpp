@@ -129,15 +129,13 @@ std::optional<ClosedLoopOutcome> Episode::EndAtBoundary(int epoch) {
 
 // Every pair's link at this epoch; the team's is up when all are.
 bool Episode::TeamLinkUp(int epoch) {
-  bool up = true;
   for (int i = 0; i < n_; ++i) {
     for (int j = i + 1; j < n_; ++j) {
       const bool link = channel_->LinkUp(epoch, world_, RobotId{i}, RobotId{j});
       links_[PairIndex(i, j, n_)] = link ? 1 : 0;
-      up = up && link;
     }
   }
-  return up;
+  return hush::TeamLinkUp(links_);
 }
 
 // Each robot's waypoint: its action's destination centre; an invalid action

@@ -64,18 +64,23 @@ struct Layout {
   int RowCount() const { return static_cast<int>((panel.bottom - panel.top - pad) / row_height); }
 };
 
-// Panel rows: time, epoch, a blank, robots, a blank, links, a blank, legend.
+// Panel rows: time, epoch, a blank, robots, a blank, links (with more than
+// two robots first the team's link, then the pairs), a blank, legend.
 struct PanelRows {
   int robots = 3;
   int links = 0;
+  int team = -1;  // the team's link, with more than two robots
+  int first_pair = 0;
   int shown_links = 0;
   int legend = 0;
   PanelRows(int robot_count, int row_count) {
     links = robots + robot_count + 1;
+    if (robot_count > 2) team = links + 1;
+    first_pair = robot_count > 2 ? links + 2 : links + 1;
     const int pairs = PairCount(robot_count);
     // Legend: 4 rows at the bottom, the links in between as they fit.
-    legend = std::max(links + 1, row_count - 4);
-    shown_links = std::clamp(legend - links - 1, 0, pairs);
+    legend = std::max(first_pair, row_count - 4);
+    shown_links = std::clamp(legend - first_pair, 0, pairs);
   }
 };
 
@@ -338,8 +343,10 @@ struct SceneRenderer::Impl {
     DrawRobots(record, frame);
     if (epoch != nullptr) {
       for (int k = 0; k < rows.shown_links; ++k) {
-        LinkSwatch(rows.links + 1 + k, epoch->links[static_cast<std::size_t>(k)] != 0);
+        LinkSwatch(rows.first_pair + k, epoch->links[static_cast<std::size_t>(k)] != 0);
       }
+      if (rows.team >= 0 && rows.team < rows.legend)
+        LinkSwatch(rows.team, TeamLinkUp(epoch->links));
     }
   }
 
@@ -356,9 +363,11 @@ struct SceneRenderer::Impl {
                    {text_left, layout.RowBaseline(rows.robots + i)}, layout.panel_font, kText);
     }
     if (robot_count() > 1) {
-      bold.Draw(image, "links", {left, layout.RowBaseline(rows.links)}, layout.panel_font, kText);
+      bold.Draw(image, "links at epoch start", {left, layout.RowBaseline(rows.links)},
+                layout.panel_font, kText);
     }
-    const char* legend[] = {"imagined teammate", "link up", "link down", "contact / water"};
+    const char* legend[] = {"imagined teammate", "link up at epoch start", "link down",
+                            "contact / water"};
     for (int r = 0; r < 4; ++r) {
       regular.Draw(image, legend[r], {text_left, layout.RowBaseline(rows.legend + r)},
                    layout.panel_font, kDimText);
@@ -389,8 +398,15 @@ struct SceneRenderer::Impl {
     for (int i = 0; i < robot_count() && k < rows.shown_links; ++i) {
       for (int j = i + 1; j < robot_count() && k < rows.shown_links; ++j, ++k) {
         BlendSprite(image, regular_sprites.Get(LinkText(i, j, epoch), link_font),
-                    {layout.TextLeft(), layout.RowBaseline(rows.links + 1 + k)}, kText);
+                    {layout.TextLeft(), layout.RowBaseline(rows.first_pair + k)}, kText);
       }
+    }
+    if (rows.team >= 0 && rows.team < rows.legend) {
+      const std::string team = epoch == nullptr           ? "team"
+                               : TeamLinkUp(epoch->links) ? "team  up"
+                                                          : "team  down";
+      BlendSprite(image, regular_sprites.Get(team, link_font),
+                  {layout.TextLeft(), layout.RowBaseline(rows.team)}, kText);
     }
   }
 };

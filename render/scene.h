@@ -2,11 +2,13 @@
 // the terrain's real shapes in the paper's colours (grass, mountain, water),
 // the abstraction's grid lines, the goals, each robot as a disc of its radius
 // with its name, its trail, its imagined teammates as translucent ghosts in
-// its own colour (EpochEntry::believed), the link of every pair (a solid line
-// when up, dashed when down), the physics events (a cross where a robot hit
-// water or another robot), and a title naming world, policy, communication
-// and outcome. Layout: the title across the top, the map on the left, a
-// legend panel on the right with the time, the robots and the links.
+// its own colour (EpochEntry::believed), the link of every pair as the
+// epoch's decision step saw it at the epoch's start (a solid line when up,
+// dashed when down; with more than two robots also the team's link, up when
+// every pair's is, which is what Algorithms 1 and 2 see), the physics events (a cross where a robot
+// hit water or another robot), and a title naming world, policy, communication and outcome. Layout:
+// the title across the top, the map on the left, a legend panel on the right with the time, the
+// robots and the links.
 #pragma once
 
 #include <memory>

@@ -25,6 +25,10 @@ int PairIndex(int i, int j, int robot_count) {
 
 int PairCount(int robot_count) { return robot_count * (robot_count - 1) / 2; }
 
+bool TeamLinkUp(std::span<const std::uint8_t> links) {
+  return std::all_of(links.begin(), links.end(), [](std::uint8_t up) { return up != 0; });
+}
+
 Vec2 EpisodeRecord::Pose(int frame, int robot) const {
   const std::size_t k = 2 * (static_cast<std::size_t>(frame) * robot_count + robot);
   return {poses.at(k), poses.at(k + 1)};

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sim/geometry.h"
@@ -17,6 +18,11 @@ namespace hush {
 int PairIndex(int i, int j, int robot_count);
 int PairCount(int robot_count);
 
+// The team's link from every pair's (`links`, by PairIndex): up when every
+// pair's is, always with one robot. This is the link the decision step of
+// Algorithms 1 and 2 sees at an epoch's start.
+bool TeamLinkUp(std::span<const std::uint8_t> links);
+
 // One decision epoch, filled by the closed loop.
 struct EpochEntry {
   int epoch = 0;          // 0-based decision epoch
@@ -24,7 +30,9 @@ struct EpochEntry {
   // believed[i * n + j]: where robot i believes robot j is (m); for i == j,
   // robot i's own observed position.
   std::vector<Vec2> believed;
-  std::vector<std::uint8_t> links;  // links[PairIndex(i, j, n)]: 1 when up
+  // links[PairIndex(i, j, n)]: 1 when the pair's link was up at the epoch's
+  // start, when the decision step ran (its team link: TeamLinkUp(links)).
+  std::vector<std::uint8_t> links;
 };
 
 struct EpisodeRecord {

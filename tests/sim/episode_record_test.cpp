@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <set>
+#include <vector>
 
 #include "sim/epoch.h"
 
@@ -39,6 +41,13 @@ PhysicsSpec TwoRobotsTowardWater() {
     spec.robots.push_back(robot);
   }
   return spec;
+}
+
+TEST(TeamLinkUp, IsUpOnlyWhenEveryPairIs) {
+  EXPECT_TRUE(TeamLinkUp(std::vector<std::uint8_t>{}));  // one robot
+  EXPECT_TRUE(TeamLinkUp(std::vector<std::uint8_t>{1, 1, 1}));
+  EXPECT_FALSE(TeamLinkUp(std::vector<std::uint8_t>{1, 0, 1}));
+  EXPECT_FALSE(TeamLinkUp(std::vector<std::uint8_t>{0}));
 }
 
 TEST(EpisodeRecord, FramesEveryKthStepWithThePoses) {
