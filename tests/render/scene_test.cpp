@@ -118,6 +118,18 @@ TEST(SceneRenderer, LinkIsSolidWhenUpAndBrokenWhenDown) {
   EXPECT_GT(red, sampled / 5);
 }
 
+// Every frame of an epoch draws the link its decision step saw at the
+// epoch's start, until the next epoch begins.
+TEST(SceneRenderer, LinkIsTheOneOfTheEpochsStart) {
+  const std::vector<Vec2> believed{{1.5, 1.5}, {2.5, 2.5}, {1.5, 1.5}, {2.5, 2.5}};
+  SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480, .trails = false});
+  EpisodeRecord record = RecordOf({kStarts, kStarts, kStarts}, believed, {1});
+  record.epochs.push_back({1, 2, believed, {0}});  // the second epoch begins at step 2, down
+  int sampled = 0;
+  EXPECT_EQ(OnLink(renderer, renderer.Render(record, 1, {}), kGrassColour, &sampled), 0);
+  EXPECT_GT(OnLink(renderer, renderer.Render(record, 2, {}), kGrassColour, &sampled), sampled / 5);
+}
+
 TEST(SceneRenderer, MarksWhereARobotHitWaterOrAnother) {
   SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480, .trails = false});
   EpisodeRecord record = RecordOf({kStarts, kStarts});
