@@ -71,28 +71,31 @@ std::vector<RunLink> SweepLinks(const WorldSpec& world) {
   return links;
 }
 
-// Each policy's grid figure per link: the synthesis report's for full, none
-// and the q list; the others (the world's own) run here on the grid game
-// with the report's rollout options.
+// The synthesis report's grid figure of `link` (full, none, a q of its
+// list), or nullptr.
+const SuccessEstimate* ReportedFigure(const PolicyFigures& figures,
+                                      const EvaluationOptions& evaluation, const LinkModel& link) {
+  if (link == LinkModel::Perfect()) return &figures.full_comm;
+  if (link == LinkModel::Never()) return &figures.no_comm;
+  if (link.kind != LinkModel::Kind::kBernoulli) return nullptr;
+  const auto q = std::find(evaluation.q.begin(), evaluation.q.end(), link.probability);
+  return q == evaluation.q.end() ? nullptr : &figures.intermittent[q - evaluation.q.begin()];
+}
+
+// Each policy's grid figure per link: the synthesis report's where it has
+// one; the others (the world's own) run here on the grid game with the
+// report's rollout options.
 void GridFigures(const GridAbstraction& problem, const SynthesisReport& report,
                  RunPhysics& physics) {
-  const EvaluationOptions& evaluation = report.evaluation;
   for (size_t p = 0; p < physics.policies.size(); ++p) {
     RunPolicy& policy = physics.policies[p];
     const PolicyFigures& figures = p == 0 ? report.baseline : *report.min_dependency_figures;
     const PolicyExecutor executor(problem.game, problem.analysis, *policy.policy);
     for (const RunLink& link : physics.links) {
-      const auto q = std::find(evaluation.q.begin(), evaluation.q.end(), link.q.value_or(-1.0));
-      if (link.model == LinkModel::Perfect()) {
-        policy.grid.push_back(figures.full_comm);
-      } else if (link.model == LinkModel::Never()) {
-        policy.grid.push_back(figures.no_comm);
-      } else if (link.model.kind == LinkModel::Kind::kBernoulli && q != evaluation.q.end()) {
-        policy.grid.push_back(figures.intermittent[q - evaluation.q.begin()]);
-      } else {
-        policy.grid.push_back(
-            executor.Estimate(GridCommunication(link.model, problem), evaluation.rollouts));
-      }
+      const SuccessEstimate* reported = ReportedFigure(figures, report.evaluation, link.model);
+      policy.grid.push_back(reported ? *reported
+                                     : executor.Estimate(GridCommunication(link.model, problem),
+                                                         report.evaluation.rollouts));
     }
   }
 }

@@ -530,16 +530,18 @@ class Parser : public YamlReader {
   LinkModel ParseCommunication(const YamlNode& node) const {
     if (node.kind == YamlNode::Kind::kScalar) return Link(node, "communication");
     ExpectMap(node, "communication", {"model", "q", "p", "range"});
-    LinkModel link;
     const YamlNode* model = node.Find("model");
-    const bool spelled =
-        model && Scalar(*model, "communication.model").find(':') != std::string::npos;
-    if (spelled) {
-      link = Link(*model, "communication.model");
-    } else if (model) {
-      link = DefaultLink(OneOf(*model, "communication.model", kCommunicationNames));
+    if (!model) return LinkParameters(node, LinkModel::Perfect(), false);
+    if (Scalar(*model, "communication.model").find(':') != std::string::npos) {
+      return LinkParameters(node, Link(*model, "communication.model"), true);
     }
-    // Each parameter belongs to one model, and is given once.
+    const LinkModel::Kind kind = OneOf(*model, "communication.model", kCommunicationNames);
+    return LinkParameters(node, DefaultLink(kind), false);
+  }
+
+  // `link` with the section's q, p or range; each belongs to one model, and
+  // is not given again when the model was `spelled` with its parameter.
+  LinkModel LinkParameters(const YamlNode& node, LinkModel link, bool spelled) const {
     const std::array<std::pair<const char*, LinkModel::Kind>, 3> kOwners{
         {{"q", LinkModel::Kind::kBernoulli},
          {"p", LinkModel::Kind::kGeometricLoss},
