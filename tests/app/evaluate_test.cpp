@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -25,10 +26,11 @@ Result Evaluate(const testing::TempDir& dir, const std::string& arguments) {
                               stdout_file.string() + " 2>" + (dir.path() / "stderr.txt").string();
   Result r;
   r.code = WEXITSTATUS(std::system(command.c_str()));
-  std::ifstream in(stdout_file);
-  std::stringstream text;
-  text << in.rdbuf() << std::ifstream(dir.path() / "stderr.txt").rdbuf();
-  r.out = text.str();
+  // Each file on its own: inserting an empty file's buffer fails the stream.
+  for (const auto& file : {stdout_file, dir.path() / "stderr.txt"}) {
+    std::ifstream in(file);
+    r.out.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   return r;
 }
 
@@ -96,12 +98,16 @@ TEST(EvaluateCommand, BadInputExitsWith2AndWritesNothing) {
   testing::TempDir dir;
   const auto out = dir.path() / "run";
   for (const std::string arguments :
-       {" --comm radio", " --comm bernoulli:2", " --expect 'speed>=1'", " --policy missing.csv",
+       {" --comm radio", " --comm bernoulli:2", " --comm los:0", " --comm los:-3",
+        " --comm line_of_sight:inf", " --expect 'speed>=1'", " --policy missing.csv",
         " --episodes 0"}) {
     const Result r = Evaluate(dir, World("paper_two_agent") + arguments + " --out " + out.string());
     EXPECT_EQ(r.code, 2) << arguments << ": " << r.out;
     EXPECT_FALSE(std::filesystem::exists(out)) << arguments;
   }
+  // A range that is not above 0 says so.
+  const Result r = Evaluate(dir, World("ridge_crossing") + " --comm los:0 --out " + out.string());
+  EXPECT_NE(r.out.find("--comm `los:0`: the range must be above 0 m"), std::string::npos) << r.out;
 }
 
 }  // namespace
