@@ -274,7 +274,7 @@ int RunEvaluate(const EvaluateOptions& options, Cluster* cluster) {
   if (output) {
     output->Write("report.json", EvaluationReport(world, stats, request, checks).dump(2) + "\n");
     output->Write("summary.md", EvaluationSummary(stats, checks));
-    WritePolicyCsv(stats.joint_policy, output->path() / "policy.csv");
+    WritePolicyCsv(stats.joint_policy, stats.planning->game, output->path() / "policy.csv");
     output->Commit();
     spdlog::info("wrote {}", options.out->string());
   }

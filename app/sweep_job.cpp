@@ -140,7 +140,7 @@ Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
   row["key"] = key;
   output.Write("report.json", EvaluationReport(world, stats, request, {}).dump(2) + "\n");
   output.Write("summary.md", EvaluationSummary(stats, {}));
-  WritePolicyCsv(stats.joint_policy, output.path() / "policy.csv");
+  WritePolicyCsv(stats.joint_policy, stats.planning->game, output.path() / "policy.csv");
   if (outputs == SweepOutputs::kFull) WriteMedia(output, world, stats);
   output.Write("result.json", row.dump(2) + "\n");
   output.Commit();

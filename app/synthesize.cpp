@@ -44,11 +44,11 @@ void WritePolicyFiles(const OutputDirectory& output, const SynthesisReport& repo
   const MarkovGame& game = report.problem->game;
   const ReachAvoidAnalysis& analysis = report.problem->analysis;
   const Policy& baseline = report.baseline_source.synthesis.policy;
-  WritePolicyCsv(baseline, output.path() / "policy_baseline.csv");
+  WritePolicyCsv(baseline, game, output.path() / "policy_baseline.csv");
   WritePrismChain(game, analysis, baseline, output.path() / "chain_baseline.tra",
                   output.path() / "chain_baseline.lab");
   if (report.min_dependency.result.ok) {
-    WritePolicyCsv(min_dependency, output.path() / "policy_min_dependency.csv");
+    WritePolicyCsv(min_dependency, game, output.path() / "policy_min_dependency.csv");
     WritePrismChain(game, analysis, min_dependency, output.path() / "chain_min_dependency.tra",
                     output.path() / "chain_min_dependency.lab");
   }

@@ -5,6 +5,7 @@ add_library(hush_planning
   reach_avoid.cpp
   transition_kernel.cpp
   policy.cpp
+  game_fingerprint.cpp
   occupancy.cpp
   transient_program.cpp
   soft_bellman.cpp

@@ -6,8 +6,12 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+
+#include "planning/game_fingerprint.h"
 
 namespace hush {
 
@@ -37,9 +41,18 @@ Policy UniformPolicy(const MarkovGame& game, std::span<const int> states) {
   return Policy(actions, std::move(rows));
 }
 
-void WritePolicyCsv(const Policy& policy, const std::filesystem::path& path) {
+std::string PolicyCsvHeader(const MarkovGame& game) {
+  return "# hush policy: agents " + std::to_string(game.num_agents()) + ", joint states " +
+         std::to_string(game.num_joint_states()) + ", joint actions " +
+         std::to_string(game.num_joint_actions()) + ", game " +
+         FingerprintText(GameFingerprint(game));
+}
+
+void WritePolicyCsv(const Policy& policy, const MarkovGame& game,
+                    const std::filesystem::path& path) {
   std::FILE* file = std::fopen(path.c_str(), "w");
   if (!file) throw std::runtime_error("cannot write " + path.string());
+  std::fputs((PolicyCsvHeader(game) + "\n").c_str(), file);
   std::fputs("state,action,probability\n", file);
   for (int s = 0; s < policy.num_states(); ++s) {
     for (const PolicyEntry& e : policy.Row(s)) {
@@ -66,59 +79,168 @@ bool ParseField(std::string_view text, T& value) {
   return error == std::errc() && end == text.data() + text.size();
 }
 
-}  // namespace
+constexpr std::string_view kHeaderPrefix = "# hush policy:";
 
-Policy ReadPolicyCsv(const std::filesystem::path& path, const MarkovGame& game) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path.string() + ": cannot open policy file");
-  const int num_states = game.num_joint_states();
-  const int num_actions = game.num_joint_actions();
-  std::vector<std::vector<PolicyEntry>> rows(num_states);
-  std::vector<int> first_line(num_states, 0);
-  std::string line;
-  int line_number = 0;
-  auto fail = [&](const std::string& what) {
-    throw std::invalid_argument(path.string() + ":" + std::to_string(line_number) + ": " + what);
+// The game a PolicyCsvHeader line names.
+struct HeaderGame {
+  long long agents = 0;
+  long long states = 0;
+  long long actions = 0;
+  std::string fingerprint;
+};
+
+// Parses a PolicyCsvHeader line; nothing when it is malformed.
+std::optional<HeaderGame> ParseHeader(std::string_view line) {
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
+  HeaderGame game;
+  char fingerprint[32] = {};
+  int consumed = 0;
+  const std::string text(line);
+  const int fields =
+      std::sscanf(text.c_str(),
+                  "# hush policy: agents %lld, joint states %lld, joint actions %lld, game %24s%n",
+                  &game.agents, &game.states, &game.actions, fingerprint, &consumed);
+  if (fields != 4 || consumed != static_cast<int>(text.size())) return std::nullopt;
+  game.fingerprint = fingerprint;
+  return game;
+}
+
+// What differs between the header's game and `game`, "" when nothing.
+std::string HeaderDifferences(const HeaderGame& header, const MarkovGame& game) {
+  std::string differences;
+  auto compare = [&](const char* what, const std::string& file, const std::string& world) {
+    if (file == world) return;
+    if (!differences.empty()) differences += ", ";
+    differences += std::string(what) + " " + file + " (the world's game: " + world + ")";
   };
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (line.empty() || line == "\r") continue;
-    if (line_number == 1 && line.rfind("state", 0) == 0) continue;
+  compare("agents", std::to_string(header.agents), std::to_string(game.num_agents()));
+  compare("joint states", std::to_string(header.states), std::to_string(game.num_joint_states()));
+  compare("joint actions", std::to_string(header.actions),
+          std::to_string(game.num_joint_actions()));
+  compare("game fingerprint", header.fingerprint, FingerprintText(GameFingerprint(game)));
+  return differences;
+}
+
+// Reads the rows of a policy CSV, checking the header and each row.
+class PolicyCsvReader {
+ public:
+  PolicyCsvReader(const std::filesystem::path& path, const MarkovGame& game)
+      : path_(path),
+        game_(game),
+        rows_(game.num_joint_states()),
+        first_line_(game.num_joint_states(), 0) {}
+
+  Policy Read() {
+    std::ifstream in(path_);
+    if (!in) throw std::invalid_argument(path_.string() + ": cannot open policy file");
+    std::string line;
+    bool columns_seen = false;
+    while (std::getline(in, line)) {
+      ++line_number_;
+      if (line.empty() || line == "\r") continue;
+      if (line.front() == '#') {
+        Comment(line, columns_seen);
+        continue;
+      }
+      if (!columns_seen && line.rfind("state", 0) == 0) {
+        columns_seen = true;
+        continue;
+      }
+      columns_seen = true;
+      Row(line);
+    }
+    Normalize();
+    CheckInitialRow();
+    return Policy(game_.num_joint_actions(), std::move(rows_));
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::invalid_argument(path_.string() + ":" + std::to_string(line_number_) + ": " + what);
+  }
+
+  // A `#` line: the header, before the rows, must name the world's game.
+  void Comment(const std::string& line, bool columns_seen) {
+    if (line.rfind(kHeaderPrefix, 0) != 0) return;
+    if (columns_seen) Fail("the `# hush policy:` header must come before the rows");
+    const std::optional<HeaderGame> header = ParseHeader(line);
+    if (!header) {
+      Fail(
+          "malformed header; expected `# hush policy: agents N, joint states N, joint actions N, "
+          "game fnv1a64:HEX`");
+    }
+    const std::string differences = HeaderDifferences(*header, game_);
+    if (differences.empty()) return;
+    const bool same_shape = differences.rfind("game fingerprint", 0) == 0;
+    Fail("the policy belongs to another game: " + differences +
+         "; synthesize a policy for this world (hush synthesize WORLD --out DIR)" +
+         (same_shape ? ", or delete this line to run it on this game's states anyway" : ""));
+  }
+
+  // One `state,action,probability` row.
+  void Row(const std::string& line) {
     const size_t c1 = line.find(',');
     const size_t c2 = c1 == std::string::npos ? c1 : line.find(',', c1 + 1);
-    if (c2 == std::string::npos) fail("expected `state,action,probability`");
+    if (c2 == std::string::npos) Fail("expected `state,action,probability`");
     int state = 0, action = 0;
     double probability = 0.0;
     const std::string_view view(line);
-    if (!ParseField(view.substr(0, c1), state)) fail("state is not an integer");
-    if (!ParseField(view.substr(c1 + 1, c2 - c1 - 1), action)) fail("action is not an integer");
-    if (!ParseField(view.substr(c2 + 1), probability)) fail("probability is not a number");
+    if (!ParseField(view.substr(0, c1), state)) Fail("state is not an integer");
+    if (!ParseField(view.substr(c1 + 1, c2 - c1 - 1), action)) Fail("action is not an integer");
+    if (!ParseField(view.substr(c2 + 1), probability)) Fail("probability is not a number");
+    const int num_states = game_.num_joint_states();
+    const int num_actions = game_.num_joint_actions();
     if (state < 0 || state >= num_states) {
-      fail("state " + std::to_string(state) + " outside [0, " + std::to_string(num_states) + ")");
+      Fail("state " + std::to_string(state) + " outside [0, " + std::to_string(num_states) + ")");
     }
     if (action < 0 || action >= num_actions) {
-      fail("action " + std::to_string(action) + " outside [0, " + std::to_string(num_actions) +
+      Fail("action " + std::to_string(action) + " outside [0, " + std::to_string(num_actions) +
            ")");
     }
-    if (!(probability >= 0.0 && probability <= 1.0 + 1e-9)) fail("probability outside [0, 1]");
-    if (rows[state].empty()) first_line[state] = line_number;
-    for (const PolicyEntry& e : rows[state]) {
-      if (e.action == action) fail("duplicate row for state " + std::to_string(state));
+    if (!(probability >= 0.0 && probability <= 1.0 + 1e-9)) Fail("probability outside [0, 1]");
+    if (rows_[state].empty()) first_line_[state] = line_number_;
+    for (const PolicyEntry& e : rows_[state]) {
+      if (e.action == action) Fail("duplicate row for state " + std::to_string(state));
     }
-    if (probability > 0.0) rows[state].push_back({action, probability});
+    if (probability > 0.0) rows_[state].push_back({action, probability});
   }
+
   // Every listed row must be a distribution; renormalize away rounding.
-  for (int s = 0; s < num_states; ++s) {
-    if (rows[s].empty()) continue;
-    double sum = 0.0;
-    for (const PolicyEntry& e : rows[s]) sum += e.probability;
-    if (std::abs(sum - 1.0) > 1e-6) {
-      line_number = first_line[s];
-      fail("probabilities of state " + std::to_string(s) + " sum to " + std::to_string(sum));
+  void Normalize() {
+    for (int s = 0; s < game_.num_joint_states(); ++s) {
+      if (rows_[s].empty()) continue;
+      double sum = 0.0;
+      for (const PolicyEntry& e : rows_[s]) sum += e.probability;
+      if (std::abs(sum - 1.0) > 1e-6) {
+        line_number_ = first_line_[s];
+        Fail("probabilities of state " + std::to_string(s) + " sum to " + std::to_string(sum));
+      }
+      for (PolicyEntry& e : rows_[s]) e.probability /= sum;
     }
-    for (PolicyEntry& e : rows[s]) e.probability /= sum;
   }
-  return Policy(num_actions, std::move(rows));
+
+  // A policy of this game acts where every episode begins.
+  void CheckInitialRow() const {
+    const int initial = game_.initial_state();
+    if (!rows_[initial].empty() || game_.IsTarget(initial) || game_.IsAvoid(initial)) return;
+    throw std::invalid_argument(
+        path_.string() + ": no row for the world's initial joint state " + std::to_string(initial) +
+        ": the policy is not one of this world's game (" + std::to_string(game_.num_agents()) +
+        " agents, " + std::to_string(game_.num_joint_states()) + " joint states, " +
+        std::to_string(game_.num_joint_actions()) + " joint actions)");
+  }
+
+  const std::filesystem::path& path_;
+  const MarkovGame& game_;
+  std::vector<std::vector<PolicyEntry>> rows_;
+  std::vector<int> first_line_;
+  int line_number_ = 0;
+};
+
+}  // namespace
+
+Policy ReadPolicyCsv(const std::filesystem::path& path, const MarkovGame& game) {
+  return PolicyCsvReader(path, game).Read();
 }
 
 }  // namespace hush

@@ -41,13 +41,27 @@ class Policy {
 // The policy that is uniform over joint actions in every listed state.
 Policy UniformPolicy(const MarkovGame& game, std::span<const int> states);
 
-// Writes `state,action,probability` rows (probability > 0), rows in state order,
-// with 17 significant digits. Throws std::runtime_error on I/O failure.
-void WritePolicyCsv(const Policy& policy, const std::filesystem::path& path);
+// The first line of every policy CSV hush writes, naming the game the policy
+// belongs to (GameFingerprint says what the fingerprint covers), e.g.
+//   # hush policy: agents 2, joint states 625, joint actions 25, game fnv1a64:1f0c...
+// A `#` line, so pandas (comment='#') and numpy (loadtxt) skip it.
+std::string PolicyCsvHeader(const MarkovGame& game);
 
-// Reads a policy CSV for `game`. Throws std::invalid_argument naming file:line on a
-// malformed row, an index out of range, a duplicate (state, action) or a row
-// that does not sum to 1 within 1e-6 (rows are renormalized exactly).
+// Writes PolicyCsvHeader(game), then `state,action,probability` and the rows
+// (probability > 0) in state order, with 17 significant digits. `policy` must
+// be a policy of `game`. Throws std::runtime_error on I/O failure.
+void WritePolicyCsv(const Policy& policy, const MarkovGame& game,
+                    const std::filesystem::path& path);
+
+// Reads a policy CSV for `game`. Lines starting with `#` are comments; a
+// PolicyCsvHeader line among them must name `game` (agents, joint states,
+// joint actions and fingerprint). Files without it (older ones, the reference
+// policies) are read by their shape alone. Throws std::invalid_argument naming
+// file:line on a header of another game (saying what differs) or a malformed
+// one, a malformed row, an index out of range, a duplicate (state, action), a
+// row that does not sum to 1 within 1e-6 (rows are renormalized exactly), or
+// no row for the game's initial joint state while it is neither target nor
+// avoid (a policy of another game).
 Policy ReadPolicyCsv(const std::filesystem::path& path, const MarkovGame& game);
 
 }  // namespace hush

@@ -43,6 +43,8 @@ hush_test(parallel_test SOURCES planning/internal/parallel_test.cpp LIBS ${plann
 hush_test(gridworld_test SOURCES planning/gridworld_test.cpp LIBS ${planning})
 hush_test(reach_avoid_test SOURCES planning/reach_avoid_test.cpp LIBS ${planning})
 hush_test(occupancy_test SOURCES planning/occupancy_test.cpp LIBS ${planning})
+hush_test(policy_test SOURCES planning/policy_test.cpp LIBS ${planning})
+hush_test(game_fingerprint_test SOURCES planning/game_fingerprint_test.cpp LIBS ${planning})
 hush_test(baseline_test SOURCES planning/baseline_test.cpp LIBS ${planning})
 hush_test(bounds_test SOURCES planning/bounds_test.cpp LIBS ${planning})
 hush_test(imaginary_play_test SOURCES planning/imaginary_play_test.cpp LIBS ${planning})

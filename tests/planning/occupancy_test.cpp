@@ -147,7 +147,7 @@ TEST(PolicyCsv, RoundTripsAndRejectsBadRows) {
   const GridAbstraction problem = testing::LoadAbstraction("paper_two_agent");
   testing::TempDir dir;
   const Policy uniform = UniformPolicy(problem.game, problem.analysis.transient);
-  WritePolicyCsv(uniform, dir.path() / "p.csv");
+  WritePolicyCsv(uniform, problem.game, dir.path() / "p.csv");
   const Policy back = ReadPolicyCsv(dir.path() / "p.csv", problem.game);
   for (int s : problem.analysis.transient) {
     ASSERT_EQ(back.Row(s).size(), 25u);
