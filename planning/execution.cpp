@@ -142,6 +142,7 @@ SuccessEstimate PolicyExecutor::Estimate(const CommunicationModel& comm,
           switch (RunEpisode(comm, options, number, &steps)) {
             case EpisodeOutcome::kSuccess:
               ++part.successes;
+              part.success_steps += steps;
               break;
             case EpisodeOutcome::kCollision:
               ++part.collisions;
@@ -166,6 +167,7 @@ SuccessEstimate PolicyExecutor::Estimate(const CommunicationModel& comm,
         total.water += part.water;
         total.timeouts += part.timeouts;
         total.steps += part_steps;
+        total.success_steps += part.success_steps;
       });
   total.episodes = options.episodes;
   return Merge({total});
@@ -181,10 +183,15 @@ SuccessEstimate Merge(const std::vector<SuccessEstimate>& parts) {
     total.water += part.water;
     total.timeouts += part.timeouts;
     total.steps += part.steps;
+    total.success_steps += part.success_steps;
   }
   if (total.episodes > 0) {
     total.rate = static_cast<double>(total.successes) / static_cast<double>(total.episodes);
     total.mean_steps = static_cast<double>(total.steps) / static_cast<double>(total.episodes);
+  }
+  if (total.successes > 0) {
+    total.mean_steps_to_goal =
+        static_cast<double>(total.success_steps) / static_cast<double>(total.successes);
   }
   WilsonInterval(total.successes, total.episodes, total.ci_low, total.ci_high);
   return total;

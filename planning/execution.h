@@ -70,8 +70,10 @@ struct SuccessEstimate {
   double rate = 0.0;
   double ci_low = 0.0;  // Wilson 95% interval
   double ci_high = 0.0;
-  long long steps = 0;  // steps of all episodes
-  double mean_steps = 0.0;
+  long long steps = 0;              // steps of all episodes
+  double mean_steps = 0.0;          // steps / episodes: every episode, failures included
+  long long success_steps = 0;      // steps of the successful episodes
+  double mean_steps_to_goal = 0.0;  // success_steps / successes (0 without any)
 
   bool operator==(const SuccessEstimate&) const = default;
 };

@@ -45,6 +45,47 @@ TEST_F(ExecutionTest, BernoulliOneMatchesImaginaryPlayFromTheStart) {
   EXPECT_LT(q1.rate, 0.9);
 }
 
+// Steps to the goal are the mean over the successful episodes only: the
+// steps of each successful episode, as RunEpisode reports them, summed and
+// divided by the successes; the mean over all episodes counts failures too.
+TEST_F(ExecutionTest, StepsToGoalAreOverTheSuccessfulEpisodes) {
+  RolloutOptions options;
+  options.episodes = 2000;
+  options.seed = 21;
+  const CommunicationModel none = CommunicationModel::Never();
+  const SuccessEstimate e = executor_.Estimate(none, options);
+  long long successes = 0, success_steps = 0, all_steps = 0;
+  for (long long k = 0; k < options.episodes; ++k) {
+    int steps = 0;
+    const EpisodeOutcome outcome =
+        executor_.RunEpisode(none, options, static_cast<std::uint64_t>(k), &steps);
+    all_steps += steps;
+    if (outcome != EpisodeOutcome::kSuccess) continue;
+    ++successes;
+    success_steps += steps;
+  }
+  ASSERT_GT(successes, 0);
+  ASSERT_LT(successes, options.episodes);  // failures end early: the two means differ
+  EXPECT_EQ(e.successes, successes);
+  EXPECT_EQ(e.success_steps, success_steps);
+  EXPECT_DOUBLE_EQ(e.mean_steps_to_goal,
+                   static_cast<double>(success_steps) / static_cast<double>(successes));
+  EXPECT_DOUBLE_EQ(e.mean_steps,
+                   static_cast<double>(all_steps) / static_cast<double>(options.episodes));
+  EXPECT_NE(e.mean_steps_to_goal, e.mean_steps);
+  // Split in two ranges and merged: the same.
+  RolloutOptions first = options, second = options;
+  first.episodes = 700;
+  second.first_episode = 700;
+  second.episodes = options.episodes - 700;
+  EXPECT_EQ(Merge({executor_.Estimate(none, first), executor_.Estimate(none, second)}), e);
+  // Without a success the mean is 0 (callers print "-").
+  options.max_steps = 1;
+  const SuccessEstimate cut = executor_.Estimate(none, options);
+  ASSERT_EQ(cut.successes, 0);
+  EXPECT_EQ(cut.mean_steps_to_goal, 0.0);
+}
+
 TEST_F(ExecutionTest, DeterministicWhateverTheThreadCount) {
   RolloutOptions options;
   options.episodes = 5000;
