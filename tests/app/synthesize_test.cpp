@@ -22,8 +22,9 @@ double IndependentReachAvoid(const MarkovGame& game, const std::filesystem::path
   std::vector<std::map<int, double>> policy(states);
   std::ifstream in(csv);
   std::string line;
-  std::getline(in, line);
   while (std::getline(in, line)) {
+    // The `# hush policy:` header and the column names.
+    if (line.empty() || line[0] == '#' || line.rfind("state", 0) == 0) continue;
     std::istringstream fields(line);
     std::string s, a, p;
     std::getline(fields, s, ',');
