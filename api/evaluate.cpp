@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "abstraction/physics_warnings.h"
 #include "abstraction/world_settings.h"
 #include "api/hush.h"
 #include "api/policies.h"
@@ -223,6 +224,17 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
                                   .believed_end = believed_end,
                                   .swaps_collide = true});
   return stats;
+}
+
+std::vector<std::string> EvaluationWarnings(const WorldStatistics& s) {
+  std::vector<std::string> warnings;
+  if (s.planning) {
+    if (auto noise_free = NoiseFreePhysicsWarning(*s.planning)) warnings.push_back(*noise_free);
+  }
+  for (std::string& w : PolicyWarnings("policy " + s.policy, {{s.comm.text, s.physics, s.grid}})) {
+    warnings.push_back(std::move(w));
+  }
+  return warnings;
 }
 
 WorldStatistics Combine(std::vector<WorldStatistics> parts) {

@@ -101,6 +101,13 @@ WorldStatistics EvaluateWorld(const std::filesystem::path& world, const Evaluati
 // The same for a loaded (and possibly edited) world.
 WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request);
 
+// The warnings of an evaluation, each with the fix it suggests
+// (abstraction/physics_warnings.h): physics without disturbances beside a
+// grid that plans with slip, contact during swaps in more than 1% of the
+// physics episodes, and physics success below the grid's beyond both Wilson
+// 95% intervals. Empty when none applies; `hush evaluate` prints them.
+std::vector<std::string> EvaluationWarnings(const WorldStatistics& statistics);
+
 // One evaluation from statistics of consecutive episode ranges of it (the
 // same world, policy, comm, seed and max_epochs; each part's first_episode
 // where the previous one ended), exactly as if run as one: the physics figures

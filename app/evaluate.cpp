@@ -35,7 +35,19 @@ std::string NumberText(const char* format, double value) {
   return text;
 }
 
+// A mean over the successful episodes, "-" when none succeeded.
+std::string SuccessMean(double mean, long long successes) {
+  return successes > 0 ? NumberText("%.2f", mean) : "-";
+}
+
+// The same for report.json: null when none succeeded.
+Json SuccessMeanJson(double mean, long long successes) {
+  return successes > 0 ? Json(mean) : Json(nullptr);
+}
+
 // The figures as rows of (label, physics, grid); "-" where a side has none.
+// Physics steps are decision epochs; times and steps are means over the
+// successful episodes of each side.
 std::vector<std::array<std::string, 3>> FigureRows(const WorldStatistics& s) {
   auto both = [&](const char* label, const char* physics, const char* grid) {
     return std::array<std::string, 3>{label, FractionText(FigureOf(s, physics)),
@@ -55,9 +67,9 @@ std::vector<std::array<std::string, 3>> FigureRows(const WorldStatistics& s) {
       {"closest gap, median (m)", NumberText("%.3f", p.closest_gap.median), "-"},
       {"closest gap, 5% quantile (m)", NumberText("%.3f", p.closest_gap.q05), "-"},
       {"closest gap, minimum (m)", NumberText("%.3f", p.closest_gap.min), "-"},
-      {"time to goal (s)", NumberText("%.2f", p.mean_time_to_goal), "-"},
-      {"epochs (grid: steps) to goal", NumberText("%.2f", p.mean_epochs_to_goal),
-       NumberText("%.2f", s.grid.mean_steps)},
+      {"time to goal (s)", SuccessMean(p.mean_time_to_goal, p.successes), "-"},
+      {"steps to goal (successful episodes)", SuccessMean(p.mean_epochs_to_goal, p.successes),
+       SuccessMean(s.grid.mean_steps_to_goal, s.grid.successes)},
   };
 }
 
@@ -72,10 +84,10 @@ std::string Title(const WorldStatistics& s) {
 std::string TableText(const WorldStatistics& s) {
   std::string text = Title(s) + "\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-30s %-26s %s\n", "", "physics", "grid");
+  std::snprintf(line, sizeof line, "%-36s %-26s %s\n", "", "physics", "grid");
   text += line;
   for (const auto& row : FigureRows(s)) {
-    std::snprintf(line, sizeof line, "%-30s %-26s %s\n", row[0].c_str(), row[1].c_str(),
+    std::snprintf(line, sizeof line, "%-36s %-26s %s\n", row[0].c_str(), row[1].c_str(),
                   row[2].c_str());
     text += line;
   }
@@ -91,6 +103,11 @@ std::string EvaluationSummary(const WorldStatistics& s,
   for (const auto& row : FigureRows(s))
     text += "| " + row[0] + " | " + row[1] + " | " + row[2] + " |\n";
   text += "\nRates are fractions of the episodes with Wilson 95% intervals.\n";
+  const std::vector<std::string> warnings = EvaluationWarnings(s);
+  if (!warnings.empty()) {
+    text += "\n## Warnings\n\n";
+    for (const std::string& w : warnings) text += "- **Warning:** " + w + "\n";
+  }
   if (!checks.empty()) {
     text += "\n## Expectations\n\n";
     for (const ExpectationResult& c : checks) text += "- " + Describe(c) + "\n";
@@ -150,8 +167,11 @@ Json EvaluationReport(const WorldSpec& world, const WorldStatistics& s,
   json["closest_gap_m"] = {{"mean", g.mean},     {"min", g.min}, {"q05", g.q05}, {"q25", g.q25},
                            {"median", g.median}, {"q75", g.q75}, {"q95", g.q95}, {"max", g.max}};
   json["to_goal"] = {
-      {"physics", {{"seconds", p.mean_time_to_goal}, {"epochs", p.mean_epochs_to_goal}}},
-      {"grid", {{"steps", s.grid.mean_steps}}}};
+      {"physics",
+       {{"seconds", SuccessMeanJson(p.mean_time_to_goal, p.successes)},
+        {"epochs", SuccessMeanJson(p.mean_epochs_to_goal, p.successes)}}},
+      {"grid", {{"steps", SuccessMeanJson(s.grid.mean_steps_to_goal, s.grid.successes)}}}};
+  json["warnings"] = EvaluationWarnings(s);
   json["expectations"] = ExpectationsJson(checks);
   json["abstraction"] = AbstractionJson(*s.planning);
   if (s.dynamics != s.planning) json["abstraction_calibrated"] = AbstractionJson(*s.dynamics);
@@ -265,6 +285,9 @@ int RunEvaluate(const EvaluateOptions& options, Cluster* cluster) {
   std::vector<ExpectationResult> checks;
   for (const Expectation& e : expectations) checks.push_back(Check(e, stats));
   std::fputs(TableText(stats).c_str(), stdout);
+  for (const std::string& warning : EvaluationWarnings(stats)) {
+    std::printf("warning: %s\n", warning.c_str());
+  }
   bool all_hold = true;
   for (const ExpectationResult& c : checks) {
     std::printf("expect %s\n", Describe(c).c_str());

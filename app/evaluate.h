@@ -28,16 +28,19 @@ struct EvaluateOptions {
 };
 
 // report.json of `hush evaluate` (and of every sweep job): the request, the
-// figures of both sides, the expectations checked, the abstraction.
+// figures of both sides, the expectations checked, the warnings
+// (EvaluationWarnings), the abstraction.
 Json EvaluationReport(const WorldSpec& world, const WorldStatistics& statistics,
                       const EvaluationRequest& request,
                       const std::vector<ExpectationResult>& checks);
-// summary.md: the figures as a Markdown table, and the expectations.
+// summary.md: the figures as a Markdown table, the warnings, and the expectations.
 std::string EvaluationSummary(const WorldStatistics& statistics,
                               const std::vector<ExpectationResult>& checks);
 
-// Runs the command; returns 0, or kExitExpectationFailed when an expectation
-// does not hold (each is printed with its figure and interval). Throws as
+// Runs the command; prints the table, a `warning: ` line per warning
+// (EvaluationWarnings) and the expectations; returns 0, or
+// kExitExpectationFailed when an expectation does not hold (each is printed
+// with its figure and interval). Throws as
 // EvaluateWorld does, OutputError on a bad --out (before any computation).
 // Under MPI (`cluster` of more than one rank) the episodes are split over
 // the ranks in consecutive ranges and joined on rank 0, which alone prints

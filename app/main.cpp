@@ -106,7 +106,8 @@ CLI::App* AddRun(CLI::App& app, hush::RunOptions& run_options) {
   CLI::App* run = app.add_subcommand(
       "run",
       "the main job: synthesize both policies, evaluate them on the grid and in the physics "
-      "over the world's q list, write report, summary, heatmaps, plots, videos and index.html");
+      "over the world's q list, write report, summary, heatmaps, plots, videos and index.html "
+      "(warnings in the log, summary.md, report.json and a box at the top of index.html)");
   run->add_option("world", run_options.world, "world file (default worlds/paper_two_agent.yaml)")
       ->check(kUtf8Path)
       ->capture_default_str();
@@ -161,7 +162,8 @@ CLI::App* AddSynthesize(CLI::App& app, hush::SynthesizeOptions& synth) {
   AddOverrides(synthesize, synth.overrides, true);
   synthesize
       ->add_option("--baseline-file", synth.baseline_file,
-                   "import the baseline policy from a CSV (state,action,probability)")
+                   "import the baseline policy from a CSV (state,action,probability; a "
+                   "`# hush policy:` header naming another game is refused)")
       ->check(kUtf8Path);
   auto* min_reach = synthesize->add_option(
       "--min-reach", synth.min_reach,
@@ -206,11 +208,13 @@ CLI::App* AddAbstract(CLI::App& app, hush::AbstractOptions& abstract_options) {
 CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
   CLI::App* evaluate = app.add_subcommand(
       "evaluate",
-      "run one policy in the Box2D physics and on the grid: success, collisions, closest approach");
+      "run one policy in the Box2D physics and on the grid: success, collisions, closest "
+      "approach, steps to goal over the successful episodes; warnings as `warning:` lines");
   evaluate->add_option("world", eval.world, "world file (YAML)")->required()->check(kUtf8Path);
   evaluate
       ->add_option("--policy", eval.request.policy,
-                   "baseline | min_dependency | a policy CSV (state,action,probability)")
+                   "baseline | min_dependency | a policy CSV (state,action,probability; a "
+                   "`# hush policy:` header naming another game is refused)")
       ->capture_default_str();
   evaluate->add_option(
       "--comm", eval.request.comm,

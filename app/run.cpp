@@ -189,6 +189,8 @@ int RunRun(const RunOptions& options) {
   }
   physics.synthesis_seconds = Since(started);
   SweepPhysics(world, problem, options, physics);
+  physics.warnings = RunPhysicsWarnings(problem, report, physics);
+  for (const std::string& warning : physics.warnings) spdlog::warn("{}", warning);
   RecordEpisodes(world, problem, options, physics);
   physics.physics_seconds = Since(started) - physics.synthesis_seconds;
 

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "abstraction/physics_warnings.h"
 #include "app/summary.h"
 #include "planning/occupancy.h"
 #include "render/heatmap.h"
@@ -296,9 +297,39 @@ std::string TimingLine(const RunPhysics& physics) {
   return text;
 }
 
+// Every warning of the run: the synthesis', then the physics sweep's.
+std::vector<std::string> AllWarnings(const SynthesisReport& report, const RunPhysics& physics) {
+  std::vector<std::string> warnings = report.warnings;
+  warnings.insert(warnings.end(), physics.warnings.begin(), physics.warnings.end());
+  return warnings;
+}
+
+// summary.md's warnings section ("" without warnings).
+std::string WarningsMarkdown(const std::vector<std::string>& warnings) {
+  if (warnings.empty()) return "";
+  std::string text = "## Warnings\n\n";
+  for (const std::string& warning : warnings) text += "- **Warning:** " + warning + "\n";
+  return text + "\n";
+}
+
+// index.html's warnings box at the top ("" without warnings): amber, bold
+// title, one item per warning, styled inline so it needs nothing else.
+std::string WarningsHtml(const std::vector<std::string>& warnings) {
+  if (warnings.empty()) return "";
+  std::string html =
+      "<div class=\"warnings\" role=\"alert\" style=\"background:#fff3cd;border:2px solid "
+      "#d39e00;border-left:10px solid #d39e00;border-radius:4px;padding:0.8em 1.2em;"
+      "margin:1em 0;color:#533f03\">\n<strong style=\"font-size:120%\">&#9888; " +
+      std::to_string(warnings.size()) + (warnings.size() == 1 ? " warning" : " warnings") +
+      ": read before the figures</strong>\n<ul>\n";
+  for (const std::string& warning : warnings) html += "<li>" + Escaped(warning) + "</li>\n";
+  return html + "</ul>\n</div>\n";
+}
+
 std::string SummaryText(const WorldSpec& world, const SynthesisReport& report,
                         const RunPhysics& physics) {
   std::string text = "# hush run: " + world.name + "\n\n";
+  text += WarningsMarkdown(AllWarnings(report, physics));
   text += "Success with Wilson 95% intervals; grid: " +
           std::to_string(report.evaluation.rollouts.episodes) + " episodes per figure, physics: " +
           std::to_string(physics.policies[0].physics[0].episodes) +
@@ -318,7 +349,8 @@ std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
       "text-align:right}th{background:#eee}figure{display:inline-block;margin:8px;"
       "vertical-align:top}img{max-width:640px}figcaption{font-size:90%;color:#333}"
       "</style></head><body>\n";
-  html += "<h1>hush run: " + Escaped(world.name) + "</h1>\n<p>" + Escaped(world.description) +
+  html += "<h1>hush run: " + Escaped(world.name) + "</h1>\n" +
+          WarningsHtml(AllWarnings(report, physics)) + "<p>" + Escaped(world.description) +
           "</p>\n<h2>Success</h2>\n" + HtmlTable(SummaryRows(report, physics));
   html +=
       "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
@@ -369,6 +401,24 @@ Json PhysicsJson(const SynthesisReport& report, const RunPhysics& physics) {
 
 }  // namespace
 
+std::vector<std::string> RunPhysicsWarnings(const GridAbstraction& problem,
+                                            const SynthesisReport& report,
+                                            const RunPhysics& physics) {
+  std::vector<std::string> warnings;
+  if (auto noise_free = NoiseFreePhysicsWarning(problem)) warnings.push_back(*noise_free);
+  for (size_t p = 0; p < physics.policies.size(); ++p) {
+    std::vector<LinkFigures> links;
+    for (size_t l = 0; l < physics.links.size(); ++l) {
+      links.push_back({physics.links[l].name, physics.policies[p].physics[l],
+                       GridFigure(FiguresOf(report, p), report.evaluation, physics.links[l])});
+    }
+    for (std::string& w : PolicyWarnings(physics.policies[p].name, links)) {
+      warnings.push_back(std::move(w));
+    }
+  }
+  return warnings;
+}
+
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    RunPhysics& physics, const RunOptions& options) {
@@ -386,6 +436,7 @@ void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
   Json json = ReportJson(report);
   json["command"] = "run";
   json["physics"] = PhysicsJson(report, physics);
+  json["warnings"] = AllWarnings(report, physics);
   json["abstraction"] = AbstractionJson(problem);
   json["files"] = {{"heatmaps", FilesJson(physics.heatmaps)}, {"plots", FilesJson(physics.plots)},
                    {"videos", FilesJson(physics.videos)},     {"stills", FilesJson(physics.stills)},

@@ -44,7 +44,8 @@ struct RunPhysics {
   std::vector<RunPolicy> policies;
   std::vector<SavedEpisode> episodes;  // recorded for the videos
   std::vector<RunFile> heatmaps, plots, videos, stills, records;
-  std::string codec;  // of the videos
+  std::string codec;                  // of the videos
+  std::vector<std::string> warnings;  // RunPhysicsWarnings; the synthesis' are the report's
   double synthesis_seconds = 0.0;
   double physics_seconds = 0.0;
   double total_seconds = 0.0;
@@ -62,7 +63,17 @@ void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    RunPhysics& physics, const RunOptions& options);
 
-// report.json, timings.json, summary.md and index.html.
+// The physics sweep's warnings (abstraction/physics_warnings.h): physics
+// without disturbances beside a grid that slips, and per policy (listing its
+// links) swap contacts above 1% of the episodes and physics success below
+// the grid's beyond both intervals. Needs physics.policies[p].physics filled.
+std::vector<std::string> RunPhysicsWarnings(const GridAbstraction& problem,
+                                            const SynthesisReport& report,
+                                            const RunPhysics& physics);
+
+// report.json, timings.json, summary.md and index.html; each shows every
+// warning of the run (report.warnings, then physics.warnings): summary.md in
+// a section after the title, index.html in a box at the top of the page.
 void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    const RunPhysics& physics);

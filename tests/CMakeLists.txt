@@ -74,6 +74,8 @@ hush_test(cell_classification_test SOURCES abstraction/cell_classification_test.
 hush_test(slip_calibration_test SOURCES abstraction/slip_calibration_test.cpp
           LIBS hush_abstraction hush_sim)
 hush_test(closed_loop_test SOURCES abstraction/closed_loop_test.cpp LIBS hush_abstraction hush_sim)
+hush_test(physics_warnings_test SOURCES abstraction/physics_warnings_test.cpp
+          LIBS hush_abstraction hush_sim)
 
 hush_test(offscreen_context_test SOURCES render/offscreen_context_test.cpp LIBS hush_render)
 hush_test(text_test SOURCES render/text_test.cpp LIBS hush_render)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -25,10 +26,12 @@ Result Evaluate(const testing::TempDir& dir, const std::string& arguments) {
                               stdout_file.string() + " 2>" + (dir.path() / "stderr.txt").string();
   Result r;
   r.code = WEXITSTATUS(std::system(command.c_str()));
-  std::ifstream in(stdout_file);
-  std::stringstream text;
-  text << in.rdbuf() << std::ifstream(dir.path() / "stderr.txt").rdbuf();
-  r.out = text.str();
+  // Each file on its own: streaming an empty one fails the stream.
+  for (const auto& file : {stdout_file, dir.path() / "stderr.txt"}) {
+    std::stringstream text;
+    text << std::ifstream(file).rdbuf();
+    r.out += text.str();
+  }
   return r;
 }
 
@@ -90,6 +93,77 @@ TEST(EvaluateCommand, ReportHoldsBothSidesAndTheGrid) {
   EXPECT_GT(calibrated_rows, 40);
   EXPECT_TRUE(std::filesystem::exists(out / "summary.md"));
   EXPECT_TRUE(std::filesystem::exists(out / "policy.csv"));
+  // paper_two_agent_continuous has no physics disturbances beside its slip
+  // 0.05: the warning is printed, reported and in the summary.
+  const std::string noise_free = "the physics has no disturbances while the grid plans with slip";
+  EXPECT_NE(r.out.find("warning: " + noise_free), std::string::npos) << r.out;
+  bool reported = false;
+  for (const auto& w : report["warnings"]) {
+    reported = reported || w.get<std::string>().rfind(noise_free, 0) == 0;
+  }
+  EXPECT_TRUE(reported) << report["warnings"];
+  std::stringstream summary;
+  summary << std::ifstream(out / "summary.md").rdbuf();
+  EXPECT_NE(summary.str().find("## Warnings\n\n- **Warning:** " + noise_free), std::string::npos)
+      << summary.str();
+}
+
+// Steps to goal are means over the successful episodes on both sides; "-"
+// (null in report.json) when none succeeded.
+TEST(EvaluateCommand, StepsToGoalAreOverSuccessfulEpisodes) {
+  testing::TempDir dir;
+  const Result ran =
+      Evaluate(dir, World("paper_two_agent") + " --policy baseline --comm full --episodes 50");
+  ASSERT_EQ(ran.code, 0) << ran.out;
+  EXPECT_TRUE(std::regex_search(
+      ran.out, std::regex("\nsteps to goal \\(successful episodes\\) +[0-9.]+ +[0-9.]+\n")))
+      << ran.out;
+  const auto out = dir.path() / "cut";
+  const Result cut = Evaluate(dir, World("paper_two_agent") +
+                                       " --policy baseline --comm full --episodes 20 "
+                                       "--max-epochs 1 --out " +
+                                       out.string());
+  ASSERT_EQ(cut.code, 0) << cut.out;
+  EXPECT_TRUE(
+      std::regex_search(cut.out, std::regex("\nsteps to goal \\(successful episodes\\) +- +-\n")))
+      << cut.out;
+  EXPECT_TRUE(std::regex_search(cut.out, std::regex("\ntime to goal \\(s\\) +- +-\n"))) << cut.out;
+  const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  EXPECT_TRUE(report["to_goal"]["grid"]["steps"].is_null()) << report["to_goal"];
+  EXPECT_TRUE(report["to_goal"]["physics"]["epochs"].is_null()) << report["to_goal"];
+}
+
+// A policy written for one world, evaluated on another: its header names
+// the other game, so the command refuses it (exit 2), naming file:line and
+// what differs, and writes nothing.
+TEST(EvaluateCommand, APolicyOfAnotherWorldExitsWith2) {
+  testing::TempDir dir;
+  const auto synthesized = dir.path() / "paper";
+  const std::string synthesize = std::string(HUSH_BINARY) + " synthesize " +
+                                 World("paper_two_agent") + " --episodes 100 --out " +
+                                 synthesized.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(WEXITSTATUS(std::system(synthesize.c_str())), 0);
+  const auto policy = synthesized / "policy_baseline.csv";
+  std::ifstream in(policy);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("# hush policy: agents 2, joint states 625, joint actions 25, game ", 0),
+            0u)
+      << header;
+  const auto out = dir.path() / "valley";
+  const Result r = Evaluate(dir, World("long_valley") + " --policy " + policy.string() +
+                                     " --comm full --episodes 20 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(policy.string() + ":1: the policy belongs to another game"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("joint states 625 (the world's game: 1296)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("game fingerprint fnv1a64:"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // On its own world the same file runs.
+  const Result own = Evaluate(dir, World("paper_two_agent") + " --policy " + policy.string() +
+                                       " --comm full --episodes 20");
+  EXPECT_EQ(own.code, 0) << own.out;
 }
 
 TEST(EvaluateCommand, BadInputExitsWith2AndWritesNothing) {

@@ -45,6 +45,65 @@ fs::path TinyWorld(const testing::TempDir& dir) {
   return world;
 }
 
+// The tiny world drawn as geometry, without physics disturbances beside the
+// abstraction's slip 0.05: the run must warn of the noise-free physics.
+fs::path TinyStillWorld(const testing::TempDir& dir) {
+  const fs::path world = dir.path() / "tiny_still.yaml";
+  std::ofstream(world) << "name: tiny_still\n"
+                          "bounds: {min: [0, 0], max: [3, 3]}\n"
+                          "terrain:\n"
+                          "  - {kind: mountain, box: {min: [1, 1], max: [2, 2]}}\n"
+                          "robots:\n"
+                          "  - {name: robot1, radius: 0.25, start: [0.5, 2.5],\n"
+                          "     goal: {box: {min: [2, 0], max: [3, 1]}}}\n"
+                          "  - {name: robot2, radius: 0.25, start: [0.5, 0.5],\n"
+                          "     goal: {box: {min: [2, 2], max: [3, 3]}}}\n"
+                          "abstraction: {cell_size: 1.0, slip: 0.05}\n"
+                          "evaluation: {episodes: 200, q: [0.0, 1.0]}\n"
+                          "synthesis: {iterations: 5, multistart: false}\n";
+  return world;
+}
+
+// As index.html escapes text.
+std::string HtmlEscaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    out += c == '<'   ? "&lt;"
+           : c == '>' ? "&gt;"
+           : c == '&' ? "&amp;"
+           : c == '"' ? "&quot;"
+                      : std::string(1, c);
+  }
+  return out;
+}
+
+// Every warning of report.json is a `warning:` line of the log, an item of
+// summary.md's warnings section and of index.html's box, which comes before
+// the figures; without warnings there is neither section nor box.
+void ExpectWarningsShown(const fs::path& run, const fs::path& log) {
+  const auto report = nlohmann::json::parse(std::ifstream(run / "report.json"));
+  const std::string summary = Text(run / "summary.md"), html = Text(run / "index.html");
+  const std::string logged = Text(log);
+  const std::size_t box = html.find("<div class=\"warnings\"");
+  const std::size_t figures = html.find("<h2>Success</h2>");
+  ASSERT_NE(figures, std::string::npos);
+  if (report["warnings"].empty()) {
+    EXPECT_EQ(box, std::string::npos);
+    EXPECT_EQ(summary.find("## Warnings"), std::string::npos);
+    return;
+  }
+  ASSERT_NE(box, std::string::npos) << html;
+  EXPECT_LT(box, figures);
+  EXPECT_LT(summary.find("## Warnings"), summary.find("| link |"));
+  for (const auto& item : report["warnings"]) {
+    const std::string warning = item.get<std::string>();
+    EXPECT_NE(logged.find("warning: " + warning), std::string::npos) << warning;
+    EXPECT_NE(summary.find("- **Warning:** " + warning + "\n"), std::string::npos) << warning;
+    const std::size_t at = html.find("<li>" + HtmlEscaped(warning) + "</li>");
+    EXPECT_TRUE(at > box && at < figures) << warning;
+  }
+}
+
 class RunCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -111,6 +170,29 @@ TEST_F(RunCommand, IndexRefersOnlyToFilesThatExist) {
   }
   EXPECT_GE(references, 4 + 2 + 8);  // videos, plots, heatmaps
   EXPECT_NE(html.find("<video"), std::string::npos);
+}
+
+TEST_F(RunCommand, ShowsEveryWarningWhereTheUserLooks) {
+  ASSERT_EQ(code_, 0);
+  ExpectWarningsShown(run_, dir_->path() / "run.log");
+}
+
+TEST(RunWarnings, NoiseFreePhysicsBesideASlippingGridIsShown) {
+  testing::TempDir dir;
+  const fs::path run = dir.path() / "run";
+  ASSERT_EQ(Hush("run " + TinyStillWorld(dir).string() + " --out " + run.string() +
+                     " --physics-episodes 20 --video-width 320 --video-height 180 --quiet",
+                 dir.path() / "run.log"),
+            0)
+      << Text(dir.path() / "run.log");
+  const auto report = nlohmann::json::parse(std::ifstream(run / "report.json"));
+  bool noise_free = false;
+  for (const auto& w : report["warnings"]) {
+    noise_free =
+        noise_free || w.get<std::string>().rfind("the physics has no disturbances", 0) == 0;
+  }
+  EXPECT_TRUE(noise_free) << report["warnings"];
+  ExpectWarningsShown(run, dir.path() / "run.log");
 }
 
 TEST_F(RunCommand, RenderDrawsTheSavedRecordsAgain) {

@@ -1,0 +1,107 @@
+#include "abstraction/physics_warnings.h"
+
+#include <cstdio>
+
+namespace hush {
+namespace {
+
+// Where a world sets its collision rule, for the fixes.
+constexpr const char* kRuleSetting =
+    "the world's collision rule (`collision:` in its `grid:` section, or in `abstraction:` "
+    "for a continuous world)";
+
+bool HasDisturbance(const DisturbanceOptions& d) {
+  return d.velocity_noise > 0.0 || (d.slip_probability > 0.0 && d.slip_distance > 0.0) ||
+         (d.push_probability > 0.0 && d.push_speed > 0.0);
+}
+
+// "none (21 of 300, 7.0%)"
+std::string SwapFigure(const LinkFigures& f) {
+  char text[256];
+  std::snprintf(text, sizeof text, "%s (%lld of %lld, %.1f%%)", f.link.c_str(),
+                f.physics.swap_contacts, f.physics.episodes,
+                100.0 * static_cast<double>(f.physics.swap_contacts) /
+                    static_cast<double>(f.physics.episodes));
+  return text;
+}
+
+// "none (physics 0.777 [0.726, 0.820], grid 0.891 [0.885, 0.897])"
+std::string SuccessFigures(const LinkFigures& f) {
+  char text[256];
+  std::snprintf(text, sizeof text, "%s (physics %.3f [%.3f, %.3f], grid %.3f [%.3f, %.3f])",
+                f.link.c_str(), f.physics.rate, f.physics.ci_low, f.physics.ci_high, f.grid.rate,
+                f.grid.ci_low, f.grid.ci_high);
+  return text;
+}
+
+// The links of `links` that `holds`, each as `figure` gives it, joined by ", ".
+template <typename Holds, typename Figure>
+std::string Concerned(const std::vector<LinkFigures>& links, Holds holds, Figure figure) {
+  std::string list;
+  for (const LinkFigures& f : links) {
+    if (!holds(f)) continue;
+    list += (list.empty() ? "" : ", ") + figure(f);
+  }
+  return list;
+}
+
+std::string SwapWarning(std::string_view policy, const std::string& links) {
+  return std::string(policy) +
+         ": the robots touched while swapping cells in more than 1% of the physics episodes "
+         "with link " +
+         links + ": the grid game lets two robots pass through each other. Plan against it with " +
+         kRuleSetting + " set to `same_cell_or_swap`.";
+}
+
+std::string BelowGridWarning(std::string_view policy, const std::string& links) {
+  return std::string(policy) +
+         ": the physics succeeds less than the grid beyond both 95% intervals with link " + links +
+         ": the grid game does not describe the physics. Likely causes: the collision rule "
+         "(swaps, near misses), slip that differs from the physics' disturbances, or a "
+         "calibration that does not match. Measure the grid's transitions in the physics with "
+         "`hush evaluate WORLD --calibrate K`, or set " +
+         kRuleSetting + " to `same_cell_or_swap`.";
+}
+
+}  // namespace
+
+bool TooManySwapContacts(const ClosedLoopStatistics& physics) {
+  return physics.episodes > 0 &&
+         static_cast<double>(physics.swap_contacts) >
+             kSwapContactWarningFraction * static_cast<double>(physics.episodes);
+}
+
+bool PhysicsBelowGrid(const ClosedLoopStatistics& physics, const SuccessEstimate& grid) {
+  return physics.episodes > 0 && grid.episodes > 0 && grid.ci_low > physics.ci_high;
+}
+
+std::vector<std::string> PolicyWarnings(std::string_view policy,
+                                        const std::vector<LinkFigures>& links) {
+  std::vector<std::string> warnings;
+  const std::string swaps = Concerned(
+      links, [](const LinkFigures& f) { return TooManySwapContacts(f.physics); }, SwapFigure);
+  if (!swaps.empty()) warnings.push_back(SwapWarning(policy, swaps));
+  const std::string below = Concerned(
+      links, [](const LinkFigures& f) { return PhysicsBelowGrid(f.physics, f.grid); },
+      SuccessFigures);
+  if (!below.empty()) warnings.push_back(BelowGridWarning(policy, below));
+  return warnings;
+}
+
+std::optional<std::string> NoiseFreePhysicsWarning(const GridAbstraction& problem) {
+  if (!(problem.slip > 0.0) || HasDisturbance(problem.physics.physics.disturbances)) {
+    return std::nullopt;
+  }
+  char text[768];
+  std::snprintf(text, sizeof text,
+                "the physics has no disturbances while the grid plans with slip %.3g: every "
+                "physics episode of a policy and link is deterministic (the robots never slip), "
+                "so physics and grid figures measure different worlds. Add a disturbance to the "
+                "world's `physics:` section (e.g. `disturbances: {slip_probability: %.3g, "
+                "slip_distance: %.3g, slip_directions: 4}` for slips of one cell), or set the "
+                "abstraction's `slip: 0`.",
+                problem.slip, problem.slip, problem.cells.cell_width());
+  return text;
+}
+
+}  // namespace hush
