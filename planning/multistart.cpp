@@ -94,8 +94,9 @@ std::vector<std::string> SynthesisWarnings(const MinDependencyResult& result,
     std::snprintf(text, sizeof text,
                   "pi_MD reaches the goals with probability %.3f only, less than half of the "
                   "best possible %.3f: the convex-concave procedure settled on a 'fail fast' "
-                  "optimum. Ask for a reach level with --min-reach (or --min-reach-fraction), "
-                  "or lower the correlation weight.",
+                  "optimum. Run more CCP starts (--starts K, without --single-start), ask for "
+                  "a reach level with --min-reach (or --min-reach-fraction), or lower the "
+                  "correlation weight.",
                   v, max_reach_avoid);
     warnings.push_back(text);
   }

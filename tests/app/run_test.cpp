@@ -195,6 +195,29 @@ TEST(RunWarnings, NoiseFreePhysicsBesideASlippingGridIsShown) {
   ExpectWarningsShown(run, dir.path() / "run.log");
 }
 
+// long_valley from the paper's single start lands in the fail-fast optimum.
+TEST(RunWarnings, FailFastOptimumIsShownWithItsFixes) {
+  testing::TempDir dir;
+  const fs::path run = dir.path() / "run";
+  ASSERT_EQ(Hush("run " + testing::WorldPath("long_valley").string() + " --out " + run.string() +
+                     " --single-start --episodes 200 --physics-episodes 10 --video-width 320"
+                     " --video-height 180 --quiet",
+                 dir.path() / "run.log"),
+            0)
+      << Text(dir.path() / "run.log");
+  const auto report = nlohmann::json::parse(std::ifstream(run / "report.json"));
+  bool fail_fast = false;
+  for (const auto& item : report["warnings"]) {
+    const std::string w = item.get<std::string>();
+    if (w.find("'fail fast' optimum") == std::string::npos) continue;
+    fail_fast = true;
+    EXPECT_NE(w.find("--starts"), std::string::npos) << w;
+    EXPECT_NE(w.find("--min-reach-fraction"), std::string::npos) << w;
+  }
+  EXPECT_TRUE(fail_fast) << report["warnings"];
+  ExpectWarningsShown(run, dir.path() / "run.log");
+}
+
 TEST_F(RunCommand, RenderDrawsTheSavedRecordsAgain) {
   ASSERT_EQ(code_, 0);
   const fs::path again = dir_->path() / "again";
