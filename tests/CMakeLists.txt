@@ -44,6 +44,8 @@ hush_test(gridworld_test SOURCES planning/gridworld_test.cpp LIBS ${planning})
 hush_test(reach_avoid_test SOURCES planning/reach_avoid_test.cpp LIBS ${planning})
 hush_test(swap_collision_test SOURCES planning/swap_collision_test.cpp LIBS ${planning})
 hush_test(occupancy_test SOURCES planning/occupancy_test.cpp LIBS ${planning})
+hush_test(policy_test SOURCES planning/policy_test.cpp LIBS ${planning})
+hush_test(game_fingerprint_test SOURCES planning/game_fingerprint_test.cpp LIBS ${planning})
 hush_test(baseline_test SOURCES planning/baseline_test.cpp LIBS ${planning})
 hush_test(bounds_test SOURCES planning/bounds_test.cpp LIBS ${planning})
 hush_test(imaginary_play_test SOURCES planning/imaginary_play_test.cpp LIBS ${planning})
@@ -75,6 +77,8 @@ hush_test(cell_classification_test SOURCES abstraction/cell_classification_test.
 hush_test(slip_calibration_test SOURCES abstraction/slip_calibration_test.cpp
           LIBS hush_abstraction hush_sim)
 hush_test(closed_loop_test SOURCES abstraction/closed_loop_test.cpp LIBS hush_abstraction hush_sim)
+hush_test(physics_warnings_test SOURCES abstraction/physics_warnings_test.cpp
+          LIBS hush_abstraction hush_sim)
 
 hush_test(offscreen_context_test SOURCES render/offscreen_context_test.cpp LIBS hush_render)
 hush_test(text_test SOURCES render/text_test.cpp LIBS hush_render)
