@@ -48,6 +48,15 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(box2d REQUIRED)
 
+# The source commit, read when CMake configures (scripts/build.sh configures on
+# every build); "unknown" outside a git checkout. The version text of `hush
+# --version` and part of the slip calibration cache's keys.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
+                OUTPUT_VARIABLE HUSH_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HUSH_COMMIT)
+  set(HUSH_COMMIT "unknown")
+endif()
+
 add_subdirectory(base)
 add_subdirectory(cluster)
 add_subdirectory(planning)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "abstraction/physics_slip.h"
 #include "abstraction/slip_calibration.h"
 #include "planning/execution.h"
 #include "planning/internal/parallel.h"
@@ -30,6 +31,7 @@ struct Setting {
   const ReachAvoidAnalysis& analysis;
   const JointPolicySampler& policy;
   const LocalTransitionSampler& transitions;
+  const LocalMdp& targets;
 };
 
 void CheckOptions(const ClosedLoopOptions& options) {
@@ -140,22 +142,12 @@ bool Episode::TeamLinkUp(int epoch) {
   return up;
 }
 
-// Each robot's waypoint: its action's destination centre; an invalid action
-// as a valid one drawn uniformly from the robot's own stream.
+// Each robot's waypoint: the centre of a cell drawn from its action's row of
+// the target kernel, from the robot's own stream (physics_slip.h).
 void Episode::CommandWaypoints() {
   for (int i = 0; i < n_; ++i) {
-    int destination = GridDestination(s_.map, cells_[i], actions_[i]);
-    if (destination < 0) {
-      std::array<int, kNumGridActions> valid;
-      int count = 0;
-      for (int a = 0; a < kNumGridActions; ++a) {
-        const int d = GridDestination(s_.map, cells_[i], a);
-        if (d >= 0) valid[count++] = d;
-      }
-      destination = valid[own_[i].Below(count)];
-    }
-    destinations_[i] = destination;
-    controllers_[i].SetTarget(s_.grid.Centre(destination));
+    destinations_[i] = DrawTargetCell(s_.targets, cells_[i], actions_[i], own_[i]);
+    controllers_[i].SetTarget(s_.grid.Centre(destinations_[i]));
   }
 }
 
@@ -276,14 +268,15 @@ const char* ToString(ClosedLoopOutcome outcome) {
 
 ClosedLoop::ClosedLoop(const PhysicsSpec& physics, const CellGrid& grid, const GridMap& map,
                        const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                       const Policy& policy)
+                       const Policy& policy, double grid_slip)
     : physics_(physics),
       grid_(grid),
       map_(map),
       game_(game),
       analysis_(analysis),
       policy_(game, analysis, policy),
-      transitions_(game) {
+      transitions_(game),
+      targets_(MakeGridMdp(map, grid_slip)) {
   CheckCellGrid(grid);
   const PhysicsWorld world(physics);  // throws on an invalid spec
   const int n = static_cast<int>(physics.robots.size());
@@ -318,7 +311,7 @@ ClosedLoop::ClosedLoop(const PhysicsSpec& physics, const CellGrid& grid, const G
 ClosedLoopEpisode ClosedLoop::RunEpisode(const LinkModel& link, const ClosedLoopOptions& options,
                                          std::uint64_t episode, EpisodeRecord* record) const {
   CheckOptions(options);
-  const Setting setting{physics_, grid_, map_, game_, analysis_, policy_, transitions_};
+  const Setting setting{physics_, grid_, map_, game_, analysis_, policy_, transitions_, targets_};
   return Episode(setting, link, options, episode, record).Run();
 }
 

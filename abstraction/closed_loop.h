@@ -14,10 +14,13 @@
 //     team's link is up when all pairs are;
 //  4. ImaginaryPlay::Step gives every robot's local action: the agreed joint
 //     action with the link up, each robot's own imagined one otherwise;
-//  5. each robot's waypoint is the centre of its action's destination cell
-//     (stay: the centre of its current cell). An invalid action (off the map
-//     or into a mountain) is executed as a valid one drawn uniformly from the
-//     robot's own stream: the meaning MakeGridMdp and CalibrateSlip give it;
+//  5. each robot's waypoint is the centre of a cell drawn from the row
+//     (cell, action) of MakeGridMdp(map, grid_slip) with the robot's own
+//     stream (DrawTargetCell, physics_slip.h): with grid_slip 0 its action's
+//     destination (stay: its current cell), an invalid action (off the map or
+//     into a mountain) executed as a valid one drawn uniformly, the meaning
+//     MakeGridMdp and CalibrateSlip give it; with the grid's slip, also the
+//     slip the grid says (another valid destination, uniformly);
 //  6. RunEpoch steps the physics for one epoch (disturbances on).
 // The grid's avoid set does not end an episode: the physics does. (A robot
 // observed in a cell classified as water, its centre still dry, goes on; the
@@ -30,7 +33,7 @@
 //
 // Random streams of episode e with N robots, under the options' seed: the
 // team (link draws and the agreed joint action) RandomStream::For(seed,
-// e (2N + 1)); robot i's decisions (imagined actions, invalid-action draws)
+// e (2N + 1)); robot i's decisions (imagined actions, waypoint draws)
 // For(seed, e (2N + 1) + 1 + i); robot i's disturbances For(seed, e (2N + 1)
 // + 1 + N + i). Episodes are independent, so results do not depend on the
 // thread count.
@@ -42,6 +45,7 @@
 
 #include "abstraction/cell_grid.h"
 #include "abstraction/link_model.h"
+#include "abstraction/physics_slip.h"
 #include "planning/gridworld.h"
 #include "planning/imaginary_play.h"
 #include "planning/markov_game.h"
@@ -134,9 +138,12 @@ class ClosedLoop {
   // the grid actions. Keeps references: all arguments must outlive it. Throws
   // std::invalid_argument when the physics is invalid (PhysicsWorld), the
   // sizes disagree, there are more than ImaginaryPlay::kMaxAgents robots, or a
-  // robot's start cell is not its agent's initial state in the game.
+  // robot's start cell is not its agent's initial state in the game, or
+  // grid_slip is outside [0, 1). `grid_slip` is the slip the physics applies
+  // through the waypoints (step 5; PhysicsGridSlip of the world, 0: none).
   ClosedLoop(const PhysicsSpec& physics, const CellGrid& grid, const GridMap& map,
-             const MarkovGame& game, const ReachAvoidAnalysis& analysis, const Policy& policy);
+             const MarkovGame& game, const ReachAvoidAnalysis& analysis, const Policy& policy,
+             double grid_slip);
 
   // One episode, numbered `episode` (it names the random streams). Records
   // into `record` when given: frames every options.frame_every steps, one
@@ -166,6 +173,7 @@ class ClosedLoop {
   const ReachAvoidAnalysis& analysis_;
   JointPolicySampler policy_;
   LocalTransitionSampler transitions_;
+  LocalMdp targets_;  // MakeGridMdp(map, grid_slip): the waypoints' cells
 };
 
 // Statistics of a set of episodes (in order; the sums run in that order).

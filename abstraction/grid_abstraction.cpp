@@ -6,7 +6,9 @@
 #include <limits>
 #include <string>
 
+#include "abstraction/calibration_cache.h"
 #include "abstraction/cell_classification.h"
+#include "abstraction/physics_slip.h"
 #include "planning/memory_estimate.h"
 
 namespace hush {
@@ -236,17 +238,21 @@ void CheckAgents(const WorldSpec& world, const GridMap& map, const std::vector<G
   }
 }
 
-// The calibration options of the world (abstraction.calibrate) or of the caller.
+// The calibration options of the caller or of the world (abstraction.calibrate),
+// with the closed loop's epoch and grid slip.
 std::optional<CalibrationOptions> CalibrationOf(const ContinuousSpec& physics,
+                                                const CellGrid& cells,
                                                 const GridAbstractionOptions& options) {
-  if (options.calibrate) return options.calibrate;
+  std::optional<CalibrationOptions> calibration = options.calibrate;
   const std::optional<CalibrationSetting>& setting = physics.abstraction.calibrate;
-  if (!setting) return std::nullopt;
-  CalibrationOptions calibration;
-  calibration.trials = setting->samples;
-  calibration.seed = setting->seed;
-  calibration.epoch_duration = physics.epoch;  // 0: DecisionEpoch
-  calibration.threads = options.threads;
+  if (!calibration && setting) {
+    calibration = CalibrationOptions{.trials = setting->samples, .seed = setting->seed};
+  }
+  if (!calibration) return std::nullopt;
+  calibration->epoch_duration =
+      physics.epoch > 0.0 ? physics.epoch : DecisionEpoch(cells, physics.physics);
+  calibration->grid_slip = PhysicsGridSlip(physics);
+  calibration->threads = options.threads;
   return calibration;
 }
 
@@ -258,25 +264,33 @@ bool SameBody(const RobotSpec& a, const RobotSpec& b) {
 
 // One calibration per distinct robot body, shared by the robots with it.
 std::vector<SlipCalibration> Calibrate(const WorldSpec& world, const ContinuousSpec& physics,
-                                       const CellLayout& layout, const CalibrationOptions& options,
-                                       const std::vector<AgentPlaces>& places) {
+                                       const CellLayout& layout, CalibrationOptions calibration,
+                                       const std::vector<AgentPlaces>& places,
+                                       const GridAbstractionOptions& options) {
   const std::vector<RobotSpec>& robots = physics.physics.robots;
-  std::vector<SlipCalibration> calibration;
+  std::vector<SlipCalibration> calibrations;
   for (size_t i = 0; i < robots.size(); ++i) {
     size_t same = 0;
     while (same < i && !SameBody(robots[same], robots[i])) ++same;
     if (same < i) {
-      calibration.push_back(calibration[same]);
+      calibrations.push_back(calibrations[same]);
       continue;
     }
+    if (options.progress) {
+      calibration.progress = [&options, stage = "slip calibration of '" + robots[i].name + "'"](
+                                 long long done, long long total) {
+        options.progress(stage, done, total);
+      };
+    }
     try {
-      calibration.push_back(
-          CalibrateSlip(physics.physics, static_cast<int>(i), layout.cells, layout.map, options));
+      calibrations.push_back(CachedCalibrateSlip(options.calibration_cache, physics.physics,
+                                                 static_cast<int>(i), layout.cells, layout.map,
+                                                 calibration));
     } catch (const std::invalid_argument& error) {
       Fail(world, places[i].start, places[i].who + ": slip calibration: " + error.what());
     }
   }
-  return calibration;
+  return calibrations;
 }
 
 CollisionModel CollisionOf(const WorldSpec& world, const ContinuousSpec& physics,
@@ -338,12 +352,12 @@ GridAbstraction BuildGridAbstraction(const WorldSpec& world,
   CheckAgents(world, layout.map, agents, places);
   CheckGameSize(world, layout.map, robots, whole, options);
 
-  const std::optional<CalibrationOptions> calibrate = CalibrationOf(physics, options);
+  const std::optional<CalibrationOptions> calibrate = CalibrationOf(physics, layout.cells, options);
   std::vector<SlipCalibration> calibration;
   std::vector<LocalMdp> mdps;
   double slip = std::numeric_limits<double>::quiet_NaN();
   if (calibrate) {
-    calibration = Calibrate(world, physics, layout, *calibrate, places);
+    calibration = Calibrate(world, physics, layout, *calibrate, places, options);
     for (const SlipCalibration& c : calibration) mdps.push_back(c.mdp);
   } else {
     slip = physics.abstraction.slip;

@@ -13,7 +13,10 @@
 // its goal cell the centre of its goal region.
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "abstraction/cell_grid.h"
@@ -51,8 +54,18 @@ struct GridAbstractionOptions {
   // Calibrate the local transitions in the physics with these trials, also
   // for a grid world or a world with a given slip (a continuous world's
   // `abstraction.calibrate` asks for it too: samples as trials, its seed).
+  // The epoch of the trials is the closed loop's (physics.epoch, else
+  // DecisionEpoch over all robots) and their grid slip PhysicsGridSlip's,
+  // whatever these options say.
   std::optional<CalibrationOptions> calibrate;
   int threads = 0;  // calibration threads, 0: all; the result does not depend on it
+  // Where calibrations are kept between runs (calibration_cache.h, e.g.
+  // DefaultCalibrationCache()); empty: every calibration runs.
+  std::filesystem::path calibration_cache;
+  // Progress of each calibration run: its stage ("slip calibration of
+  // 'robot1'"), the (cell, action) rows done and their total, from worker
+  // threads (thread-safe); not called for a calibration read from the cache.
+  std::function<void(const std::string& stage, long long done, long long total)> progress;
 };
 
 // The peak memory of the synthesis on the world's grid game, in bytes

@@ -173,14 +173,13 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
 
   GridAbstractionOptions options;
   options.threads = request.threads;
+  options.calibration_cache = request.calibration_cache;
+  options.progress = request.progress;
   stats.planning = std::make_shared<const GridAbstraction>(BuildGridAbstraction(world, options));
   stats.dynamics = stats.planning;
   if (request.calibrate) {
     const ContinuousSpec& physics = stats.planning->physics;
-    options.calibrate = CalibrationOptions{.trials = *request.calibrate,
-                                           .epoch_duration = physics.epoch,
-                                           .seed = physics.seed,
-                                           .threads = request.threads};
+    options.calibrate = CalibrationOptions{.trials = *request.calibrate, .seed = physics.seed};
     stats.dynamics = std::make_shared<const GridAbstraction>(BuildGridAbstraction(world, options));
   }
   const GridAbstraction& problem = *stats.planning;
@@ -198,7 +197,7 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
                  stats.first_episode + stats.episodes - 1, stats.comm.text);
   }
   const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
-                        problem.analysis, stats.joint_policy);
+                        problem.analysis, stats.joint_policy, PhysicsGridSlip(problem.physics));
   stats.physics_episodes = loop.RunEpisodes(stats.comm.link,
                                             {.episodes = stats.episodes,
                                              .first_episode = stats.first_episode,

@@ -22,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "abstraction/calibration_cache.h"
 #include "abstraction/closed_loop.h"
 #include "abstraction/grid_abstraction.h"
 #include "abstraction/link_model.h"
@@ -68,7 +69,12 @@ struct EvaluationRequest {
   // robots imagine their teammates by.
   std::optional<int> calibrate;
   std::optional<int> max_epochs;  // empty: the world's evaluation.max_steps
-  // Called as episodes finish (stage "physics episodes"), from worker threads.
+  // Where slip calibrations are kept between runs (abstraction/calibration_cache.h,
+  // e.g. DefaultCalibrationCache(), as the hush command does); empty: not kept.
+  std::filesystem::path calibration_cache;
+  // Called as work finishes, from worker threads: the stages "slip
+  // calibration of '<robot>'" (rows of (cell, action) done) while a
+  // calibration runs, then "physics episodes".
   std::function<void(const std::string& stage, long long done, long long total)> progress;
 };
 

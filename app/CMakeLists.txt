@@ -3,13 +3,7 @@ add_library(hush_app abstract.cpp synthesize.cpp evaluate.cpp progress.cpp run.c
 target_include_directories(hush_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hush_app PUBLIC hush_api hush_render hush_cluster hush_abstraction hush_planning hush_sim
                       PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
-# The source commit, read when CMake configures (scripts/build.sh configures on
-# every build); "unknown" outside a git checkout.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
-                OUTPUT_VARIABLE HUSH_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT HUSH_COMMIT)
-  set(HUSH_COMMIT "unknown")
-endif()
+# HUSH_COMMIT: the source commit (top-level CMakeLists.txt).
 target_compile_definitions(hush_app PRIVATE HUSH_VERSION="${PROJECT_VERSION}"
                            HUSH_COMMIT="commit ${HUSH_COMMIT}")
 

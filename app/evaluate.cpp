@@ -250,17 +250,16 @@ int RunEvaluate(const EvaluateOptions& options, Cluster* cluster) {
   ApplyOverrides(options.overrides, world);
   EvaluationRequest request = options.request;
   if (options.overrides.episodes) request.episodes = *options.overrides.episodes;
-  std::optional<Progress> bar;
-  request.progress = [&, once = std::make_shared<std::once_flag>()](
-                         const std::string& stage, long long done, long long total) {
-    std::call_once(*once, [&] { bar.emplace(stage, total, options.quiet || !root); });
-    bar->Update(done);
+  request.calibration_cache = DefaultCalibrationCache().value_or(std::filesystem::path());
+  StagedProgress bar(options.quiet || !root);
+  request.progress = [&bar](const std::string& stage, long long done, long long total) {
+    bar.Update(stage, done, total);
   };
 
   const WorldStatistics stats = cluster && cluster->size() > 1
                                     ? EvaluateOverRanks(world, request, *cluster)
                                     : EvaluateWorld(world, request);
-  if (bar) bar->Finish();
+  bar.Finish();
   if (!root) return kExitDone;
   std::vector<ExpectationResult> checks;
   for (const Expectation& e : expectations) checks.push_back(Check(e, stats));

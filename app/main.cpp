@@ -113,7 +113,8 @@ CLI::App* AddRun(CLI::App& app, hush::RunOptions& run_options) {
   run->add_option("--out", run_options.out,
                   std::string(kOutHelp) + " (default runs/<world>-<timestamp>)");
   run->add_flag("--force", run_options.force, kForceHelp);
-  run->add_flag("--quiet", run_options.quiet, "no progress bars on stderr");
+  run->add_flag("--quiet", run_options.quiet,
+                "no progress bars on stderr (slip calibration, physics episodes)");
   run->add_option("--physics-episodes", run_options.physics_episodes,
                   "Box2D episodes per policy and link")
       ->transform(IntegerIn(1, hush::limits::kEpisodes))
@@ -220,7 +221,8 @@ CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
   evaluate
       ->add_option("--calibrate", eval.request.calibrate,
                    "calibrate the grid figure's transitions in the physics, with this many "
-                   "trials per cell and action")
+                   "trials per cell and action (kept in $HUSH_CACHE_DIR, else "
+                   "$XDG_CACHE_HOME/hush or ~/.cache/hush; HUSH_CACHE_DIR=off: not kept)")
       ->transform(IntegerIn(1, hush::limits::kCalibrationSamples));
   evaluate
       ->add_option("--max-epochs", eval.request.max_epochs,
@@ -232,7 +234,8 @@ CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
       "METRIC OP VALUE, e.g. \"success>=0.9\" or \"collision_rate<=0.02\" (repeatable): exit "
       "3 unless the figure's whole Wilson 95% interval lies on the expected side");
   evaluate->add_option("--out", eval.out, kOutHelp);
-  evaluate->add_flag("--quiet", eval.quiet, "no progress bar on stderr");
+  evaluate->add_flag("--quiet", eval.quiet,
+                     "no progress bars on stderr (slip calibration, physics episodes)");
   evaluate->add_flag("--force", eval.force, kForceHelp);
   AddOverrides(evaluate, eval.overrides, true);
   evaluate->add_option("--threads", eval.request.threads, "threads (0: all cores)")

@@ -62,4 +62,19 @@ void Progress::Finish() {
   spdlog::info("{}: {} in {:.1f} s", what_, total_, seconds);
 }
 
+void StagedProgress::Update(const std::string& stage, long long done, long long total) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!bar_ || stage != stage_) {
+    bar_.reset();  // finishes the last stage's line
+    bar_.emplace(stage, total, quiet_);
+    stage_ = stage;
+  }
+  bar_->Update(done);
+}
+
+void StagedProgress::Finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (bar_) bar_->Finish();
+}
+
 }  // namespace hush

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <string>
 
 namespace hush {
@@ -37,6 +38,25 @@ class Progress {
   int quarter_ = 0;      // quarters logged (not a terminal)
   double last_draw_ = 0.0;
   bool finished_ = false;
+};
+
+// Work in stages (a slip calibration, then physics episodes), each shown as
+// a Progress of its own in turn: an update of a new stage finishes the last.
+// Update has the form of the libraries' progress callbacks.
+class StagedProgress {
+ public:
+  explicit StagedProgress(bool quiet = false) : quiet_(quiet) {}
+
+  // Thread-safe: `done` of `total` units of `stage` are finished.
+  void Update(const std::string& stage, long long done, long long total);
+  // The last stage is over.
+  void Finish();
+
+ private:
+  bool quiet_;
+  std::mutex mutex_;
+  std::string stage_;  // of bar_
+  std::optional<Progress> bar_;
 };
 
 }  // namespace hush

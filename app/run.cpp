@@ -17,6 +17,7 @@
 #include "app/record_file.h"
 #include "app/report.h"
 #include "app/run_page.h"
+#include "app/settings.h"
 #include "app/synthesize.h"
 #include "planning/occupancy.h"
 #include "render/heatmap.h"
@@ -76,7 +77,7 @@ void SweepPhysics(const WorldSpec& world, const GridAbstraction& problem, const 
   long long before = 0;
   for (RunPolicy& policy : physics.policies) {
     const ClosedLoop closed(problem.physics.physics, problem.cells, problem.map, problem.game,
-                            problem.analysis, *policy.policy);
+                            problem.analysis, *policy.policy, PhysicsGridSlip(problem.physics));
     for (const RunLink& link : physics.links) {
       policy.physics.push_back(
           closed.Estimate(link.model, loop, [&](long long done) { bar.Update(before + done); }));
@@ -93,7 +94,7 @@ void RecordEpisodes(const WorldSpec& world, const GridAbstraction& problem,
   ClosedLoopOptions loop = LoopOptions(world, problem, options, 1);
   for (RunPolicy& policy : physics.policies) {
     const ClosedLoop closed(problem.physics.physics, problem.cells, problem.map, problem.game,
-                            problem.analysis, *policy.policy);
+                            problem.analysis, *policy.policy, PhysicsGridSlip(problem.physics));
     for (const RunLink& link : {physics.links[0], physics.links[1]}) {
       SavedEpisode saved{policy.name, link.name, "", {}};
       const ClosedLoopEpisode e = closed.RunEpisode(link.model, loop, 0, &saved.record);
@@ -136,7 +137,7 @@ int RunRender(const RenderOptions& options) {
       options.out ? *options.out : std::filesystem::path(options.run.string() + "-rendered");
   OutputDirectory output(out, {"render", options.force});
   const WorldSpec world = LoadWorld(options.run / "world.yaml");
-  const GridAbstraction problem = BuildGridAbstraction(world);
+  const GridAbstraction problem = BuildCommandAbstraction(world);
   FrameOptions frame;
   frame.width = options.width;
   frame.height = options.height;
@@ -173,7 +174,7 @@ int RunRun(const RunOptions& options) {
   ApplyOverrides(options.overrides, world);
   const std::filesystem::path out = options.out ? *options.out : DefaultOut(world);
   OutputDirectory output(out, {"run", options.force});
-  const GridAbstraction problem = BuildGridAbstraction(world);
+  const GridAbstraction problem = BuildCommandAbstraction(world, options.quiet);
   spdlog::info("world {}", world.name);
 
   SynthesizeOptions synthesis;

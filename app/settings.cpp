@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include "abstraction/calibration_cache.h"
+#include "app/progress.h"
+
 namespace hush {
 namespace {
 
@@ -27,6 +30,18 @@ void ApplyOverrides(const SettingOverrides& overrides, WorldSpec& world) {
   Override(overrides.baseline, "--baseline", kBaselineNames, world.synthesis.baseline);
   Override(overrides.believed_end, "--believed-end", kBelievedEndNames,
            world.evaluation.believed_end);
+}
+
+GridAbstraction BuildCommandAbstraction(const WorldSpec& world, bool quiet) {
+  StagedProgress progress(quiet);
+  GridAbstractionOptions options;
+  options.calibration_cache = DefaultCalibrationCache().value_or(std::filesystem::path());
+  options.progress = [&progress](const std::string& stage, long long done, long long total) {
+    progress.Update(stage, done, total);
+  };
+  GridAbstraction problem = BuildGridAbstraction(world, options);
+  progress.Finish();
+  return problem;
 }
 
 }  // namespace hush

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "abstraction/grid_abstraction.h"
 #include "sim/world_file.h"
 
 namespace hush {
@@ -25,5 +26,10 @@ struct SettingOverrides {
 // Applies `overrides` to `world`. Throws std::invalid_argument naming the
 // flag for a value the world file would refuse.
 void ApplyOverrides(const SettingOverrides& overrides, WorldSpec& world);
+
+// The grid abstraction of `world` as the commands build it: slip
+// calibrations kept in DefaultCalibrationCache() (calibration_cache.h), their
+// progress on stderr unless `quiet`.
+GridAbstraction BuildCommandAbstraction(const WorldSpec& world, bool quiet = false);
 
 }  // namespace hush

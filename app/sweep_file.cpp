@@ -1,6 +1,5 @@
 #include "app/sweep_file.h"
 
-#include <cinttypes>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -250,10 +249,15 @@ std::string ReadBytes(const std::filesystem::path& path) {
   return bytes.str();
 }
 
-// The physics' slip of a continuous world: the epoch's target displaced
-// with probability `slip`, by the world's distance (one cell along an axis
-// when the world gives none).
-void SetPhysicsSlip(ContinuousSpec& world, double slip) {
+// A continuous world's slip: given (no calibration) and, when the world
+// gives its physics a slip of its own, that slip too (the epoch's target
+// displaced with probability `slip`, by the world's distance, one cell along
+// an axis when the world gives none); otherwise the physics slips as the
+// grid does (abstraction's PhysicsGridSlip).
+void SetSlip(ContinuousSpec& world, double slip) {
+  world.abstraction.slip = slip;
+  world.abstraction.calibrate.reset();
+  if (!world.own_slip) return;
   DisturbanceOptions& d = world.physics.disturbances;
   d.slip_probability = slip;
   if (d.slip_distance <= 0.0) {
@@ -283,8 +287,7 @@ void ApplyJob(const SweepJob& job, WorldSpec& world) {
   if (job.believed_end) world.evaluation.believed_end = *job.believed_end;
   if (job.slip) {
     if (world.continuous) {
-      world.continuous->abstraction.slip = *job.slip;
-      SetPhysicsSlip(*world.continuous, *job.slip);
+      SetSlip(*world.continuous, *job.slip);
     } else {
       world.grid.slip = *job.slip;
     }
@@ -299,17 +302,6 @@ std::string JobKey(const SweepJob& job, SweepOutputs outputs) {
   return SweepParser::JobKeyWithoutWorldBytes(job) + files +
          ";outputs=" + std::string(SettingNameOf(kSweepOutputNames, outputs)) +
          ";hush=" HUSH_VERSION;
-}
-
-std::string Fnv1aHex(std::string_view bytes) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016" PRIx64, hash);
-  return text;
 }
 
 }  // namespace hush

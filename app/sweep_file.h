@@ -22,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/fnv1a.h"  // Fnv1aHex, for the job keys
 #include "sim/world_file.h"
 
 namespace hush {
@@ -44,8 +45,8 @@ struct SweepJob {
   std::optional<double> correlation_weight;  // beta (min_dependency only; unset for the others)
   std::string comm;                          // a --comm text (api/hush.h); empty: the world's
   std::optional<BelievedEndSetting> believed_end;
-  std::optional<double> slip;         // the world's slip (grid.slip, or abstraction.slip
-                                      // and the physics' slip_probability)
+  std::optional<double> slip;         // the world's given slip (grid.slip, or abstraction.slip
+                                      // and a slip of the physics' own, see SetSlip)
   std::optional<std::uint64_t> seed;  // evaluation seed
   long long episodes = 1000;          // physics episodes, and as many on the grid
   std::optional<int> max_epochs;
@@ -84,8 +85,5 @@ void ApplyJob(const SweepJob& job, WorldSpec& world);
 // bytes, so an edited file makes another job): what a completed job
 // directory is matched by on resumption.
 std::string JobKey(const SweepJob& job, SweepOutputs outputs);
-
-// FNV-1a, 64 bits, as 16 hex digits.
-std::string Fnv1aHex(std::string_view bytes);
 
 }  // namespace hush

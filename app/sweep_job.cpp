@@ -94,7 +94,7 @@ void WriteMedia(const OutputDirectory& output, const WorldSpec& world, const Wor
                           CellOccupancy(problem, s.joint_policy, i), options);
   }
   const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
-                        problem.analysis, s.joint_policy);
+                        problem.analysis, s.joint_policy, PhysicsGridSlip(problem.physics));
   ClosedLoopOptions options;
   options.max_epochs = s.max_epochs;
   options.epoch_duration = problem.physics.epoch;
@@ -134,6 +134,7 @@ Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
   request.seed = job.seed;
   request.threads = threads;
   request.calibrate = job.calibrate;
+  request.calibration_cache = DefaultCalibrationCache().value_or(std::filesystem::path());
   request.max_epochs = job.max_epochs;
   const WorldStatistics stats = EvaluateWorld(world, request);
   Json row = RowJson(job, world, stats);

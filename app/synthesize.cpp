@@ -11,6 +11,7 @@
 #include "app/output_directory.h"
 #include "app/prism_export.h"
 #include "app/report.h"
+#include "app/settings.h"
 #include "app/summary.h"
 #include "planning/policy.h"
 
@@ -92,7 +93,7 @@ int RunSynthesize(const SynthesizeOptions& options) {
   if ((options.min_reach || options.min_reach_fraction) && !world.synthesis.multistart) {
     throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
   }
-  const GridAbstraction problem = BuildGridAbstraction(world);
+  const GridAbstraction problem = BuildCommandAbstraction(world);
   spdlog::info("world {}", world.name);
   Policy min_dependency;
   const SynthesisReport report = SynthesizeAndEvaluate(world, problem, options, min_dependency);

@@ -10,6 +10,7 @@
 #include "api/policies.h"
 #include "app/errors.h"
 #include "app/output_directory.h"
+#include "app/settings.h"
 #include "planning/execution.h"
 #include "planning/synthesis.h"
 
@@ -51,7 +52,7 @@ int RunTradeoff(const TradeoffOptions& options) {
   WorldSpec world = LoadWorld(options.world);
   ApplyOverrides(options.overrides, world);
   if (options.betas.empty()) throw std::invalid_argument("--betas needs at least one value");
-  const GridAbstraction problem = BuildGridAbstraction(world);
+  const GridAbstraction problem = BuildCommandAbstraction(world);
   const MarkovGame& game = problem.game;
   const TransientTables tables = BuildTransientTables(game, problem.analysis);
   const MaxReachAvoid optimum = SolveMaxReachAvoid(game, problem.analysis, tables);

@@ -137,7 +137,7 @@ int Main(int argc, char** argv) {
   const TransientTables tables = BuildTransientTables(game, analysis);
   const Policy policy =
       GreedyBaseline(game, analysis, tables, SolveMaxReachAvoid(game, analysis, tables));
-  const ClosedLoop loop(spec, grid, map, game, analysis, policy);
+  const ClosedLoop loop(spec, grid, map, game, analysis, policy, 0.0);
   const ClosedLoopOptions options{.threads = 1};
 
   std::vector<double> bare, looped, looped_episodes;

@@ -46,7 +46,7 @@ EpisodeRecord RecordEpisode(const GridAbstraction& world, std::uint64_t episode)
   const Policy policy = GreedyBaseline(world.game, world.analysis, tables,
                                        SolveMaxReachAvoid(world.game, world.analysis, tables));
   const ClosedLoop loop(world.physics.physics, world.cells, world.map, world.game, world.analysis,
-                        policy);
+                        policy, PhysicsGridSlip(world.physics));
   EpisodeRecord record;
   loop.RunEpisode(LinkModel::Bernoulli(0.5),
                   {.epoch_duration = world.physics.epoch, .frame_every = 1}, episode, &record);

@@ -440,7 +440,10 @@ class Parser : public YamlReader {
       world.seed =
           Integer(*v, "physics.seed", 0ULL, std::numeric_limits<unsigned long long>::max());
     }
-    if (auto* v = node.Find("disturbances")) ParseDisturbances(*v, physics.disturbances);
+    if (auto* v = node.Find("disturbances")) {
+      ParseDisturbances(*v, physics.disturbances);
+      world.own_slip = v->Find("slip_probability") != nullptr;
+    }
   }
 
   // Number of cells of `size` along `extent`, which must be a whole number.
@@ -508,7 +511,12 @@ class Parser : public YamlReader {
       out.slip = Probability(*v, "abstraction.slip");
       if (out.slip >= 1.0) Fail(*v, "abstraction.slip must be below 1");
     }
-    if (auto* c = a.Find("calibrate")) out.calibrate = ParseCalibration(*c);
+    // Without a given slip, the grid's transitions are measured in the physics.
+    if (auto* c = a.Find("calibrate")) {
+      out.calibrate = ParseCalibration(*c);
+    } else if (!a.Find("slip")) {
+      out.calibrate = CalibrationSetting{};
+    }
   }
   CalibrationSetting ParseCalibration(const YamlNode& node) const {
     ExpectMap(node, "abstraction.calibrate", {"samples", "seed"});
@@ -741,11 +749,6 @@ ContinuousSpec ExpandGridShorthand(const GridSpec& grid) {
   world.physics.bounds = {{0.0, 0.0},
                           {static_cast<double>(grid.cols), static_cast<double>(grid.rows)}};
   world.physics.min_separation = kDefaultMinSeparation;
-  // The grid's slip as the physics' own: with probability slip an epoch's
-  // target moves one cell along an axis, so the robot ends in another cell.
-  world.physics.disturbances = {.slip_probability = grid.slip,
-                                .slip_distance = 1.0,
-                                .slip_directions = grid.slip > 0.0 ? 4 : 0};
   for (int row = 0; row < grid.rows; ++row) {
     for (int col = 0; col < grid.cols; ++col) {
       const char cell = grid.terrain[static_cast<size_t>(row * grid.cols + col)];

@@ -195,8 +195,10 @@ struct AbstractionSpec {
   // Continuous worlds default to the rule that punishes what the physics
   // punishes; the grid shorthand keeps its grid's rule.
   AbstractionCollisionSetting collision = AbstractionCollisionSetting::kNoSwap;
-  double slip = 0.05;                           // given slip probability, when not calibrated
-  std::optional<CalibrationSetting> calibrate;  // set: estimate slip from the physics instead
+  double slip = 0.05;  // given slip probability, when not calibrated
+  // Set: the transitions are measured in the physics instead. A world file
+  // that gives neither `slip` nor `calibrate` gets the default calibration.
+  std::optional<CalibrationSetting> calibrate;
 };
 
 struct CommunicationSpec {
@@ -215,6 +217,10 @@ struct ContinuousSpec {
   // needs for a move of one cell and its slip (abstraction's DecisionEpoch)
   double epoch = 0.0;
   unsigned long long seed = 1;  // seed of the physics disturbances and calibration rollouts
+  // Whether the world gives the physics a slip of its own (the file writes
+  // physics.disturbances.slip_probability). Otherwise a given grid slip is
+  // the physics' slip too (abstraction's PhysicsGridSlip).
+  bool own_slip = false;
   AbstractionSpec abstraction;
   CommunicationSpec communication;
   std::vector<SourceMark> robot_marks;  // where each robot is written; zeros when expanded
@@ -241,7 +247,8 @@ inline constexpr double kDefaultMinSeparation = 0.05;
 // cell-sized Box of that kind; robot k ("robot<k>", radius kGridRobotRadius,
 // default MotionLimits) at the centre of its start cell with its goal cell
 // as a Box goal; the abstraction 1 m cells with the grid's slip and
-// collision rule; the other settings their defaults.
+// collision rule (a given slip without a slip of the physics' own, so the
+// physics slips as the grid says); the other settings their defaults.
 ContinuousSpec ExpandGridShorthand(const GridSpec& grid);
 // world.continuous when given, else ExpandGridShorthand(world.grid).
 ContinuousSpec ContinuousForm(const WorldSpec& world);

@@ -7,7 +7,8 @@ include(GoogleTest)
 # it). CLI: the program runs the `hush` binary, which is built first. Each
 # GROUP registers the tests matching a gtest filter under a ctest label, so the
 # quick run (`ctest -LE "scale|ipopt"`) can leave them out; the other tests of
-# the program carry the label `quick`.
+# the program carry the label `quick`. Tests keep no slip calibrations between
+# runs (HUSH_CACHE_DIR=off): each test calibrates what it needs.
 function(hush_test name)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "CLI" "" "SOURCES;LIBS;GROUP")
   add_executable(${name} ${ARG_SOURCES})
@@ -22,7 +23,7 @@ function(hush_test name)
   while(ARG_GROUP)
     list(POP_FRONT ARG_GROUP label filter)
     gtest_discover_tests(${name} TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 1800 LABELS ${label})
+                         PROPERTIES TIMEOUT 1800 LABELS ${label} ENVIRONMENT HUSH_CACHE_DIR=off)
     list(APPEND grouped ${filter})
   endwhile()
   set(rest "*")
@@ -31,7 +32,7 @@ function(hush_test name)
     set(rest "-${excluded}")
   endif()
   gtest_discover_tests(${name} TEST_FILTER "${rest}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 1200 LABELS quick)
+                       PROPERTIES TIMEOUT 1200 LABELS quick ENVIRONMENT HUSH_CACHE_DIR=off)
 endfunction()
 
 set(planning hush_abstraction)  # hush_planning, and the fixture's world loading
@@ -72,6 +73,9 @@ hush_test(cell_classification_test SOURCES abstraction/cell_classification_test.
 hush_test(slip_calibration_test SOURCES abstraction/slip_calibration_test.cpp
           LIBS hush_abstraction hush_sim)
 hush_test(closed_loop_test SOURCES abstraction/closed_loop_test.cpp LIBS hush_abstraction hush_sim)
+hush_test(physics_slip_test SOURCES abstraction/physics_slip_test.cpp LIBS hush_abstraction hush_sim)
+hush_test(calibration_cache_test SOURCES abstraction/calibration_cache_test.cpp
+          LIBS hush_abstraction hush_sim)
 
 hush_test(offscreen_context_test SOURCES render/offscreen_context_test.cpp LIBS hush_render)
 hush_test(text_test SOURCES render/text_test.cpp LIBS hush_render)

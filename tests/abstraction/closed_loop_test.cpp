@@ -95,7 +95,7 @@ Policy Greedy(const Problem& p) {
 
 ClosedLoopEpisode RunOne(const Problem& p, const LinkModel& link = LinkModel::Perfect(),
                          ClosedLoopOptions options = {}, EpisodeRecord* record = nullptr) {
-  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy);
+  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy, 0.0);
   return loop.RunEpisode(link, options, 0, record);
 }
 
@@ -212,7 +212,7 @@ TEST(ClosedLoop, AnInvalidActionIsExecutedAsAValidOne) {
   Problem p =
       MakeProblem(Physics(1, 3, {}, {Robot("a", At(1, 0, 0))}), 1, 3, {Circle{At(1, 0, 2), 0.3}});
   p.policy = Policy(p.game.num_joint_actions(), {{{kLeft, 1.0}}, {{kRight, 1.0}}, {}});
-  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy);
+  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy, 0.0);
   // Over episodes, the first move comes after a geometric number of stays:
   // P(k epochs) = 2^-(k - 1); the mean is 2 + 1 (the move from the middle).
   const ClosedLoopStatistics s =
@@ -221,6 +221,27 @@ TEST(ClosedLoop, AnInvalidActionIsExecutedAsAValidOne) {
   EXPECT_EQ(s.contacts_per_episode + s.separations_per_episode, 0.0);
   // Epochs - 1 is geometric with p = 1/2: mean 2, variance 2.
   EXPECT_NEAR(s.mean_epochs_to_goal, 3.0, 4.0 * std::sqrt(2.0 / 200));
+}
+
+TEST(ClosedLoop, TheGridSlipLeavesADeadEndByItsOnlyWayOut) {
+  // 1 x 3 corridor, slip 0.5 on both sides: stay at the left end, right from
+  // the middle. A slip is another valid move, so the left end (valid: right,
+  // stay) is left with probability 1/2 per epoch, never into its three walls;
+  // from the middle a slip goes left or stays. Epochs to the goal from the
+  // left end: mean 5, variance 12 (absorbing-chain moments). A displacement
+  // in one of 4 random directions would leave the end at 1/8 per epoch.
+  const double slip = 0.5;
+  PhysicsSpec physics = Physics(1, 3, {}, {Robot("a", At(1, 0, 0))});
+  const GridMap map = ClassifyCells(CellGrid{physics.bounds, 1, 3}, physics.terrain).map;
+  Problem p =
+      MakeProblem(std::move(physics), 1, 3, {Circle{At(1, 0, 2), 0.3}}, {MakeGridMdp(map, slip)});
+  p.policy = Policy(p.game.num_joint_actions(), {{{kStay, 1.0}}, {{kRight, 1.0}}, {}});
+  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy, slip);
+  const long long episodes = 400;
+  const ClosedLoopStatistics s =
+      loop.Estimate(LinkModel::Perfect(), {.episodes = episodes, .stuck_epochs = 0, .seed = 4});
+  EXPECT_EQ(s.successes, episodes);
+  EXPECT_NEAR(s.mean_epochs_to_goal, 5.0, 4.0 * std::sqrt(12.0 / episodes));
 }
 
 TEST(ClosedLoop, RecordsPosesBeliefsAndLinks) {
@@ -287,13 +308,16 @@ TEST(ClosedLoop, RejectsAGameThatDoesNotFitThePhysics) {
   p.policy = Constant(p, {kStay});
   PhysicsSpec moved = p.physics;
   moved.robots[0].start = At(1, 0, 1);  // not the game's initial cell
-  EXPECT_THROW(ClosedLoop(moved, p.grid, p.map, p.game, p.analysis, p.policy),
+  EXPECT_THROW(ClosedLoop(moved, p.grid, p.map, p.game, p.analysis, p.policy, 0.0),
                std::invalid_argument);
   PhysicsSpec two = p.physics;
   two.robots.push_back(Robot("b", At(1, 0, 2)));
-  EXPECT_THROW(ClosedLoop(two, p.grid, p.map, p.game, p.analysis, p.policy), std::invalid_argument);
+  EXPECT_THROW(ClosedLoop(two, p.grid, p.map, p.game, p.analysis, p.policy, 0.0),
+               std::invalid_argument);
   const CellGrid other{p.grid.bounds, 1, 2};
-  EXPECT_THROW(ClosedLoop(p.physics, other, p.map, p.game, p.analysis, p.policy),
+  EXPECT_THROW(ClosedLoop(p.physics, other, p.map, p.game, p.analysis, p.policy, 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(ClosedLoop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy, 1.0),
                std::invalid_argument);
 }
 
@@ -328,7 +352,7 @@ Problem Lanes(int trials) {
 
 TEST(ClosedLoop, SameStatisticsWhateverTheThreadCountAndTheSeedMatters) {
   const Problem p = Lanes(20);
-  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy);
+  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy, 0.0);
   auto figures = [&](int threads, std::uint64_t seed) {
     const ClosedLoopStatistics s = loop.Estimate(
         LinkModel::Bernoulli(0.5), {.episodes = 40, .seed = seed, .threads = threads});
@@ -360,7 +384,7 @@ TEST(ClosedLoop, PhysicsSuccessAgreesWithTheCalibratedGrid) {
   const int trials = 400;
   const Problem p = Lanes(trials);
   const long long physics_episodes = 300, grid_episodes = 20000;
-  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy);
+  const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy, 0.0);
   const ClosedLoopStatistics physics =
       loop.Estimate(LinkModel::Perfect(), {.episodes = physics_episodes, .seed = 21});
   const PolicyExecutor executor(p.game, p.analysis, p.policy);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "abstraction/cell_classification.h"
@@ -102,6 +103,59 @@ TEST(CalibrateSlip, RecoversAFivePercentSlipOnOpenCells) {
   ASSERT_LE(tolerance, 0.01);
   EXPECT_NEAR(static_cast<double>(off_target) / pooled, 0.05, tolerance);
   EXPECT_GT(off_target, 0);
+}
+
+TEST(CalibrateSlip, TrialsStartAsClosedLoopEpochsStart) {
+  // 1 x 3 corridor, no disturbances, epochs of 1 s (a rest-to-rest move of
+  // 1 m needs 1.65 s): an epoch ends with the robot still moving. From rest
+  // at the middle's centre, left reaches the left cell. A trial starts after
+  // an epoch into the middle, from one of its 3 entries uniformly: from the
+  // left cell the robot arrives moving right and, reversing, ends the left
+  // move still in the middle; from the right cell or the stay it gets there.
+  const PhysicsSpec spec = World(1, 3);
+  const CellGrid grid = GridOf(spec, 1, 3);
+  const GridMap map = ClassifyCells(grid, spec.terrain).map;
+  const int trials = 300;
+  const SlipCalibration c =
+      CalibrateSlip(spec, 0, grid, map, {.trials = trials, .epoch_duration = 1.0, .seed = 3});
+  const double p = Probability(c.mdp, 1, kLeft, 0);
+  EXPECT_NEAR(p, 2.0 / 3.0, 4.0 * std::sqrt(2.0 / 9.0 / trials));
+  EXPECT_NEAR(Probability(c.mdp, 1, kLeft, 1), 1.0 - p, 1e-12);
+  // Right from the left end: every entry (the middle, the stay) arrives at
+  // rest or moving left, never carrying the robot past the right cell.
+  EXPECT_GT(Probability(c.mdp, 0, kRight, 1), 0.0);
+}
+
+TEST(CalibrateSlip, TheGridSlipIsPartOfTheTrials) {
+  // With the physics' grid slip the trials' targets are drawn as the closed
+  // loop draws them: from the left end of a 1 x 3 corridor (valid: right,
+  // stay) a stay slips to the middle with probability slip.
+  const PhysicsSpec spec = World(1, 3);
+  const CellGrid grid = GridOf(spec, 1, 3);
+  const GridMap map = ClassifyCells(grid, spec.terrain).map;
+  const int trials = 400;
+  const double slip = 0.2;
+  const SlipCalibration c =
+      CalibrateSlip(spec, 0, grid, map, {.trials = trials, .seed = 4, .grid_slip = slip});
+  EXPECT_NEAR(Probability(c.mdp, 0, kStay, 1), slip, 4.0 * std::sqrt(slip * (1 - slip) / trials));
+  EXPECT_NEAR(Probability(c.mdp, 1, kStay, 0) + Probability(c.mdp, 1, kStay, 2), slip,
+              4.0 * std::sqrt(slip * (1 - slip) / trials));
+  EXPECT_THROW(CalibrateSlip(spec, 0, grid, map, {.grid_slip = 1.0}), std::invalid_argument);
+}
+
+TEST(CalibrateSlip, ReportsItsProgressByRow) {
+  const PhysicsSpec spec = World(1, 3);
+  const CellGrid grid = GridOf(spec, 1, 3);
+  const GridMap map = ClassifyCells(grid, spec.terrain).map;
+  std::atomic<long long> calls{0}, last_total{0};
+  CalibrationOptions options{.trials = 2, .threads = 2};
+  options.progress = [&](long long, long long total) {
+    ++calls;
+    last_total = total;
+  };
+  CalibrateSlip(spec, 0, grid, map, options);
+  EXPECT_EQ(calls, 2 + 3 + 2);  // valid actions of the three cells
+  EXPECT_EQ(last_total, 7);
 }
 
 TEST(CalibrateSlip, SameResultWhateverTheThreadCountAndSeedMatters) {

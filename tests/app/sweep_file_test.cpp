@@ -6,18 +6,22 @@
 
 #include <string>
 
+#include "abstraction/physics_slip.h"
 #include "tests/fixture.h"
 
 namespace hush {
 namespace {
 
-// A sweep file beside a copy of paper_two_agent (as world.yaml).
+// A sweep file beside copies of paper_two_agent (as world.yaml), its
+// continuous form (continuous.yaml) and ridge_crossing, whose physics has a
+// slip of its own (own.yaml).
 class SweepFile : public ::testing::Test {
  protected:
   void SetUp() override {
     std::filesystem::copy_file(testing::WorldPath("paper_two_agent"), dir_.path() / "world.yaml");
     std::filesystem::copy_file(testing::WorldPath("paper_two_agent_continuous"),
                                dir_.path() / "continuous.yaml");
+    std::filesystem::copy_file(testing::WorldPath("ridge_crossing"), dir_.path() / "own.yaml");
   }
   SweepSpec Parse(const std::string& text) { return ParseSweep(text, dir_.path() / "study.yaml"); }
   std::string ErrorOf(const std::string& text) {
@@ -98,8 +102,19 @@ TEST_F(SweepFile, AJobWorldCarriesTheJobsSettings) {
   EXPECT_EQ(grid.evaluation.believed_end, BelievedEndSetting::kStay);
   const WorldSpec continuous = JobWorld(s.jobs[1]);
   EXPECT_EQ(continuous.continuous->abstraction.slip, 0.15);
-  EXPECT_EQ(continuous.continuous->physics.disturbances.slip_probability, 0.15);
-  EXPECT_GT(continuous.continuous->physics.disturbances.slip_distance, 0.0);
+  EXPECT_FALSE(continuous.continuous->abstraction.calibrate.has_value());
+  // The world has no slip of its physics' own: the physics slips as the grid.
+  EXPECT_EQ(PhysicsGridSlip(*continuous.continuous), 0.15);
+  EXPECT_EQ(continuous.continuous->physics.disturbances.slip_probability, 0.0);
+}
+
+TEST_F(SweepFile, AJobSlipAlsoSetsTheSlipOfAPhysicsWithItsOwn) {
+  const SweepSpec s = Parse("jobs:\n  - {world: own.yaml, slip: 0.15}\n");
+  const WorldSpec world = JobWorld(s.jobs[0]);
+  EXPECT_EQ(world.continuous->abstraction.slip, 0.15);
+  EXPECT_EQ(PhysicsGridSlip(*world.continuous), 0.0);
+  EXPECT_EQ(world.continuous->physics.disturbances.slip_probability, 0.15);
+  EXPECT_GT(world.continuous->physics.disturbances.slip_distance, 0.0);
 }
 
 TEST_F(SweepFile, TheKeyChangesWithTheParametersAndTheWorldFilesBytes) {

@@ -123,6 +123,7 @@ TEST(WorldFileContinuous, GoodWorldParsesIntoItsPhysicsSpec) {
   EXPECT_EQ(p.disturbances.slip_directions, 4);
   EXPECT_EQ(p.disturbances.push_probability, 0.001);
   EXPECT_EQ(p.disturbances.push_speed, 0.5);
+  EXPECT_TRUE(c.own_slip);
   EXPECT_EQ(c.abstraction.rows, 3);
   EXPECT_EQ(c.abstraction.cols, 2);
   EXPECT_EQ(c.abstraction.cell, (Vec2{2.0, 1.0}));
@@ -159,9 +160,22 @@ TEST(WorldFileContinuous, DefaultsOfTheOptionalSections) {
   EXPECT_EQ(c.seed, 1u);
   EXPECT_EQ(c.abstraction.rows, 3);  // 1 m cells over 4 m x 3 m
   EXPECT_EQ(c.abstraction.cols, 4);
-  EXPECT_EQ(c.abstraction.slip, 0.05);
-  EXPECT_FALSE(c.abstraction.calibrate.has_value());
+  // Neither slip nor calibrate: the default calibration.
+  ASSERT_TRUE(c.abstraction.calibrate.has_value());
+  EXPECT_EQ(c.abstraction.calibrate->samples, CalibrationSetting{}.samples);
+  EXPECT_EQ(c.abstraction.calibrate->seed, 1u);
+  EXPECT_FALSE(c.own_slip);
   EXPECT_EQ(c.communication.model, CommunicationSetting::kFull);
+}
+
+TEST(WorldFileContinuous, OnlyAWrittenSlipProbabilityIsASlipOfThePhysicsOwn) {
+  const std::string slip = "abstraction: {slip: 0.1}";
+  EXPECT_FALSE(ParseWorld(WithLine(8, slip), "w.yaml").continuous->own_slip);
+  EXPECT_FALSE(ParseWorld(WithLine(8, slip), "w.yaml").continuous->abstraction.calibrate);
+  const std::string noise = "physics: {disturbances: {velocity_noise: 0.1}}\n" + slip;
+  EXPECT_FALSE(ParseWorld(WithLine(8, noise), "w.yaml").continuous->own_slip);
+  const std::string own = "physics: {disturbances: {slip_probability: 0}}\n" + slip;
+  EXPECT_TRUE(ParseWorld(WithLine(8, own), "w.yaml").continuous->own_slip);
 }
 
 TEST(WorldFileContinuous, ConcavePolygonsAreAcceptedAndBuild) {
@@ -450,6 +464,10 @@ TEST(WorldFileContinuous, GridShorthandExpandsIntoCellBoxes) {
   EXPECT_EQ(c.abstraction.rows, 2);
   EXPECT_EQ(c.abstraction.cols, 3);
   EXPECT_EQ(c.abstraction.slip, 0.1);
+  EXPECT_FALSE(c.abstraction.calibrate.has_value());
+  // The physics slips as the grid says (no displacement of its own).
+  EXPECT_FALSE(c.own_slip);
+  EXPECT_EQ(c.physics.disturbances.slip_probability, 0.0);
   EXPECT_EQ(c.abstraction.collision, AbstractionCollisionSetting::kAdjacent);
   // And classifies back into the layout.
   EXPECT_EQ(ClassifiedTerrain(c, 2, 3, 0.5), world.grid.terrain);
