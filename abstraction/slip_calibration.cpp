@@ -42,18 +42,17 @@ struct Batch {
   int water = 0;
 };
 
-// The free cells a closed-loop epoch may come from into `cell`: those with a
-// valid move into it, and the cell itself (its stay).
+// The free cells a closed-loop epoch may come from into `cell`: the cell
+// itself (its stay), then, in increasing cell index, each free neighbour from
+// which the opposite move leads into it.
 std::vector<int> EntriesOf(const GridMap& map, int cell) {
+  constexpr std::pair<int, int> kToAndBack[] = {
+      {kUp, kDown}, {kLeft, kRight}, {kRight, kLeft}, {kDown, kUp}};
   std::vector<int> entries{cell};
-  for (int from = 0; from < map.rows * map.cols; ++from) {
-    if (from == cell || map.terrain[from] != Terrain::kFree) continue;
-    for (int a = 0; a < kNumGridActions; ++a) {
-      if (GridDestination(map, from, a) == cell) {
-        entries.push_back(from);
-        break;
-      }
-    }
+  for (const auto& [to, back] : kToAndBack) {
+    const int from = GridDestination(map, cell, to);
+    if (from < 0 || map.terrain[from] != Terrain::kFree) continue;
+    if (GridDestination(map, from, back) == cell) entries.push_back(from);
   }
   return entries;
 }
