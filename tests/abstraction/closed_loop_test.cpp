@@ -242,6 +242,10 @@ TEST(ClosedLoop, TheGridSlipLeavesADeadEndByItsOnlyWayOut) {
       loop.Estimate(LinkModel::Perfect(), {.episodes = episodes, .stuck_epochs = 0, .seed = 4});
   EXPECT_EQ(s.successes, episodes);
   EXPECT_NEAR(s.mean_epochs_to_goal, 5.0, 4.0 * std::sqrt(12.0 / episodes));
+  // The waypoint draws are the robot's own: the same figures on 2 threads.
+  const ClosedLoopStatistics two = loop.Estimate(
+      LinkModel::Perfect(), {.episodes = episodes, .stuck_epochs = 0, .seed = 4, .threads = 2});
+  EXPECT_EQ(two, s);
 }
 
 TEST(ClosedLoop, RecordsPosesBeliefsAndLinks) {
