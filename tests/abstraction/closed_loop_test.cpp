@@ -238,11 +238,11 @@ TEST(ClosedLoop, TheGridSlipLeavesADeadEndByItsOnlyWayOut) {
   p.policy = Policy(p.game.num_joint_actions(), {{{kStay, 1.0}}, {{kRight, 1.0}}, {}});
   const ClosedLoop loop(p.physics, p.grid, p.map, p.game, p.analysis, p.policy, slip);
   const long long episodes = 400;
-  const ClosedLoopStatistics s =
-      loop.Estimate(LinkModel::Perfect(), {.episodes = episodes, .stuck_epochs = 0, .seed = 4});
+  const ClosedLoopStatistics s = loop.Estimate(
+      LinkModel::Perfect(), {.episodes = episodes, .stuck_epochs = 0, .seed = 4, .threads = 1});
   EXPECT_EQ(s.successes, episodes);
   EXPECT_NEAR(s.mean_epochs_to_goal, 5.0, 4.0 * std::sqrt(12.0 / episodes));
-  // The waypoint draws are the robot's own: the same figures on 2 threads.
+  // The waypoint draws are the robot's own: the same figures on 1 and 2 threads.
   const ClosedLoopStatistics two = loop.Estimate(
       LinkModel::Perfect(), {.episodes = episodes, .stuck_epochs = 0, .seed = 4, .threads = 2});
   EXPECT_EQ(two, s);
