@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "abstraction/physics_slip.h"
+
 namespace hush {
 namespace {
 
@@ -9,11 +11,6 @@ namespace {
 constexpr const char* kRuleSetting =
     "the world's collision rule (`collision:` in its `grid:` section, or in `abstraction:` "
     "for a continuous world)";
-
-bool HasDisturbance(const DisturbanceOptions& d) {
-  return d.velocity_noise > 0.0 || (d.slip_probability > 0.0 && d.slip_distance > 0.0) ||
-         (d.push_probability > 0.0 && d.push_speed > 0.0);
-}
 
 // "none (21 of 300, 7.0%)"
 std::string SwapFigure(const LinkFigures& f) {
@@ -89,18 +86,15 @@ std::vector<std::string> PolicyWarnings(std::string_view policy,
 }
 
 std::optional<std::string> NoiseFreePhysicsWarning(const GridAbstraction& problem) {
-  if (!(problem.slip > 0.0) || HasDisturbance(problem.physics.physics.disturbances)) {
-    return std::nullopt;
-  }
+  if (!(problem.slip > 0.0) || !PhysicsIsNoiseFree(problem.physics)) return std::nullopt;
   char text[768];
   std::snprintf(text, sizeof text,
                 "the physics has no disturbances while the grid plans with slip %.3g: every "
                 "physics episode of a policy and link is deterministic (the robots never slip), "
-                "so physics and grid figures measure different worlds. Add a disturbance to the "
-                "world's `physics:` section (e.g. `disturbances: {slip_probability: %.3g, "
-                "slip_distance: %.3g, slip_directions: 4}` for slips of one cell), or set the "
-                "abstraction's `slip: 0`.",
-                problem.slip, problem.slip, problem.cells.cell_width());
+                "so physics and grid figures measure different worlds. Remove the "
+                "`slip_probability` of the world's `physics: disturbances:` (the physics then "
+                "slips as the grid says), or set the abstraction's `slip: 0`.",
+                problem.slip);
   return text;
 }
 

@@ -241,7 +241,7 @@ int RunRun(const RunOptions& options) {
   GridFigures(problem, report, physics);
   physics.synthesis_seconds = Since(started);
   SweepPhysics(world, problem, options, physics);
-  physics.warnings = RunPhysicsWarnings(problem, report, physics);
+  physics.warnings = RunPhysicsWarnings(problem, physics);
   for (const std::string& warning : physics.warnings) spdlog::warn("{}", warning);
   RecordEpisodes(world, problem, options, physics);
   physics.physics_seconds = Since(started) - physics.synthesis_seconds;

@@ -430,7 +430,6 @@ Json PhysicsJson(const RunPhysics& physics) {
 }  // namespace
 
 std::vector<std::string> RunPhysicsWarnings(const GridAbstraction& problem,
-                                            const SynthesisReport& report,
                                             const RunPhysics& physics) {
   std::vector<std::string> warnings;
   if (auto noise_free = NoiseFreePhysicsWarning(problem)) warnings.push_back(*noise_free);

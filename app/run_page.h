@@ -80,7 +80,6 @@ void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
 // links) swap contacts above 1% of the episodes and physics success below
 // the grid's beyond both intervals. Needs physics.policies[p].physics filled.
 std::vector<std::string> RunPhysicsWarnings(const GridAbstraction& problem,
-                                            const SynthesisReport& report,
                                             const RunPhysics& physics);
 
 // report.json, timings.json, summary.md and index.html; each shows every

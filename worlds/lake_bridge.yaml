@@ -42,11 +42,10 @@ physics:
   rate: 120
   min_separation: 0.05
   seed: 7
+  # Slip is the grid's (abstraction.slip), drawn from the grid's kernel;
+  # these act on top of it.
   disturbances:
     velocity_noise: 0.02     # m/s per axis, every step
-    slip_probability: 0.05   # per epoch
-    slip_distance: 1.0       # m: a cell
-    slip_directions: 4       # along the axes
     push_probability: 0.001  # per step
     push_speed: 0.1          # m/s
 abstraction:

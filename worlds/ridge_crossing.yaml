@@ -7,7 +7,8 @@
 # mountains cut, collisions by the same_cell_or_swap rule (the default: two
 # robots in one cell or exchanging cells, so the grid never plans two robots
 # through each other), and
-# slip as a physical disturbance (the target of an epoch moved by a cell).
+# slip as a physical disturbance (the target of an epoch moved to another of
+# the cell's valid moves, as the grid's kernel says).
 # By coverage at threshold 0.5 the 1 m cells read (row 0 at the top, y 4..5):
 #   S2 .  .  .  .  G1
 #   .  M  M  M  M  .
@@ -30,8 +31,7 @@ physics:
   rate: 60
   min_separation: 0.05
   seed: 5
-  disturbances: {slip_probability: 0.05, slip_distance: 1.0, slip_directions: 4,
-                 velocity_noise: 0.01}
+  disturbances: {velocity_noise: 0.01}  # slip: the grid's, drawn from its kernel
 abstraction:
   cell_size: 1.0
   coverage_threshold: 0.5

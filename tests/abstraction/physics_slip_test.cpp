@@ -33,7 +33,7 @@ TEST(PhysicsGridSlip, IsTheGivenSlipUnlessThePhysicsHasItsOwnOrTheGridIsCalibrat
                                      "physics: {disturbances: {slip_probability: 0.1,"
                                      " slip_distance: 1}}\n")),
             0.0);
-  EXPECT_EQ(PhysicsGridSlip(Corridor("")), 0.0);  // calibrated by default
+  EXPECT_EQ(PhysicsGridSlip(Corridor("")), 0.05);  // the default slip, given
   EXPECT_EQ(PhysicsGridSlip(Corridor("abstraction: {calibrate: {samples: 5}}\n")), 0.0);
 }
 
@@ -56,7 +56,9 @@ TEST(PhysicsIsNoiseFree, DetectsAPhysicsWithoutTheSlipItsGridPlansFor) {
   EXPECT_FALSE(PhysicsIsNoiseFree(Corridor(given + "{slip_probability: 0.1, slip_distance: 1}}")));
   EXPECT_TRUE(PhysicsIsNoiseFree(Corridor(given + "{slip_probability: 0.1}}")));
   // A calibrated world: noise-free physics, and a grid that knows it.
-  EXPECT_TRUE(PhysicsIsNoiseFree(Corridor("")));
+  EXPECT_TRUE(PhysicsIsNoiseFree(Corridor("abstraction: {calibrate: {samples: 5}}\n")));
+  // The default slip is given, so the physics slips with it.
+  EXPECT_FALSE(PhysicsIsNoiseFree(Corridor("")));
 }
 
 TEST(DrawTargetCell, DrawsTheGridsSlipOverTheOtherValidMoves) {

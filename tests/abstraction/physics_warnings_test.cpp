@@ -83,14 +83,19 @@ TEST(PolicyWarnings, OnePerKindListingTheLinksItConcerns) {
 }
 
 TEST(NoiseFreePhysicsWarning, ContinuousWorldWithoutDisturbancesBesideSlip) {
-  // paper_two_agent_continuous: no `disturbances:`, abstraction slip 0.05.
-  const GridAbstraction still = testing::LoadAbstraction("paper_two_agent_continuous");
+  // paper_two_agent_continuous with a physics slip of its own, 0, and no
+  // other disturbance, beside the abstraction's slip 0.05.
+  WorldSpec world = LoadWorld(testing::WorldPath("paper_two_agent_continuous"));
+  world.continuous->own_slip = true;
+  const GridAbstraction still = BuildGridAbstraction(world);
   ASSERT_GT(still.slip, 0.0);
   const auto warning = NoiseFreePhysicsWarning(still);
   ASSERT_TRUE(warning);
   EXPECT_TRUE(Contains(*warning, "slip 0.05")) << *warning;
   EXPECT_TRUE(Contains(*warning, "disturbances:")) << *warning;
   EXPECT_TRUE(Contains(*warning, "`slip: 0`")) << *warning;
+  // Without a slip of its own the physics slips as the grid says.
+  EXPECT_FALSE(NoiseFreePhysicsWarning(testing::LoadAbstraction("paper_two_agent_continuous")));
   // ridge_crossing has disturbances; a grid world's physics gets its slip.
   EXPECT_FALSE(NoiseFreePhysicsWarning(testing::LoadAbstraction("ridge_crossing")));
   EXPECT_FALSE(NoiseFreePhysicsWarning(testing::LoadAbstraction("paper_two_agent")));

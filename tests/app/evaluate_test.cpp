@@ -93,19 +93,10 @@ TEST(EvaluateCommand, ReportHoldsBothSidesAndTheGrid) {
   EXPECT_GT(calibrated_rows, 40);
   EXPECT_TRUE(std::filesystem::exists(out / "summary.md"));
   EXPECT_TRUE(std::filesystem::exists(out / "policy.csv"));
-  // paper_two_agent_continuous has no physics disturbances beside its slip
-  // 0.05: the warning is printed, reported and in the summary.
+  // paper_two_agent_continuous has no physics disturbances of its own, so its
+  // physics slips as the grid says: no noise-free warning.
   const std::string noise_free = "the physics has no disturbances while the grid plans with slip";
-  EXPECT_NE(r.out.find("warning: " + noise_free), std::string::npos) << r.out;
-  bool reported = false;
-  for (const auto& w : report["warnings"]) {
-    reported = reported || w.get<std::string>().rfind(noise_free, 0) == 0;
-  }
-  EXPECT_TRUE(reported) << report["warnings"];
-  std::stringstream summary;
-  summary << std::ifstream(out / "summary.md").rdbuf();
-  EXPECT_NE(summary.str().find("## Warnings\n\n- **Warning:** " + noise_free), std::string::npos)
-      << summary.str();
+  EXPECT_EQ(r.out.find("warning: " + noise_free), std::string::npos) << r.out;
 }
 
 // Steps to goal are means over the successful episodes on both sides; "-"

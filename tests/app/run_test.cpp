@@ -47,8 +47,9 @@ fs::path TinyWorld(const testing::TempDir& dir) {
   return world;
 }
 
-// The tiny world drawn as geometry, without physics disturbances beside the
-// abstraction's slip 0.05: the run must warn of the noise-free physics.
+// The tiny world drawn as geometry, its physics without disturbances (a slip
+// of its own, 0) beside the abstraction's slip 0.05: the run must warn of the
+// noise-free physics.
 fs::path TinyStillWorld(const testing::TempDir& dir) {
   const fs::path world = dir.path() / "tiny_still.yaml";
   std::ofstream(world) << "name: tiny_still\n"
@@ -60,6 +61,7 @@ fs::path TinyStillWorld(const testing::TempDir& dir) {
                           "     goal: {box: {min: [2, 0], max: [3, 1]}}}\n"
                           "  - {name: robot2, radius: 0.25, start: [0.5, 0.5],\n"
                           "     goal: {box: {min: [2, 2], max: [3, 3]}}}\n"
+                          "physics: {disturbances: {slip_probability: 0.0}}\n"
                           "abstraction: {cell_size: 1.0, slip: 0.05}\n"
                           "evaluation: {episodes: 200, q: [0.0, 1.0]}\n"
                           "synthesis: {iterations: 5, multistart: false}\n";

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "abstraction/physics_slip.h"
@@ -13,15 +15,23 @@ namespace hush {
 namespace {
 
 // A sweep file beside copies of paper_two_agent (as world.yaml), its
-// continuous form (continuous.yaml) and ridge_crossing, whose physics has a
-// slip of its own (own.yaml).
+// continuous form (continuous.yaml) and ridge_crossing given a physics slip
+// of its own (own.yaml).
 class SweepFile : public ::testing::Test {
  protected:
   void SetUp() override {
     std::filesystem::copy_file(testing::WorldPath("paper_two_agent"), dir_.path() / "world.yaml");
     std::filesystem::copy_file(testing::WorldPath("paper_two_agent_continuous"),
                                dir_.path() / "continuous.yaml");
-    std::filesystem::copy_file(testing::WorldPath("ridge_crossing"), dir_.path() / "own.yaml");
+    std::stringstream ridge;
+    ridge << std::ifstream(testing::WorldPath("ridge_crossing")).rdbuf();
+    std::string own = ridge.str();
+    const std::string noise = "disturbances: {velocity_noise: 0.01}";
+    ASSERT_NE(own.find(noise), std::string::npos);
+    own.replace(own.find(noise), noise.size(),
+                "disturbances: {velocity_noise: 0.01, slip_probability: 0.05, "
+                "slip_distance: 1.0, slip_directions: 4}");
+    std::ofstream(dir_.path() / "own.yaml") << own;
   }
   SweepSpec Parse(const std::string& text) { return ParseSweep(text, dir_.path() / "study.yaml"); }
   std::string ErrorOf(const std::string& text) {
