@@ -106,8 +106,10 @@ CLI::App* AddRun(CLI::App& app, hush::RunOptions& run_options) {
   CLI::App* run = app.add_subcommand(
       "run",
       "the main job: synthesize both policies, evaluate them on the grid and in the physics "
-      "over the world's q list, write report, summary, heatmaps, plots, videos and index.html "
-      "(warnings in the log, summary.md, report.json and a box at the top of index.html)");
+      "with full, no and the world's own communication and over the world's q list, write "
+      "report, summary, heatmaps, plots, videos and index.html (warnings in the log, "
+      "summary.md, report.json and a box at the top of index.html); the grid follows the "
+      "world's collision rule (same_cell_or_swap: swaps collide, as in the physics)");
   run->add_option("world", run_options.world, "world file (default worlds/paper_two_agent.yaml)")
       ->check(kUtf8Path)
       ->capture_default_str();
@@ -156,7 +158,9 @@ CLI::App* AddRender(CLI::App& app, hush::RenderOptions& render_options) {
 
 CLI::App* AddSynthesize(CLI::App& app, hush::SynthesizeOptions& synth) {
   CLI::App* synthesize = app.add_subcommand(
-      "synthesize", "synthesize pi_base and pi_MD on a world's grid game and evaluate them");
+      "synthesize",
+      "synthesize pi_base and pi_MD on a world's grid game and evaluate them, under the "
+      "world's collision rule (report.json: game.collision_rule, next to game.max_reach_avoid)");
   synthesize->add_option("world", synth.world, "world file (YAML)")->required()->check(kUtf8Path);
   synthesize->add_option("--out", synth.out, kOutHelp)->required();
   synthesize->add_flag("--force", synth.force, kForceHelp);
@@ -210,7 +214,8 @@ CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
   CLI::App* evaluate = app.add_subcommand(
       "evaluate",
       "run one policy in the Box2D physics and on the grid: success, collisions, closest "
-      "approach, steps to goal over the successful episodes; warnings as `warning:` lines");
+      "approach, steps to goal over the successful episodes; the grid side counts swaps as "
+      "collisions whatever the world's rule; warnings as `warning:` lines");
   evaluate->add_option("world", eval.world, "world file (YAML)")->required()->check(kUtf8Path);
   evaluate
       ->add_option("--policy", eval.request.policy,

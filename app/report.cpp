@@ -152,6 +152,8 @@ Json GameJson(const GridAbstraction& problem, double max_reach_avoid) {
           {"constraints", 2 * transient},
           {"full_formulation_variables",
            static_cast<long long>(game.num_joint_states()) * game.num_joint_actions()},
+          {"collision_rule",
+           SettingNameOf(kAbstractionCollisionNames, problem.physics.abstraction.collision)},
           {"max_reach_avoid", max_reach_avoid}};
 }
 

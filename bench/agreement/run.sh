@@ -23,6 +23,7 @@ if [ ${#worlds[@]} -eq 0 ]; then
           worlds/lake_bridge.yaml worlds/ridge_crossing.yaml bench/agreement/*.yaml
           bench/slip/dead_end_arms.yaml)
 fi
+mkdir -p "$out"
 runs=()
 for world in "${worlds[@]}"; do
   name=$(basename "$world" .yaml)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -85,6 +86,11 @@ TEST(Synthesize, WritesAReportWhosePoliciesCheckOut) {
   EXPECT_EQ(report["game"]["joint_actions"], 25);
   EXPECT_GT(report["game"]["variables"].get<int>(), 0);
   EXPECT_GT(report["game"]["constraints"].get<int>(), 0);
+  EXPECT_EQ(report["game"]["collision_rule"], "same_cell");
+  // Under the paper's rule, v_full with swaps counted is there too, and lower.
+  const auto& base = report["policies"]["baseline"];
+  EXPECT_LE(base["reach_avoid_full_swaps_counted"].get<double>(),
+            base["reach_avoid_full"].get<double>());
   EXPECT_EQ(report["policies"]["baseline"]["policy"]["kind"], "greedy");
   const auto& md = report["policies"]["min_dependency"];
   EXPECT_EQ(md["ccp_trace"].size(), 101u);
@@ -122,6 +128,70 @@ TEST(Synthesize, WritesAReportWhosePoliciesCheckOut) {
   std::string header;
   std::getline(lab, header);
   EXPECT_EQ(header, "0=\"init\" 1=\"deadlock\" 2=\"target\" 3=\"avoid\"");
+}
+
+// P=? [ !"avoid" U "target" ] from the initial state of an exported chain,
+// by value iteration on its rows, as a model checker would compute it.
+double ChainReachProbability(const std::filesystem::path& tra, const std::filesystem::path& lab) {
+  std::ifstream rows(tra);
+  long long states = 0, transitions = 0;
+  rows >> states >> transitions;
+  std::vector<std::vector<std::pair<int, double>>> chain(states);
+  int s, t;
+  double p;
+  while (rows >> s >> t >> p) chain[s].emplace_back(t, p);
+  std::ifstream labels(lab);
+  std::string line;
+  std::getline(labels, line);
+  std::vector<bool> target(states, false), avoid(states, false);
+  int initial = -1;
+  while (std::getline(labels, line)) {
+    std::istringstream fields(line);
+    std::string state;
+    fields >> state;
+    const int index = std::stoi(state);
+    for (int label; fields >> label;) {
+      if (label == 0) initial = index;
+      if (label == 2) target[index] = true;
+      if (label == 3) avoid[index] = true;
+    }
+  }
+  std::vector<double> value(states, 0.0);
+  for (int k = 0; k < states; ++k) value[k] = target[k] && !avoid[k] ? 1.0 : 0.0;
+  for (double change = 1.0; change > 1e-15;) {
+    change = 0.0;
+    for (int k = 0; k < states; ++k) {
+      if (target[k] || avoid[k]) continue;
+      double next = 0.0;
+      for (const auto& [to, probability] : chain[k]) next += probability * value[to];
+      change = std::max(change, std::abs(next - value[k]));
+      value[k] = next;
+    }
+  }
+  return value[initial];
+}
+
+// Under same_cell_or_swap the export has a collision sink after the joint
+// states; the chain's reach-avoid value is the report's v_full.
+TEST(Synthesize, PrismChainOfASwapRuleHasTheSinkAndTheValue) {
+  testing::TempDir dir;
+  SynthesizeOptions options;
+  options.world = testing::WorldPath("long_valley");
+  options.out = dir.path() / "out";
+  options.overrides.episodes = 200;
+  options.overrides.iterations = 5;
+  ASSERT_EQ(RunSynthesize(options), 0);
+  const nlohmann::json report = ReadJson(options.out / "report.json");
+  std::ifstream tra(options.out / "chain_baseline.tra");
+  long long states = 0;
+  tra >> states;
+  EXPECT_EQ(states, report["game"]["joint_states"].get<long long>() + 1);
+  for (const char* name : {"baseline", "min_dependency"}) {
+    EXPECT_NEAR(ChainReachProbability(options.out / ("chain_" + std::string(name) + ".tra"),
+                                      options.out / ("chain_" + std::string(name) + ".lab")),
+                report["policies"][name]["reach_avoid_full"].get<double>(), 1e-9)
+        << name;
+  }
 }
 
 TEST(Synthesize, ReportIsByteIdenticalWhateverTheThreads) {
@@ -314,6 +384,9 @@ TEST(Synthesize, SingleStartWarnsLikeEveryPath) {
   EXPECT_NE(report["warnings"][0].get<std::string>().find("fail fast"), std::string::npos)
       << report["warnings"];
   EXPECT_NE(ReadText(options.out / "summary.md").find("**Warning:**"), std::string::npos);
+  // long_valley's rule counts swaps: its figures need no second, swap-counted v_full.
+  EXPECT_EQ(report["game"]["collision_rule"], "same_cell_or_swap");
+  EXPECT_FALSE(report["policies"]["baseline"].contains("reach_avoid_full_swaps_counted"));
 }
 
 // A reach level above the maximum is reported at once, without a search.
