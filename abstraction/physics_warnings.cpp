@@ -50,13 +50,23 @@ std::string SwapWarning(std::string_view policy, const std::string& links) {
          kRuleSetting + " set to `same_cell_or_swap`.";
 }
 
-std::string BelowGridWarning(std::string_view policy, const std::string& links) {
-  return std::string(policy) +
-         ": the physics succeeds less than the grid beyond both 95% intervals with link " + links +
-         ": the grid game does not describe the physics. Likely causes: the collision rule "
-         "(swaps, near misses), slip that differs from the physics' disturbances, or a "
-         "calibration that does not match. Measure the grid's transitions in the physics with "
-         "`hush evaluate WORLD --calibrate K`, or set " +
+std::string BelowGridWarning(std::string_view policy, const std::string& links,
+                             bool planned_with_swaps) {
+  const std::string head =
+      std::string(policy) +
+      ": the physics succeeds less than the grid beyond both 95% intervals with link " + links +
+      ": the grid game does not describe the physics. ";
+  if (planned_with_swaps) {
+    return head +
+           "Likely causes: near misses between robots in neighbouring cells, slip that differs "
+           "from the physics' disturbances, or a calibration that does not match. Measure the "
+           "grid's transitions in the physics with `hush evaluate WORLD --calibrate K`, or set " +
+           kRuleSetting + " to `no_swap` for a margin between the robots.";
+  }
+  return head +
+         "Likely causes: the collision rule (swaps, near misses), slip that differs from the "
+         "physics' disturbances, or a calibration that does not match. Measure the grid's "
+         "transitions in the physics with `hush evaluate WORLD --calibrate K`, or set " +
          kRuleSetting + " to `same_cell_or_swap`.";
 }
 
@@ -73,15 +83,16 @@ bool PhysicsBelowGrid(const ClosedLoopStatistics& physics, const SuccessEstimate
 }
 
 std::vector<std::string> PolicyWarnings(std::string_view policy,
-                                        const std::vector<LinkFigures>& links) {
+                                        const std::vector<LinkFigures>& links,
+                                        bool planned_with_swaps) {
   std::vector<std::string> warnings;
   const std::string swaps = Concerned(
       links, [](const LinkFigures& f) { return TooManySwapContacts(f.physics); }, SwapFigure);
-  if (!swaps.empty()) warnings.push_back(SwapWarning(policy, swaps));
+  if (!swaps.empty() && !planned_with_swaps) warnings.push_back(SwapWarning(policy, swaps));
   const std::string below = Concerned(
       links, [](const LinkFigures& f) { return PhysicsBelowGrid(f.physics, f.grid); },
       SuccessFigures);
-  if (!below.empty()) warnings.push_back(BelowGridWarning(policy, below));
+  if (!below.empty()) warnings.push_back(BelowGridWarning(policy, below, planned_with_swaps));
   return warnings;
 }
 

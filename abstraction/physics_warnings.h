@@ -39,11 +39,15 @@ struct LinkFigures {
 // The warnings of one policy (named as the user knows it: "pi_base",
 // "policy baseline") over its links, at most one per kind, each listing the
 // links it concerns with their figures, in this order:
-//  - TooManySwapContacts: suggests the collision rule `same_cell_or_swap`;
-//  - PhysicsBelowGrid: names the likely causes (collision rule, slip,
-//    calibration) and suggests `hush evaluate --calibrate K` or the rule.
+//  - TooManySwapContacts, for a policy planned on a game whose swaps do not
+//    collide (MarkovGame::swaps_collide false): suggests the collision rule
+//    `same_cell_or_swap`. Under that rule the planner already counts swaps
+//    as collisions, so they are no warning of their own;
+//  - PhysicsBelowGrid: names the likely causes (the collision rule, where it
+//    does not count swaps; slip; calibration) and the fixes.
 std::vector<std::string> PolicyWarnings(std::string_view policy,
-                                        const std::vector<LinkFigures>& links);
+                                        const std::vector<LinkFigures>& links,
+                                        bool planned_with_swaps);
 
 // When the grid plans with a given slip > 0 while the physics has no
 // disturbance at all (no velocity noise, target slip or push): the physics is

@@ -141,7 +141,9 @@ std::vector<std::string> EvaluationWarnings(const WorldStatistics& s) {
   if (s.planning) {
     if (auto noise_free = NoiseFreePhysicsWarning(*s.planning)) warnings.push_back(*noise_free);
   }
-  for (std::string& w : PolicyWarnings("policy " + s.policy, {{s.comm.text, s.physics, s.grid}})) {
+  const bool planned_with_swaps = s.planning && s.planning->game.swaps_collide();
+  for (std::string& w : PolicyWarnings("policy " + s.policy, {{s.comm.text, s.physics, s.grid}},
+                                       planned_with_swaps)) {
     warnings.push_back(std::move(w));
   }
   return warnings;

@@ -439,7 +439,8 @@ std::vector<std::string> RunPhysicsWarnings(const GridAbstraction& problem,
       links.push_back(
           {physics.links[l].name, physics.policies[p].physics[l], physics.policies[p].grid[l]});
     }
-    for (std::string& w : PolicyWarnings(physics.policies[p].name, links)) {
+    for (std::string& w :
+         PolicyWarnings(physics.policies[p].name, links, problem.game.swaps_collide())) {
       warnings.push_back(std::move(w));
     }
   }

@@ -22,17 +22,21 @@ PolicyFigures ComputePolicyFigures(const MarkovGame& game, const ReachAvoidAnaly
         EvaluatePolicy(swapping, AnalyzeReachAvoid(swapping), policy).reach_avoid;
   }
 
-  // Monte Carlo: Algorithm 2 over the q list, then no, full and geometric loss.
+  // Monte Carlo: no, full and geometric loss, then Algorithm 2 over the q
+  // list, whose q = 0 and q = 1 are the full and no-communication runs
+  // themselves (one figure per link wherever it is shown).
   const PolicyExecutor executor(game, analysis, policy);
-  for (double q : options.q) {
-    figures.intermittent.push_back(
-        executor.Estimate(CommunicationModel::Bernoulli(q), options.rollouts));
-    if (progress) progress(q, figures.intermittent.back());
-  }
   figures.no_comm = executor.Estimate(CommunicationModel::Never(), options.rollouts);
   figures.full_comm = executor.Estimate(CommunicationModel::Full(), options.rollouts);
   figures.geometric_loss = executor.Estimate(
       CommunicationModel::GeometricLoss(options.loss_probability), options.rollouts);
+  for (double q : options.q) {
+    figures.intermittent.push_back(
+        q == 0.0   ? figures.full_comm
+        : q == 1.0 ? figures.no_comm
+                   : executor.Estimate(CommunicationModel::Bernoulli(q), options.rollouts));
+    if (progress) progress(q, figures.intermittent.back());
+  }
   return figures;
 }
 

@@ -30,7 +30,7 @@ struct PolicyFigures {
   double imaginary_play_bound = 0.0;          // Theorem 1
   double geometric_loss_bound = 0.0;          // Theorem 2 at loss_probability
   std::vector<double> intermittent_bound;     // Theorem 3, per q
-  std::vector<SuccessEstimate> intermittent;  // Algorithm 2, per q
+  std::vector<SuccessEstimate> intermittent;  // Algorithm 2, per q (q = 0, 1: full_comm, no_comm)
   SuccessEstimate no_comm;
   SuccessEstimate full_comm;
   SuccessEstimate geometric_loss;

@@ -1,5 +1,6 @@
 #include "sim/link_model.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -36,6 +37,13 @@ std::string Number(const char* format, double value) {
   return text;
 }
 
+// The shortest text that reads back as `value` (0.3, not 0.29999999999999999).
+std::string Exact(double value) {
+  char text[40];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
+}
+
 }  // namespace
 
 LinkModel ParseLinkModel(std::string_view text, double default_range) {
@@ -65,11 +73,11 @@ std::string LinkSpelling(const LinkModel& model) {
     case LinkModel::Kind::kNever:
       return "none";
     case LinkModel::Kind::kBernoulli:
-      return "bernoulli:" + Number("%.17g", model.probability);
+      return "bernoulli:" + Exact(model.probability);
     case LinkModel::Kind::kGeometricLoss:
-      return "loss:" + Number("%.17g", model.probability);
+      return "loss:" + Exact(model.probability);
     case LinkModel::Kind::kLineOfSight:
-      return "los:" + Number("%.17g", model.range);
+      return "los:" + Exact(model.range);
   }
   return "unknown";
 }

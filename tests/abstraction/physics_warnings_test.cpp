@@ -59,7 +59,8 @@ TEST(PolicyWarnings, OnePerKindListingTheLinksItConcerns) {
       {"none", Physics(300, 240, 21), Grid(10000, 9000)},       // swaps and below
       {"q = 0.5", Physics(300, 240, 3), Grid(10000, 9000)},     // below only
       {"q = 0.9", Physics(1000, 900, 11), Grid(10000, 9000)}};  // swaps only
-  const std::vector<std::string> warnings = PolicyWarnings("pi_base", links);
+  const std::vector<std::string> warnings =
+      PolicyWarnings("pi_base", links, /*planned_with_swaps=*/false);
   ASSERT_EQ(warnings.size(), 2u);
   const std::string& swaps = warnings[0];
   EXPECT_TRUE(Contains(swaps, "pi_base: the robots touched while swapping cells")) << swaps;
@@ -79,7 +80,14 @@ TEST(PolicyWarnings, OnePerKindListingTheLinksItConcerns) {
        {"collision rule", "slip", "calibration", "--calibrate", "same_cell_or_swap"}) {
     EXPECT_TRUE(Contains(below, named)) << named << ": " << below;
   }
-  EXPECT_TRUE(PolicyWarnings("pi_MD", {links[0]}).empty());
+  EXPECT_TRUE(PolicyWarnings("pi_MD", {links[0]}, false).empty());
+  // Planned with swaps as collisions: the swaps are in the grid's figures, so
+  // they are no warning, and the rule to suggest is a margin.
+  const std::vector<std::string> planned = PolicyWarnings("pi_base", links, true);
+  ASSERT_EQ(planned.size(), 1u);
+  EXPECT_TRUE(Contains(planned[0], "the physics succeeds less than the grid")) << planned[0];
+  EXPECT_TRUE(Contains(planned[0], "`no_swap`")) << planned[0];
+  EXPECT_FALSE(Contains(planned[0], "same_cell_or_swap")) << planned[0];
 }
 
 TEST(NoiseFreePhysicsWarning, ContinuousWorldWithoutDisturbancesBesideSlip) {

@@ -240,9 +240,9 @@ TEST(Synthesize, SuccessFiguresForASeedArePinned) {
   const nlohmann::json& baseline = report["policies"]["baseline"]["success"];
   const nlohmann::json& md = report["policies"]["min_dependency"]["success"];
   EXPECT_EQ(baseline["no_comm"]["episodes"], 2000);
-  EXPECT_EQ(Fnv1a(baseline), 0x97487fe6c1c36f4cULL) << std::hex << Fnv1a(baseline) << "\n"
+  EXPECT_EQ(Fnv1a(baseline), 0x8403d0d6b513b7feULL) << std::hex << Fnv1a(baseline) << "\n"
                                                     << baseline.dump();
-  EXPECT_EQ(Fnv1a(md), 0x83f8498702a647d6ULL) << std::hex << Fnv1a(md) << "\n" << md.dump();
+  EXPECT_EQ(Fnv1a(md), 0x57e5349131eff8ffULL) << std::hex << Fnv1a(md) << "\n" << md.dump();
 }
 
 TEST(Synthesize, ImportedReferenceBaselineIsReported) {

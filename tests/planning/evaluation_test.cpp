@@ -41,9 +41,13 @@ TEST(PolicyFigures, EveryFigureIsTheOneItsDefinitionGives) {
   const PolicyExecutor executor(problem.game, problem.analysis, policy);
   for (size_t k = 0; k < options.q.size(); ++k) {
     EXPECT_EQ(figures.intermittent_bound[k], IntermittentBound(c, v, l, options.q[k]));
-    EXPECT_TRUE(SameEstimate(
-        figures.intermittent[k],
-        executor.Estimate(CommunicationModel::Bernoulli(options.q[k]), options.rollouts)));
+    // q = 0 and q = 1 are the full and no-communication runs themselves.
+    const double q = options.q[k];
+    const CommunicationModel comm = q == 0.0   ? CommunicationModel::Full()
+                                    : q == 1.0 ? CommunicationModel::Never()
+                                               : CommunicationModel::Bernoulli(q);
+    EXPECT_TRUE(SameEstimate(figures.intermittent[k], executor.Estimate(comm, options.rollouts)))
+        << "q = " << q;
   }
   EXPECT_TRUE(SameEstimate(figures.no_comm,
                            executor.Estimate(CommunicationModel::Never(), options.rollouts)));

@@ -48,6 +48,9 @@ TEST(LinkModel, TheSpellingReadsBackToTheSameModel) {
   // The spellings of tables and keys, as they were before the type.
   EXPECT_EQ(LinkSpelling(LinkModel::Bernoulli(0.5)), "bernoulli:0.5");
   EXPECT_EQ(LinkSpelling(LinkModel::LineOfSight(4.0)), "los:4");
+  // The shortest spelling that reads back, as a user writes it.
+  EXPECT_EQ(LinkSpelling(LinkModel::Bernoulli(0.3)), "bernoulli:0.3");
+  EXPECT_EQ(LinkSpelling(LinkModel::GeometricLoss(0.1)), "loss:0.1");
 }
 
 TEST(LinkModel, DescriptionsForPeople) {
