@@ -358,7 +358,8 @@ std::string SummaryText(const WorldSpec& world, const SynthesisReport& report,
   if (const std::string shared = SharedStreamsLine(physics); !shared.empty()) {
     text += shared + "\n\n";
   }
-  text += FiguresLine(report) + "\n\n" + TimingLine(physics) + "\n\n" + VersionText() + "\n";
+  text += FiguresLine(report) + "\n" + SwapsCountedNote(report) + "\n" + TimingLine(physics) +
+          "\n\n" + VersionText() + "\n";
   return text;
 }
 
@@ -378,8 +379,8 @@ std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
   if (const std::string shared = SharedStreamsLine(physics); !shared.empty()) {
     html += "<p>" + Escaped(shared) + "</p>\n";
   }
-  html +=
-      "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
+  html += "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(SwapsCountedNote(report)) +
+          "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
   html += "<h2>Videos</h2>\n<p>Codec: " + Escaped(physics.codec) + ".</p>\n" +
           Figures(physics.videos, "video");
   html += "<h2>Plots</h2>\n" + Figures(physics.plots, "img");

@@ -13,8 +13,8 @@ std::string Row(const std::string& name, const PolicyFigures& figures) {
   return buffer;
 }
 
-// Under a rule that does not count swaps (the paper's same-cell rule): v_full
-// of each policy with every swap a collision, as the physics counts them.
+}  // namespace
+
 std::string SwapsCountedNote(const SynthesisReport& report) {
   const auto& base = report.baseline.reach_avoid_swaps_counted;
   if (!base) return "";
@@ -33,8 +33,6 @@ std::string SwapsCountedNote(const SynthesisReport& report) {
   }
   return text + ".\n";
 }
-
-}  // namespace
 
 std::string SummaryMarkdown(const SynthesisReport& report) {
   const MinDependencySynthesis& md = report.min_dependency;

@@ -10,4 +10,9 @@ namespace hush {
 
 std::string SummaryMarkdown(const SynthesisReport& report);
 
+// Under a collision rule that does not count swaps (the paper's same-cell
+// rule), a paragraph with v_full of each policy with swaps counted as
+// collisions; "" under a rule that counts them.
+std::string SwapsCountedNote(const SynthesisReport& report);
+
 }  // namespace hush

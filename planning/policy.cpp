@@ -1,9 +1,11 @@
 #include "planning/policy.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -132,7 +134,11 @@ class PolicyCsvReader {
 
   Policy Read() {
     std::ifstream in(path_);
-    if (!in) throw std::invalid_argument(path_.string() + ": cannot open policy file");
+    if (!in) {
+      throw std::invalid_argument(path_.string() +
+                                  ": cannot open policy file: " + std::strerror(errno) +
+                                  " (a policy is a CSV file, or baseline or min_dependency)");
+    }
     std::string line;
     bool columns_seen = false;
     while (std::getline(in, line)) {

@@ -26,9 +26,13 @@ double LinkParameter(std::string_view text, std::string_view value, double min, 
 
 // A line-of-sight range: a finite number above 0 m.
 double LinkRange(std::string_view text, std::string_view value) {
-  const double range = LinkParameter(text, value, 0.0, kMaxLineOfSightRange);
-  if (!(range > 0.0)) BadLink(text, "the range must be above 0 m, not " + Quoted(value));
-  return range;
+  std::string error;
+  const std::optional<double> number =
+      ParseReal(value, -kMaxLineOfSightRange, kMaxLineOfSightRange, error);
+  if (number && !(*number > 0.0)) {
+    BadLink(text, "the range must be above 0 m, not " + Quoted(value));
+  }
+  return LinkParameter(text, value, 0.0, kMaxLineOfSightRange);
 }
 
 std::string Number(const char* format, double value) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Physics against grid on every world given (default: the shipped worlds but
-# four_agent_4x4, and this folder's own): one `hush run` each into OUT/<world>,
-# then the table of bench/agreement/table.py.
+# four_agent_4x4, whose run takes about 20 minutes, and this folder's own: a
+# pond crossing, a bridge, a dead-end arm): one `hush run` each into
+# OUT/<world>, then the table of bench/agreement/table.py.
 # Usage: bench/agreement/run.sh [--hush PATH] [--out DIR] [--episodes N] [WORLD...]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -20,8 +21,7 @@ worlds=("$@")
 if [ ${#worlds[@]} -eq 0 ]; then
   worlds=(worlds/paper_two_agent.yaml worlds/paper_three_agent.yaml worlds/long_valley.yaml
           worlds/paper_three_agent_5x5.yaml worlds/paper_two_agent_continuous.yaml
-          worlds/lake_bridge.yaml worlds/ridge_crossing.yaml bench/agreement/*.yaml
-          bench/slip/dead_end_arms.yaml)
+          worlds/lake_bridge.yaml worlds/ridge_crossing.yaml bench/agreement/*.yaml)
 fi
 mkdir -p "$out"
 runs=()

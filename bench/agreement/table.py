@@ -36,7 +36,7 @@ def warning_kinds(text):
     found = []
     for word, kind in (("swapping", "swaps"), ("succeeds less than the grid", "physics below grid"),
                        ("no disturbances", "noise-free physics"), ("fail fast", "fail fast"),
-                       ("local optima", "fail fast")):
+                       ("local optima", "CCP local optima")):
         if word in text:
             found.append(kind)
     return found

@@ -27,14 +27,16 @@ TEST(LinkModel, RefusesWhatIsNotASpelling) {
   }
 }
 
-TEST(LinkModel, AZeroRangeIsRefusedByName) {
-  try {
-    ParseLinkModel("los:0");
-    FAIL() << "los:0 was accepted";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("`los:0`: the range must be above 0 m"),
-              std::string::npos)
-        << error.what();
+TEST(LinkModel, AZeroOrNegativeRangeIsRefusedByName) {
+  for (const std::string text : {"los:0", "los:-3"}) {
+    try {
+      ParseLinkModel(text);
+      FAIL() << text << " was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find("`" + text + "`: the range must be above 0 m"),
+                std::string::npos)
+          << error.what();
+    }
   }
 }
 
