@@ -144,15 +144,18 @@ void BenchWorld(const std::string& path, const Arguments& args) {
               "CCP v", "C-bar", "rollout s", "no comm");
   for (size_t k = 0; k < args.rules.size(); ++k) {
     const Timing& t = timings[k];
-    std::printf("  %-18s %10.6f %10.3f %10.3f %8.4f %8.4f %10.3f %8.4f\n", args.rules[k].c_str(),
-                t.max_reach_avoid, Median(t.analysis), Median(t.ccp), t.ccp_v, t.ccp_c_bar,
-                Median(t.rollouts), t.no_comm_success);
+    char ccp[64] = "         -        -        -";
+    if (args.ccp) {
+      std::snprintf(ccp, sizeof ccp, "%10.3f %8.4f %8.4f", Median(t.ccp), t.ccp_v, t.ccp_c_bar);
+    }
+    std::printf("  %-18s %10.6f %10.3f %s %10.3f %8.4f\n", args.rules[k].c_str(), t.max_reach_avoid,
+                Median(t.analysis), ccp, Median(t.rollouts), t.no_comm_success);
   }
   for (size_t k = 1; k < args.rules.size(); ++k) {
-    std::printf("  %s / %s: VI %.2fx, CCP %.2fx, rollouts %.2fx\n", args.rules[k].c_str(),
-                args.rules[0].c_str(), Median(timings[k].analysis) / Median(timings[0].analysis),
-                args.ccp ? Median(timings[k].ccp) / Median(timings[0].ccp) : 0.0,
-                Median(timings[k].rollouts) / Median(timings[0].rollouts));
+    std::printf("  %s / %s: VI %.2fx", args.rules[k].c_str(), args.rules[0].c_str(),
+                Median(timings[k].analysis) / Median(timings[0].analysis));
+    if (args.ccp) std::printf(", CCP %.2fx", Median(timings[k].ccp) / Median(timings[0].ccp));
+    std::printf(", rollouts %.2fx\n", Median(timings[k].rollouts) / Median(timings[0].rollouts));
   }
 }
 
