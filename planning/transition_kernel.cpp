@@ -152,33 +152,37 @@ void TransitionKernel::FindSwapSlots() {
     const auto it = std::lower_bound(around.begin(), around.end(), to);
     return it != around.end() && *it == to ? static_cast<int>(it - around.begin()) : -1;
   };
-  int digit[16];
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       if (locals_[i] == locals_[j]) continue;
       const int to_j = digit_of(i, locals_[j]);
       const int to_i = digit_of(j, locals_[i]);
-      if (to_j < 0 || to_i < 0) continue;
-      // Every slot with i's digit at j's cell and j's at i's; the others free.
-      for (int m = 0; m < n; ++m) digit[m] = 0;
-      digit[i] = to_j;
-      digit[j] = to_i;
-      while (true) {
-        int slot = 0;
-        for (int m = 0; m < n; ++m) slot += digit[m] * slot_stride_[m];
-        swap_slots_.push_back(slot);
-        int m = n - 1;
-        for (; m >= 0; --m) {
-          if (m == i || m == j) continue;
-          if (++digit[m] < neighbour_count_[m]) break;
-          digit[m] = 0;
-        }
-        if (m < 0) break;
-      }
+      if (to_j >= 0 && to_i >= 0) AddPairSwapSlots(i, to_j, j, to_i);
     }
   }
+  // Two pairs may swap in one step (four agents or more): one slot each.
   std::sort(swap_slots_.begin(), swap_slots_.end());
   swap_slots_.erase(std::unique(swap_slots_.begin(), swap_slots_.end()), swap_slots_.end());
+}
+
+void TransitionKernel::AddPairSwapSlots(int i, int digit_i, int j, int digit_j) {
+  // Every slot with i's digit at j's cell and j's at i's; the others free.
+  const int n = game_.num_agents();
+  int digit[16] = {0};
+  digit[i] = digit_i;
+  digit[j] = digit_j;
+  while (true) {
+    int slot = 0;
+    for (int m = 0; m < n; ++m) slot += digit[m] * slot_stride_[m];
+    swap_slots_.push_back(slot);
+    int m = n - 1;
+    for (; m >= 0; --m) {
+      if (m == i || m == j) continue;
+      if (++digit[m] < neighbour_count_[m]) break;
+      digit[m] = 0;
+    }
+    if (m < 0) return;
+  }
 }
 
 template <bool kForward>

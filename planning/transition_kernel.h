@@ -43,6 +43,9 @@ class TransitionKernel {
  private:
   void BindDecoded(bool with_successors);
   void FindSwapSlots();
+  // Appends the slots in which agent i takes neighbour digit_i (j's cell)
+  // and agent j digit_j (i's cell), every other agent any of its digits.
+  void AddPairSwapSlots(int i, int digit_i, int j, int digit_j);
   template <bool kForward>
   void Contract(const double* input, double* output);
 
