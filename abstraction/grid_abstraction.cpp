@@ -243,16 +243,17 @@ void CheckAgents(const WorldSpec& world, const GridMap& map, const std::vector<G
 std::optional<CalibrationOptions> CalibrationOf(const ContinuousSpec& physics,
                                                 const CellGrid& cells,
                                                 const GridAbstractionOptions& options) {
-  std::optional<CalibrationOptions> calibration = options.calibrate;
   const std::optional<CalibrationSetting>& setting = physics.abstraction.calibrate;
-  if (!calibration && setting) {
-    calibration = CalibrationOptions{.trials = setting->samples, .seed = setting->seed};
-  }
-  if (!calibration) return std::nullopt;
-  calibration->epoch_duration =
+  if (!options.calibrate && !setting) return std::nullopt;
+  // Built as a value, not assigned into an empty optional (g++ 12 then warns
+  // of the std::function inside as maybe uninitialized, under sanitizers).
+  CalibrationOptions calibration =
+      options.calibrate ? *options.calibrate
+                        : CalibrationOptions{.trials = setting->samples, .seed = setting->seed};
+  calibration.epoch_duration =
       physics.epoch > 0.0 ? physics.epoch : DecisionEpoch(cells, physics.physics);
-  calibration->grid_slip = PhysicsGridSlip(physics);
-  calibration->threads = options.threads;
+  calibration.grid_slip = PhysicsGridSlip(physics);
+  calibration.threads = options.threads;
   return calibration;
 }
 
