@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <string>
 
 #include "tests/fixture.h"
 
@@ -49,8 +49,7 @@ TEST(GameFingerprint, EveryCoveredPartChangesIt) {
   const MarkovGame other_target({Chain(0.3), Chain(0.3)}, {0, 0}, target,
                                 std::vector<AvoidCause>(4, AvoidCause::kNone));
   EXPECT_NE(GameFingerprint(other_target), base) << "the target set";
-  EXPECT_NE(GameFingerprint(TwoChains(Chain(0.3)).WithSwapCollisions()), base)
-      << "swaps colliding";
+  EXPECT_NE(GameFingerprint(TwoChains(Chain(0.3)).WithSwapCollisions()), base) << "swaps colliding";
 }
 
 TEST(GameFingerprint, ShippedWorldsDifferBySlipAndCollisionRule) {
@@ -68,8 +67,10 @@ TEST(GameFingerprint, ShippedWorldsDifferBySlipAndCollisionRule) {
 
 TEST(FingerprintText, SixteenHexDigits) {
   EXPECT_EQ(FingerprintText(0x1f), "fnv1a64:000000000000001f");
-  EXPECT_TRUE(std::regex_match(FingerprintText(GameFingerprint(TwoChains(Chain(0.5)))),
-                               std::regex("fnv1a64:[0-9a-f]{16}")));
+  const std::string text = FingerprintText(GameFingerprint(TwoChains(Chain(0.5))));
+  ASSERT_EQ(text.size(), 24u) << text;
+  EXPECT_EQ(text.substr(0, 8), "fnv1a64:") << text;
+  EXPECT_EQ(text.find_first_not_of("0123456789abcdef", 8), std::string::npos) << text;
 }
 
 }  // namespace
