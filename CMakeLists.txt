@@ -64,6 +64,7 @@ add_subdirectory(sim)
 add_subdirectory(abstraction)
 add_subdirectory(api)
 add_subdirectory(render)
+add_subdirectory(study)
 add_subdirectory(app)
 # cmake --install: the libraries, headers, package config, hush and the worlds
 include(cmake/HushInstall.cmake)

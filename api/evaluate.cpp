@@ -5,6 +5,7 @@
 
 #include "abstraction/grid_link.h"
 #include "abstraction/physics_warnings.h"
+#include "abstraction/world_closed_loop.h"
 #include "abstraction/world_settings.h"
 #include "api/hush.h"
 #include "api/policies.h"
@@ -97,7 +98,6 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
   }
   const GridAbstraction& problem = *stats.planning;
   stats.joint_policy = ObtainPolicy(world, problem, request.policy, request.threads);
-  const BelievedEnd believed_end = ToBelievedEnd(world.evaluation.believed_end);
 
   std::function<void(long long)> progress;
   if (request.progress) {
@@ -109,17 +109,14 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
     spdlog::info("physics: episodes {} to {}, comm {}", stats.first_episode,
                  stats.first_episode + stats.episodes - 1, stats.comm.text);
   }
-  const ClosedLoop loop(problem.physics.physics, problem.cells, problem.map, problem.game,
-                        problem.analysis, stats.joint_policy, PhysicsGridSlip(problem.physics));
-  stats.physics_episodes = loop.RunEpisodes(stats.comm.link,
-                                            {.episodes = stats.episodes,
-                                             .first_episode = stats.first_episode,
-                                             .max_epochs = stats.max_epochs,
-                                             .epoch_duration = problem.physics.epoch,
-                                             .seed = stats.seed,
-                                             .threads = request.threads,
-                                             .believed_end = believed_end},
-                                            progress);
+  ClosedLoopOptions loop_options = ClosedLoopOptionsFromWorld(world, problem);
+  loop_options.episodes = stats.episodes;
+  loop_options.first_episode = stats.first_episode;
+  loop_options.max_epochs = stats.max_epochs;
+  loop_options.seed = stats.seed;
+  loop_options.threads = request.threads;
+  stats.physics_episodes = MakeClosedLoop(problem, stats.joint_policy)
+                               .RunEpisodes(stats.comm.link, loop_options, progress);
   stats.physics = Summarize(stats.physics_episodes);
 
   spdlog::info("grid: {} episodes", stats.episodes);
@@ -131,7 +128,7 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
                                   .max_steps = stats.max_epochs,
                                   .seed = stats.seed,
                                   .threads = request.threads,
-                                  .believed_end = believed_end,
+                                  .believed_end = loop_options.believed_end,
                                   .swaps_collide = true});
   return stats;
 }

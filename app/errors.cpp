@@ -4,8 +4,8 @@
 #include <exception>
 
 #include "api/policies.h"
-#include "app/output_directory.h"
 #include "sim/world_file.h"
+#include "study/output_directory.h"
 
 namespace hush {
 namespace {
@@ -18,6 +18,20 @@ int Report(const char* kind, const std::exception& error, int code) {
 }
 
 }  // namespace
+
+int ExitCode(Status status) {
+  switch (status) {
+    case Status::kDone:
+      return kExitDone;
+    case Status::kFailed:
+      return kExitRunFailed;
+    case Status::kBadInput:
+      return kExitBadInput;
+    case Status::kExpectationFailed:
+      return kExitExpectationFailed;
+  }
+  return kExitInternalError;
+}
 
 int RunCommand(bool report, const std::function<int()>& command) {
   reporting = report;

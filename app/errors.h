@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "study/status.h"
+
 namespace hush {
 
 inline constexpr int kExitDone = 0;
@@ -19,6 +21,10 @@ inline constexpr int kExitRunFailed = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitExpectationFailed = 3;
 inline constexpr int kExitInternalError = 70;
+
+// The exit code of what a study came to: kDone 0, kFailed 1, kBadInput 2,
+// kExpectationFailed 3.
+int ExitCode(Status status);
 
 // Runs `command` and returns its exit code; an exception it throws is printed
 // as one `hush: error: ...` line on stderr and mapped to its exit code.

@@ -8,17 +8,19 @@
 #include <memory>
 #include <string_view>
 
-#include "app/abstract.h"
 #include "app/errors.h"
-#include "app/evaluate.h"
-#include "app/output_directory.h"
-#include "app/report.h"
-#include "app/run.h"
-#include "app/sweep.h"
-#include "app/synthesize.h"
-#include "app/tradeoff.h"
+#include "app/overrides.h"
+#include "app/progress.h"
 #include "sim/setting_text.h"
 #include "sim/world_file.h"
+#include "study/abstract.h"
+#include "study/evaluate.h"
+#include "study/output_directory.h"
+#include "study/report.h"
+#include "study/run.h"
+#include "study/sweep.h"
+#include "study/synthesize.h"
+#include "study/tradeoff.h"
 
 namespace {
 
@@ -65,10 +67,29 @@ const CLI::Validator kUtf8Path(
     },
     "");
 
-// The settings flags both commands share; `all` adds those only synthesize has.
-void AddOverrides(CLI::App* command, hush::SettingOverrides& overrides, bool all) {
-  command->add_option("--episodes", overrides.episodes, "Monte Carlo episodes per figure")
+// The world file and the flags that replace its settings, of the commands
+// that read one world.
+struct WorldFlags {
+  std::filesystem::path world;
+  hush::SettingOverrides overrides;
+  bool quiet = false;  // --quiet: no progress bars
+
+  hush::WorldSpec Load() const { return hush::LoadWorldWith(world, overrides); }
+};
+
+// --episodes and --seed of the Monte Carlo figures (`seed` null: no --seed).
+template <typename Episodes, typename Seed>
+void AddMonteCarlo(CLI::App* command, Episodes& episodes, Seed* seed) {
+  command->add_option("--episodes", episodes, "Monte Carlo episodes per figure")
       ->transform(IntegerIn(1, hush::limits::kEpisodes));
+  if (!seed) return;
+  command->add_option("--seed", *seed, "Monte Carlo seed (default: the world's evaluation.seed)")
+      ->transform(IntegerIn(0, std::numeric_limits<std::uint64_t>::max()));
+}
+
+// The synthesis flags every command shares; `all` adds those of the
+// commands that synthesize both policies.
+void AddOverrides(CLI::App* command, hush::SettingOverrides& overrides, bool all) {
   command->add_option("--iterations", overrides.iterations, "CCP iterations")
       ->transform(IntegerIn(0, hush::limits::kIterations));
   command
@@ -82,8 +103,6 @@ void AddOverrides(CLI::App* command, hush::SettingOverrides& overrides, bool all
                    "seed of the random CCP starts (overrides synthesis.seed)")
       ->transform(IntegerIn(0, std::numeric_limits<std::uint64_t>::max()));
   if (!all) return;
-  command->add_option("--seed", overrides.seed, "Monte Carlo seed (overrides evaluation.seed)")
-      ->transform(IntegerIn(0, std::numeric_limits<std::uint64_t>::max()));
   command->add_option("--solver", overrides.solver, "CCP subproblem solver: fast | ipopt")
       ->check(CLI::IsMember(hush::SettingNames(hush::kSolverNames)));
   command->add_option("--baseline", overrides.baseline, "baseline: greedy | lp")
@@ -102,7 +121,7 @@ constexpr char kForceHelp[] =
     "are and hush's files are added beside them; never deletes or overwrites a file hush did "
     "not write";
 
-CLI::App* AddRun(CLI::App& app, hush::RunOptions& run_options) {
+CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_options) {
   CLI::App* run = app.add_subcommand(
       "run",
       "the main job: synthesize both policies, evaluate them on the grid and in the physics "
@@ -110,25 +129,26 @@ CLI::App* AddRun(CLI::App& app, hush::RunOptions& run_options) {
       "report, summary, heatmaps, plots, videos and index.html (warnings in the log, "
       "summary.md, report.json and a box at the top of index.html); the grid follows the "
       "world's collision rule (same_cell_or_swap: swaps collide, as in the physics)");
-  run->add_option("world", run_options.world, "world file (default worlds/paper_two_agent.yaml)")
+  run->add_option("world", flags.world, "world file (default worlds/paper_two_agent.yaml)")
       ->check(kUtf8Path)
       ->capture_default_str();
   run->add_option("--out", run_options.out,
                   std::string(kOutHelp) + " (default runs/<world>-<timestamp>)");
   run->add_flag("--force", run_options.force, kForceHelp);
-  run->add_flag("--quiet", run_options.quiet,
+  run->add_flag("--quiet", flags.quiet,
                 "no progress bars on stderr (slip calibration, physics episodes)");
   run->add_option("--physics-episodes", run_options.physics_episodes,
                   "Box2D episodes per policy and link")
       ->transform(IntegerIn(1, hush::limits::kEpisodes))
       ->capture_default_str();
-  run->add_option("--video-width", run_options.width, "video frame width, px (even)")
+  run->add_option("--video-width", run_options.video.width, "video frame width, px (even)")
       ->transform(IntegerIn(160, 8192));
-  run->add_option("--video-height", run_options.height, "video frame height, px (even)")
+  run->add_option("--video-height", run_options.video.height, "video frame height, px (even)")
       ->transform(IntegerIn(120, 8192));
-  run->add_option("--video-speed", run_options.speed, "simulated seconds per second of video")
+  run->add_option("--video-speed", run_options.video.speed, "simulated seconds per second of video")
       ->check(RealIn(0.01, 1000.0));
-  AddOverrides(run, run_options.overrides, true);
+  AddMonteCarlo(run, flags.overrides.episodes, &flags.overrides.seed);
+  AddOverrides(run, flags.overrides, true);
   run->add_option("--threads", run_options.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   return run;
@@ -149,22 +169,23 @@ CLI::App* AddRender(CLI::App& app, hush::RenderOptions& render_options) {
       ->transform(IntegerIn(0, 100000000));
   render->add_option("--episode", render_options.episode, "only record K (record_K.json)")
       ->transform(IntegerIn(0, 1000000));
-  render->add_option("--video-width", render_options.width, "video frame width, px (even)")
+  render->add_option("--video-width", render_options.video.width, "video frame width, px (even)")
       ->transform(IntegerIn(160, 8192));
-  render->add_option("--video-height", render_options.height, "video frame height, px (even)")
+  render->add_option("--video-height", render_options.video.height, "video frame height, px (even)")
       ->transform(IntegerIn(120, 8192));
   return render;
 }
 
-CLI::App* AddSynthesize(CLI::App& app, hush::SynthesizeOptions& synth) {
+CLI::App* AddSynthesize(CLI::App& app, WorldFlags& flags, hush::SynthesizeOptions& synth) {
   CLI::App* synthesize = app.add_subcommand(
       "synthesize",
       "synthesize pi_base and pi_MD on a world's grid game and evaluate them, under the "
       "world's collision rule (report.json: game.collision_rule, next to game.max_reach_avoid)");
-  synthesize->add_option("world", synth.world, "world file (YAML)")->required()->check(kUtf8Path);
+  synthesize->add_option("world", flags.world, "world file (YAML)")->required()->check(kUtf8Path);
   synthesize->add_option("--out", synth.out, kOutHelp)->required();
   synthesize->add_flag("--force", synth.force, kForceHelp);
-  AddOverrides(synthesize, synth.overrides, true);
+  AddMonteCarlo(synthesize, flags.overrides.episodes, &flags.overrides.seed);
+  AddOverrides(synthesize, flags.overrides, true);
   synthesize
       ->add_option("--baseline-file", synth.baseline_file,
                    "import the baseline policy from a CSV (state,action,probability; a "
@@ -184,22 +205,29 @@ CLI::App* AddSynthesize(CLI::App& app, hush::SynthesizeOptions& synth) {
   return synthesize;
 }
 
-CLI::App* AddTradeoff(CLI::App& app, hush::TradeoffOptions& trade) {
+CLI::App* AddTradeoff(CLI::App& app, WorldFlags& flags, hush::TradeoffOptions& trade) {
   CLI::App* tradeoff = app.add_subcommand(
       "tradeoff", "sweep the correlation weight beta: v_full, no-comm success, length, C-bar");
-  tradeoff->add_option("world", trade.world, "world file (YAML)")->required()->check(kUtf8Path);
+  tradeoff->add_option("world", flags.world, "world file (YAML)")->required()->check(kUtf8Path);
   tradeoff->add_option("--out", trade.out, kOutHelp)->required();
   tradeoff->add_flag("--force", trade.force, kForceHelp);
   tradeoff->add_option("--betas", trade.betas, "correlation weights to sweep")
       ->delimiter(',')
       ->check(RealIn(hush::limits::kMinWeight, hush::limits::kMaxWeight));
-  AddOverrides(tradeoff, trade.overrides, false);
+  AddMonteCarlo(tradeoff, flags.overrides.episodes, &flags.overrides.seed);
+  AddOverrides(tradeoff, flags.overrides, false);
   tradeoff->add_option("--threads", trade.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   return tradeoff;
 }
 
-CLI::App* AddAbstract(CLI::App& app, hush::AbstractOptions& abstract_options) {
+// `hush abstract`'s world file and --coverage.
+struct AbstractFlags {
+  std::filesystem::path world;
+  bool coverage = false;
+};
+
+CLI::App* AddAbstract(CLI::App& app, AbstractFlags& abstract_options) {
   CLI::App* abstract = app.add_subcommand(
       "abstract", "print the grid the planner sees for a world, as a grid world file");
   abstract->add_option("world", abstract_options.world, "world file (YAML)")
@@ -210,13 +238,13 @@ CLI::App* AddAbstract(CLI::App& app, hush::AbstractOptions& abstract_options) {
   return abstract;
 }
 
-CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
+CLI::App* AddEvaluate(CLI::App& app, WorldFlags& flags, hush::EvaluateOptions& eval) {
   CLI::App* evaluate = app.add_subcommand(
       "evaluate",
       "run one policy in the Box2D physics and on the grid: success, collisions, closest "
       "approach, steps to goal over the successful episodes; the grid side counts swaps as "
       "collisions whatever the world's rule; warnings as `warning:` lines");
-  evaluate->add_option("world", eval.world, "world file (YAML)")->required()->check(kUtf8Path);
+  evaluate->add_option("world", flags.world, "world file (YAML)")->required()->check(kUtf8Path);
   evaluate
       ->add_option("--policy", eval.request.policy,
                    "baseline | min_dependency | a policy CSV (state,action,probability; a "
@@ -244,16 +272,17 @@ CLI::App* AddEvaluate(CLI::App& app, hush::EvaluateOptions& eval) {
       "METRIC OP VALUE, e.g. \"success>=0.9\" or \"collision_rate<=0.02\" (repeatable): exit "
       "3 unless the figure's whole Wilson 95% interval lies on the expected side");
   evaluate->add_option("--out", eval.out, kOutHelp);
-  evaluate->add_flag("--quiet", eval.quiet,
+  evaluate->add_flag("--quiet", flags.quiet,
                      "no progress bars on stderr (slip calibration, physics episodes)");
   evaluate->add_flag("--force", eval.force, kForceHelp);
-  AddOverrides(evaluate, eval.overrides, true);
+  AddMonteCarlo(evaluate, eval.request.episodes, &eval.request.seed);
+  AddOverrides(evaluate, flags.overrides, true);
   evaluate->add_option("--threads", eval.request.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   return evaluate;
 }
 
-CLI::App* AddSweep(CLI::App& app, hush::SweepOptions& sweep) {
+CLI::App* AddSweep(CLI::App& app, hush::SweepOptions& sweep, bool& quiet) {
   CLI::App* command = app.add_subcommand(
       "sweep",
       "run the jobs of a sweep file (docs/sweep-format.md) on all cores, or over MPI ranks "
@@ -269,7 +298,7 @@ CLI::App* AddSweep(CLI::App& app, hush::SweepOptions& sweep) {
                    "worker threads of each process, one job each (0: the cores of the "
                    "machine shared by its ranks)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
-  command->add_flag("--quiet", sweep.quiet, "no progress bar on stderr");
+  command->add_flag("--quiet", quiet, "no progress bar on stderr");
   command->add_flag("--force", sweep.force, kForceHelp);
   return command;
 }
@@ -281,6 +310,41 @@ std::unique_ptr<hush::Cluster> ConnectRanks(int* argc, char*** argv) {
   std::unique_ptr<hush::Cluster> cluster = hush::ConnectMpi(argc, argv);
   if (cluster->rank() != 0) spdlog::set_level(spdlog::level::warn);
   return cluster;
+}
+
+// `hush evaluate`'s output on stdout: the table, a `warning: ` line per
+// warning (EvaluationWarnings) and the expectations with their figures.
+void PrintEvaluation(const hush::EvaluateResult& result) {
+  if (!result.statistics) return;  // not rank 0
+  std::fputs(hush::EvaluationTable(*result.statistics).c_str(), stdout);
+  for (const std::string& warning : hush::EvaluationWarnings(*result.statistics)) {
+    std::printf("warning: %s\n", warning.c_str());
+  }
+  for (const hush::ExpectationResult& c : result.checks) {
+    std::printf("expect %s\n", hush::Describe(c).c_str());
+  }
+  std::fflush(stdout);
+}
+
+// Runs `study` with a progress bar on stderr (none when `quiet`), handed to
+// it through `progress`, and finishes the bar.
+template <typename Study>
+auto WithProgress(bool quiet, hush::StageProgress& progress, Study study) {
+  hush::StagedProgress bar(quiet);
+  progress = [&bar](const std::string& stage, long long done, long long total) {
+    bar.Update(stage, done, total);
+  };
+  auto result = study();
+  bar.Finish();
+  progress = nullptr;
+  return result;
+}
+
+// Prints the grid `hush abstract` gives for a world.
+void PrintAbstraction(const AbstractFlags& flags) {
+  const std::string text = hush::AbstractGridText(hush::LoadWorld(flags.world), flags.coverage);
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  if (std::fflush(stdout) != 0) throw std::runtime_error("cannot write to standard output");
 }
 
 }  // namespace
@@ -297,20 +361,26 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", hush::VersionText());
 
-  hush::RunOptions run_options;
-  CLI::App* run = AddRun(app, run_options);
+  WorldFlags run_flags;
+  run_flags.world = "worlds/paper_two_agent.yaml";
+  hush::MainJobOptions run_options;
+  CLI::App* run = AddRun(app, run_flags, run_options);
   hush::RenderOptions render_options;
   CLI::App* render = AddRender(app, render_options);
+  WorldFlags synth_flags;
   hush::SynthesizeOptions synth;
-  CLI::App* synthesize = AddSynthesize(app, synth);
+  CLI::App* synthesize = AddSynthesize(app, synth_flags, synth);
+  WorldFlags trade_flags;
   hush::TradeoffOptions trade;
-  AddTradeoff(app, trade);  // the command when no other is
-  hush::AbstractOptions abstract_options;
-  CLI::App* abstract = AddAbstract(app, abstract_options);
+  AddTradeoff(app, trade_flags, trade);  // the command when no other is
+  AbstractFlags abstract_flags;
+  CLI::App* abstract = AddAbstract(app, abstract_flags);
+  WorldFlags eval_flags;
   hush::EvaluateOptions eval;
-  CLI::App* evaluate = AddEvaluate(app, eval);
+  CLI::App* evaluate = AddEvaluate(app, eval_flags, eval);
   hush::SweepOptions sweep_options;
-  CLI::App* sweep = AddSweep(app, sweep_options);
+  bool sweep_quiet = false;
+  CLI::App* sweep = AddSweep(app, sweep_options, sweep_quiet);
 
   std::unique_ptr<hush::Cluster> cluster;
   const int connected = hush::RunCommand([&] {
@@ -334,15 +404,34 @@ int main(int argc, char** argv) {
           "other commands without mpirun (or with -n 1)");
     }
     if (*sweep) {
-      if (cluster) return hush::RunSweep(sweep_options, *cluster);
-      auto local = hush::InProcessCluster(1);
-      return hush::RunSweep(sweep_options, *local.front());
+      std::vector<std::unique_ptr<hush::Cluster>> local;
+      if (!cluster) local = hush::InProcessCluster(1);
+      hush::Cluster& ranks = cluster ? *cluster : *local.front();
+      return hush::ExitCode(WithProgress(sweep_quiet || !root, sweep_options.progress,
+                                         [&] { return hush::RunSweep(sweep_options, ranks); }));
     }
-    if (*evaluate) return hush::RunEvaluate(eval, cluster.get());
-    if (*abstract) return hush::RunAbstract(abstract_options);
-    if (*run) return hush::RunRun(run_options);
-    if (*render) return hush::RunRender(render_options);
-    if (*synthesize) return hush::RunSynthesize(synth);
-    return hush::RunTradeoff(trade);
+    if (*evaluate) {
+      const hush::WorldSpec world = eval_flags.Load();
+      const hush::EvaluateResult result =
+          WithProgress(eval_flags.quiet || !root, eval.request.progress,
+                       [&] { return hush::RunEvaluation(world, eval, cluster.get()); });
+      PrintEvaluation(result);
+      return hush::ExitCode(result.status);
+    }
+    if (*abstract) {
+      PrintAbstraction(abstract_flags);
+    } else if (*run) {
+      const hush::WorldSpec world = run_flags.Load();
+      return hush::ExitCode(WithProgress(run_flags.quiet, run_options.progress, [&] {
+                              return hush::RunMainJob(world, run_options);
+                            }).status);
+    } else if (*render) {
+      hush::RenderRun(render_options);
+    } else if (*synthesize) {
+      return hush::ExitCode(hush::RunSynthesize(synth_flags.Load(), synth));
+    } else {
+      hush::RunTradeoff(trade_flags.Load(), trade);
+    }
+    return hush::kExitDone;
   });
 }

@@ -3,7 +3,8 @@
 #   P/include/hush/<folder>/*.h, every header of their folders, under the
 #     include paths of the source tree ("api/hush.h", "planning/internal/...");
 #   P/lib/cmake/hush/, hushConfig.cmake (+ ConfigVersion, SameMajorVersion)
-#     with the targets hush::hush (the whole public API) and hush::<module>;
+#     with the targets hush::hush (the whole public API: the evaluation API,
+#     the renderer and the studies, e.g. the main job) and hush::<module>;
 #   P/bin/hush, and the shipped worlds in P/share/hush/worlds.
 # A consumer writes find_package(hush 0.1 REQUIRED) and links hush::hush
 # (tests/consumer/, docs/api.md).
@@ -18,7 +19,7 @@ include(CMakePackageConfigHelpers)
 
 # Each is exported as hush::<name without "hush_">, e.g. hush_api as hush::api.
 set(HUSH_INSTALLED_LIBRARIES hush_base hush_cluster hush_planning hush_sim hush_abstraction
-                             hush_api)
+                             hush_api hush_render hush_study)
 
 set(HUSH_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/hush)
 set(HUSH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hush)

@@ -17,7 +17,7 @@ add_library(hush_render
   video.cpp
   heatmap.cpp
   plot.cpp)
-target_include_directories(hush_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hush_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # PUBLIC: frames are cv::Mat in the headers, and CellGrid (hush_abstraction) names the cells.
 target_link_libraries(hush_render
   PUBLIC hush_sim hush_abstraction ${OpenCV_LIBS}

@@ -91,16 +91,16 @@ hush_test(video_test SOURCES render/video_test.cpp LIBS hush_render)
 hush_test(heatmap_test SOURCES render/heatmap_test.cpp LIBS hush_render)
 hush_test(plot_test SOURCES render/plot_test.cpp LIBS hush_render)
 
-hush_test(synthesize_test SOURCES app/synthesize_test.cpp LIBS hush_app CLI
+hush_test(synthesize_test SOURCES study/synthesize_test.cpp LIBS hush_study CLI
           GROUP ipopt "Synthesize.Ipopt*")
-hush_test(tradeoff_test SOURCES app/tradeoff_test.cpp LIBS hush_app CLI)
-hush_test(output_directory_test SOURCES app/output_directory_test.cpp LIBS hush_app CLI)
+hush_test(tradeoff_test SOURCES study/tradeoff_test.cpp LIBS hush_study CLI)
+hush_test(output_directory_test SOURCES study/output_directory_test.cpp LIBS hush_study CLI)
+hush_test(sweep_file_test SOURCES study/sweep_file_test.cpp LIBS hush_study)
 hush_test(command_line_test SOURCES app/command_line_test.cpp LIBS hush_app CLI)
 hush_test(errors_test SOURCES app/errors_test.cpp LIBS hush_app)
 hush_test(abstract_test SOURCES app/abstract_test.cpp LIBS hush_app CLI)
 hush_test(evaluate_test SOURCES app/evaluate_test.cpp LIBS hush_app CLI)
 hush_test(run_test SOURCES app/run_test.cpp LIBS hush_app CLI)
-hush_test(sweep_file_test SOURCES app/sweep_file_test.cpp LIBS hush_app)
 hush_test(sweep_test SOURCES app/sweep_test.cpp LIBS hush_app CLI)
 
 if(HUSH_HAVE_LIBFUZZER)

@@ -108,3 +108,28 @@ if(NOT status EQUAL 1)
   message(FATAL_ERROR "package test: collision_check with an unmet expectation exited "
                       "${status}, not 1")
 endif()
+
+# The main job on the installed world and one rendered episode, through the
+# installed hush::study and hush::render (tests/consumer/main_job.cpp).
+set(job_out ${WORK_DIR}/main-job)
+run("main_job ${world}" ${WORK_DIR}/consumer/main_job ${world} ${job_out})
+foreach(file run/index.html run/report.json run/summary.md run/policy_min_dependency.csv
+             episode.png episode.mp4)
+  if(NOT EXISTS ${job_out}/${file})
+    message(FATAL_ERROR "package test: main_job wrote no ${job_out}/${file}")
+  endif()
+endforeach()
+file(GLOB videos ${job_out}/run/video_*.mp4)
+if(NOT videos)
+  message(FATAL_ERROR "package test: the main job through the package wrote no videos")
+endif()
+# The still is the frame size asked for: IHDR's width and height (bytes 16-23).
+file(READ ${job_out}/episode.png ihdr OFFSET 16 LIMIT 8 HEX)
+if(NOT ihdr STREQUAL "00000140000000b4")
+  message(FATAL_ERROR "package test: episode.png is not 320 x 180 (IHDR ${ihdr})")
+endif()
+file(SIZE ${job_out}/episode.mp4 video_bytes)
+if(video_bytes LESS 1000)
+  message(FATAL_ERROR "package test: episode.mp4 has only ${video_bytes} bytes")
+endif()
+message(STATUS "the main job and a rendered episode through the package: ok")

@@ -1,4 +1,4 @@
-#include "app/abstract.h"
+#include "study/abstract.h"
 
 #include <gtest/gtest.h>
 

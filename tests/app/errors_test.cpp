@@ -6,8 +6,8 @@
 #include <stdexcept>
 
 #include "api/policies.h"
-#include "app/output_directory.h"
 #include "sim/world_file.h"
+#include "study/output_directory.h"
 
 namespace hush {
 namespace {

@@ -6,8 +6,8 @@ target_link_libraries(world_file_fuzz PRIVATE hush_abstraction nlohmann_json::nl
 target_link_options(world_file_fuzz PRIVATE -fsanitize=fuzzer)
 
 # Sweep files: cp sweeps/*.yaml CORPUS/ && sweep_file_fuzz -dict=tests/fuzz/sweep_file.dict CORPUS
-# The parser's source alone, not all of hush_app (render, ...).
-add_executable(sweep_file_fuzz sweep_file_fuzz.cpp ${PROJECT_SOURCE_DIR}/app/sweep_file.cpp)
+# The parser's source alone, not all of hush_study (render, ...).
+add_executable(sweep_file_fuzz sweep_file_fuzz.cpp ${PROJECT_SOURCE_DIR}/study/sweep_file.cpp)
 target_include_directories(sweep_file_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sweep_file_fuzz PRIVATE HUSH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sweep_file_fuzz PRIVATE hush_api)

@@ -9,7 +9,7 @@
 #include <exception>
 #include <string_view>
 
-#include "app/sweep_file.h"
+#include "study/sweep_file.h"
 
 namespace {
 

@@ -1,0 +1,81 @@
+#include "study/prism_export.h"
+
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+#include "planning/occupancy.h"
+#include "planning/transition_kernel.h"
+
+namespace hush {
+namespace {
+
+// Closes `file`; throws if it or any earlier write failed (a full disk sets
+// the error flag even when the final flush works).
+void CloseChecked(std::FILE* file, const std::filesystem::path& path) {
+  const bool write_failed = std::ferror(file) != 0;
+  if (std::fclose(file) != 0 || write_failed) {
+    throw std::runtime_error("cannot write " + path.string());
+  }
+}
+
+}  // namespace
+
+void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                     const Policy& policy, const std::filesystem::path& tra,
+                     const std::filesystem::path& lab) {
+  // A game whose swaps collide gets one more state: the collision sink that
+  // swapping steps enter (labelled avoid, absorbing).
+  const int joint_states = game.num_joint_states();
+  const int sink = joint_states;
+  const int states = joint_states + (game.swaps_collide() ? 1 : 0);
+  const PolicyRowFn rows = RowsOf(policy);
+  TransitionKernel kernel(game);
+  std::vector<double> row(game.num_joint_actions());
+  std::vector<double> next;
+  // Rows are built first: the header needs the transition count.
+  std::vector<std::vector<std::pair<int, double>>> chain(states);
+  long long transitions = 0;
+  for (int s = 0; s < states; ++s) {
+    if (analysis.IsTransient(s)) {
+      rows(s, row);
+      kernel.Bind(s);
+      next.resize(kernel.num_successors());
+      kernel.PushForward(row, next);
+      double swapped = 0.0;
+      for (int k : kernel.swap_slots()) {
+        swapped += next[k];
+        next[k] = 0.0;
+      }
+      for (int k = 0; k < kernel.num_successors(); ++k) {
+        if (next[k] > 0.0) chain[s].emplace_back(kernel.successors()[k], next[k]);
+      }
+      if (swapped > 0.0) chain[s].emplace_back(sink, swapped);
+    } else {
+      chain[s].emplace_back(s, 1.0);
+    }
+    transitions += static_cast<long long>(chain[s].size());
+  }
+  std::FILE* out = std::fopen(tra.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write " + tra.string());
+  std::fprintf(out, "%d %lld\n", states, transitions);
+  for (int s = 0; s < states; ++s) {
+    for (const auto& [t, p] : chain[s]) std::fprintf(out, "%d %d %.17g\n", s, t, p);
+  }
+  CloseChecked(out, tra);
+
+  out = std::fopen(lab.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write " + lab.string());
+  std::fprintf(out, "0=\"init\" 1=\"deadlock\" 2=\"target\" 3=\"avoid\"\n");
+  for (int s = 0; s < states; ++s) {
+    std::string labels;
+    if (s == game.initial_state()) labels += " 0";
+    if (s < joint_states && game.IsTarget(s)) labels += " 2";
+    if (s == sink || game.IsAvoid(s)) labels += " 3";
+    if (!labels.empty()) std::fprintf(out, "%d:%s\n", s, labels.c_str());
+  }
+  CloseChecked(out, lab);
+}
+
+}  // namespace hush

@@ -1,0 +1,680 @@
+#include "study/sweep.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "cluster/work_queue.h"
+#include "planning/execution.h"
+#include "render/plot.h"
+#include "sim/link_model.h"
+#include "study/output_directory.h"
+#include "study/run_page.h"
+#include "study/sweep_job.h"
+
+namespace hush {
+namespace {
+
+constexpr char kMarkerName[] = ".hush-sweep.json";
+constexpr int kStartTag = 8;  // rank 0's go (or stop) before any job
+
+// A job with what rank 0 knows of it before running.
+struct PlannedJob {
+  SweepJob job;
+  std::string key;
+  std::string id;
+  double estimate = 0.0;    // s
+  std::optional<Json> row;  // set when complete (earlier, or in this run)
+  std::optional<std::string> failure;
+  double seconds = 0.0;  // run time in this run
+  int rank = -1;
+};
+
+// A file a job names that is missing, as an error of the sweep file.
+void RequireFile(const SweepSpec& sweep, const SweepJob& job, const std::filesystem::path& path,
+                 const std::string& what) {
+  std::error_code error;
+  if (std::filesystem::is_regular_file(path, error)) return;
+  throw WorldError(
+      sweep.source, job.line, job.column,
+      what + " " + path.string() +
+          (std::filesystem::exists(path, error) ? " is not a file" : " does not exist"));
+}
+
+std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
+  std::vector<PlannedJob> planned;
+  std::map<std::filesystem::path, WorldSpec> worlds;  // each world file read once
+  for (const SweepJob& job : sweep.jobs) {
+    auto it = worlds.find(job.world);
+    if (it == worlds.end()) {
+      RequireFile(sweep, job, job.world, "the world file");
+      it = worlds.emplace(job.world, LoadWorld(job.world)).first;
+    }
+    if (job.policy != "baseline" && job.policy != "min_dependency") {
+      RequireFile(sweep, job, job.policy,
+                  "policy is baseline, min_dependency or a policy CSV, but the file");
+    }
+    WorldSpec world = it->second;
+    ApplyJob(job, world);
+    const std::string key = JobKey(job, sweep.outputs);
+    planned.push_back({job, key, JobId(job, key), EstimatedSeconds(job, world), {}, {}, 0.0, -1});
+  }
+  return planned;
+}
+
+// Cores per rank on this machine, from the launcher's count of local ranks.
+int DefaultWorkers() {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int local = 1;
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"}) {
+    if (const char* value = std::getenv(name)) local = std::max(1, std::atoi(value));
+  }
+  return std::max(1, cores / local);
+}
+
+std::string Seconds(double seconds) {
+  char text[32];
+  if (seconds < 120)
+    std::snprintf(text, sizeof text, "%.1f s", seconds);
+  else
+    std::snprintf(text, sizeof text, "%.1f min", seconds / 60);
+  return text;
+}
+
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+std::string Describe(const SweepJob& job) {
+  std::string text = job.world.stem().string() + " " + job.policy_text;
+  if (job.correlation_weight) text += " beta=" + Number(*job.correlation_weight);
+  if (!job.comm.empty()) text += " comm=" + job.comm;
+  if (job.believed_end)
+    text += " believed_end=" + std::string(SettingNameOf(kBelievedEndNames, *job.believed_end));
+  if (job.slip) text += " slip=" + Number(*job.slip);
+  if (job.seed) text += " seed=" + std::to_string(*job.seed);
+  return text + " episodes=" + std::to_string(job.episodes);
+}
+
+void PrintDryRun(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
+                 const std::filesystem::path& out) {
+  double pending = 0.0;
+  std::size_t done = 0;
+  int width = 2;
+  for (const PlannedJob& j : jobs) width = std::max(width, static_cast<int>(j.id.size()));
+  std::printf("%5s  %-*s %-7s %9s  %s\n", "job", width, "id", "state", "estimate", "parameters");
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    const PlannedJob& j = jobs[k];
+    std::printf("%5zu  %-*s %-7s %9s  %s\n", k, width, j.id.c_str(), j.row ? "done" : "to run",
+                Seconds(j.estimate).c_str(), Describe(j.job).c_str());
+    if (j.row)
+      ++done;
+    else
+      pending += j.estimate;
+  }
+  std::printf("sweep %s: %zu jobs, %zu done in %s, %zu to run, about %s on one core\n",
+              sweep.name.c_str(), jobs.size(), done, out.string().c_str(), jobs.size() - done,
+              Seconds(pending).c_str());
+}
+
+// ---- the results table ----------------------------------------------------
+
+std::string Cell(const Json& value, const char* format) {
+  if (value.is_null()) return "";
+  if (value.is_string()) return value.get<std::string>();
+  char text[48];
+  if (value.is_number_unsigned()) {
+    std::snprintf(text, sizeof text, "%llu", value.get<unsigned long long>());
+  } else if (value.is_number_integer()) {
+    std::snprintf(text, sizeof text, "%lld", value.get<long long>());
+  } else {
+    std::snprintf(text, sizeof text, format, value.get<double>());
+  }
+  return text;
+}
+
+struct Column {
+  std::string name;
+  std::vector<std::string> path;  // into the row
+  const char* format = "%.6f";
+};
+
+std::vector<Column> Columns() {
+  std::vector<Column> columns = {
+      {"world", {"world"}},        {"world_file", {"world_file"}},
+      {"policy", {"policy"}},      {"correlation_weight", {"correlation_weight"}, "%.6g"},
+      {"comm", {"comm"}},          {"believed_end", {"believed_end"}},
+      {"slip", {"slip"}, "%.6g"},  {"seed", {"seed"}},
+      {"episodes", {"episodes"}},  {"max_epochs", {"max_epochs"}},
+      {"calibrate", {"calibrate"}}};
+  for (const char* figure : {"success", "collision", "failure", "grid_success", "grid_collision"}) {
+    columns.push_back({figure, {figure, "rate"}});
+    columns.push_back({std::string(figure) + "_low", {figure, "low"}});
+    columns.push_back({std::string(figure) + "_high", {figure, "high"}});
+  }
+  for (const char* figure : {"separation", "water", "stuck", "timeout", "swap", "grid_swap"}) {
+    columns.push_back({std::string(figure) + "_rate", {figure, "rate"}});
+  }
+  columns.push_back({"contacts_per_episode", {"contacts_per_episode"}});
+  columns.push_back({"closest_gap_median_m", {"closest_gap_median_m"}});
+  columns.push_back({"time_to_goal_s", {"time_to_goal_s"}, "%.4f"});
+  columns.push_back({"grid_steps", {"grid_steps"}, "%.4f"});
+  return columns;
+}
+
+const Json& At(const Json& row, const std::vector<std::string>& path) {
+  static const Json kNull;
+  const Json* node = &row;
+  for (const std::string& key : path) {
+    if (!node->is_object() || !node->contains(key)) return kNull;
+    node = &(*node)[key];
+  }
+  return *node;
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+// pgfplots: whitespace separates, so text fields lose theirs; empty is nan.
+std::string DatField(std::string text, bool numeric) {
+  if (text.empty()) return numeric ? "nan" : "-";
+  for (char& c : text) {
+    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+  }
+  return text;
+}
+
+// The table as CSV (`csv`) or pgfplots .dat; rows of completed jobs in order.
+std::string Table(const std::vector<PlannedJob>& jobs, bool csv) {
+  const std::vector<Column> columns = Columns();
+  std::string text = csv ? "job,id" : "job id";
+  for (const Column& c : columns) {
+    text += csv ? ',' : ' ';
+    text += c.name;
+  }
+  text += "\n";
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (!jobs[k].row) continue;
+    text += std::to_string(k);
+    text += csv ? ',' : ' ';
+    text += jobs[k].id;
+    for (const Column& c : columns) {
+      const Json& value = At(*jobs[k].row, c.path);
+      const std::string cell = Cell(value, c.format);
+      text += csv ? ',' : ' ';
+      text += csv ? CsvField(cell) : DatField(cell, !value.is_string());
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+// ---- the plots ------------------------------------------------------------
+
+// A number swept along the x axis of a plot, and the row fields that tell
+// its series apart.
+struct Axis {
+  std::string name;
+  std::string label;
+  std::optional<double> (*x)(const Json& row);
+  std::vector<std::string> series_by;
+};
+
+std::optional<double> BetaOf(const Json& row) {
+  if (!row["correlation_weight"].is_number()) return std::nullopt;
+  return row["correlation_weight"].get<double>();
+}
+
+// The paper's q, the probability that the link is down: full is 0, none 1.
+std::optional<double> QOf(const Json& row) {
+  const LinkModel link = ParseLinkModel(row["comm"].get<std::string>());
+  if (link.kind == LinkModel::Kind::kPerfect) return 0.0;
+  if (link.kind == LinkModel::Kind::kNever) return 1.0;
+  if (link.kind == LinkModel::Kind::kBernoulli) return link.probability;
+  return std::nullopt;
+}
+
+std::optional<double> SlipOf(const Json& row) { return row["slip"].get<double>(); }
+
+const std::vector<Axis>& Axes() {
+  static const std::vector<Axis> axes = {
+      {"beta", "correlation weight beta", BetaOf, {"comm", "believed_end", "slip", "episodes"}},
+      {"q",
+       "q, probability that the link is down",
+       QOf,
+       {"policy", "correlation_weight", "believed_end", "slip", "episodes"}},
+      {"slip",
+       "slip probability",
+       SlipOf,
+       {"policy", "correlation_weight", "comm", "believed_end", "episodes"}}};
+  return axes;
+}
+
+struct Pooled {
+  long long successes = 0;
+  long long episodes = 0;
+};
+
+// The label of a series: the fields of `axis.series_by` that differ among
+// the world's rows (the policy always).
+std::string SeriesLabel(const Axis& axis, const Json& row, const std::set<std::string>& varying) {
+  std::string label;
+  for (const std::string& field : axis.series_by) {
+    if (!varying.contains(field) && field != "policy") continue;
+    const std::string value = Cell(row[field], "%.6g");
+    if (value.empty()) continue;
+    label += label.empty() ? "" : ", ";
+    if (field == "policy")
+      label += PolicyName(value);
+    else
+      label += (field == "correlation_weight" ? std::string("beta") : field) + " " + value;
+  }
+  return label.empty() ? "all jobs" : label;
+}
+
+std::set<std::string> VaryingFields(const std::vector<const Json*>& rows) {
+  std::set<std::string> varying;
+  for (const char* field :
+       {"policy", "correlation_weight", "comm", "believed_end", "slip", "episodes"}) {
+    std::set<std::string> values;
+    for (const Json* row : rows) values.insert((*row)[field].dump());
+    if (values.size() > 1) varying.insert(field);
+  }
+  return varying;
+}
+
+using PooledSeries = std::map<std::string, std::map<double, Pooled>>;  // label -> x -> pooled
+
+void Pool(const Json& row, Pooled& p) {
+  p.successes += row["success"]["count"].get<long long>();
+  p.episodes += row["success"]["episodes"].get<long long>();
+}
+
+PlotSeries SeriesOf(const std::string& label, const std::map<double, Pooled>& points) {
+  PlotSeries s;
+  s.label = label;
+  for (const auto& [x, p] : points) {
+    double low = 0.0, high = 0.0;
+    WilsonInterval(p.successes, p.episodes, low, high);
+    s.x.push_back(x);
+    s.y.push_back(static_cast<double>(p.successes) / static_cast<double>(p.episodes));
+    s.low.push_back(low);
+    s.high.push_back(high);
+  }
+  return s;
+}
+
+// Where the legend goes: the corner of the panel (y from 0 to 1) that no
+// series passes through, sampled along its lines; when every corner is
+// crossed, beside the axes.
+void PlaceLegend(PlotPanel& panel) {
+  double x_min = 1e300, x_max = -1e300;
+  for (const PlotSeries& s : panel.series) {
+    for (double x : s.x) x_min = std::min(x_min, x), x_max = std::max(x_max, x);
+  }
+  const double width = std::max(x_max - x_min, 1e-12);
+  const std::array<LegendPlace, 4> corners = {LegendPlace::kBottomRight, LegendPlace::kBottomLeft,
+                                              LegendPlace::kTopRight, LegendPlace::kTopLeft};
+  std::array<int, 4> crowd{};
+  // The legend's box, in axis fractions: half the width, ~7% of the height per entry.
+  const double high = std::min(0.9, 0.075 * static_cast<double>(panel.series.size() + 1));
+  for (const PlotSeries& s : panel.series) {
+    for (std::size_t k = 0; k + 1 < s.x.size(); ++k) {
+      for (int step = 0; step <= 20; ++step) {
+        const double t = step / 20.0;
+        const double u = ((1 - t) * s.x[k] + t * s.x[k + 1] - x_min) / width;
+        const double v = (1 - t) * s.y[k] + t * s.y[k + 1];
+        const bool left = u<0.55, right = u> 0.45, low = v<high, top = v> 1 - high;
+        crowd[0] += right && low;
+        crowd[1] += left && low;
+        crowd[2] += right && top;
+        crowd[3] += left && top;
+      }
+    }
+  }
+  const std::size_t best = std::min_element(crowd.begin(), crowd.end()) - crowd.begin();
+  panel.legend = corners[best];
+  if (crowd[best] > 0) panel.legend = LegendPlace::kRight;
+}
+
+// The plot of `axis` for one world's rows, when some series has two x values.
+// Against beta, the policies without one (the baseline) are dashed lines
+// across the range, in the colour of the pi_MD line of the same setting.
+std::optional<PlotFigure> AxisPlot(const Axis& axis, const std::string& world,
+                                   const std::vector<const Json*>& rows) {
+  const std::set<std::string> varying = VaryingFields(rows);
+  PooledSeries series, flat;  // flat: rows without x on the beta axis
+  for (const Json* row : rows) {
+    const std::string label = SeriesLabel(axis, *row, varying);
+    if (const std::optional<double> x = axis.x(*row)) {
+      Pool(*row, series[axis.name == "beta" ? "pi_MD, " + label : label][*x]);
+    } else if (axis.name == "beta") {
+      Pool(*row, flat[PolicyName((*row)["policy"].get<std::string>()) + ", " + label][0.0]);
+    }
+  }
+  PlotPanel panel;
+  panel.title = world + ": success versus " + axis.name;
+  panel.x_label = axis.label;
+  panel.y_label = "physics success rate (seeds pooled)";
+  panel.y_min = -0.02;  // lines at 0 and 1 clear of the frame
+  panel.y_max = 1.02;
+  bool worth_plotting = false;
+  double x_min = 1e300, x_max = -1e300;
+  std::map<std::string, int> colours;
+  for (const auto& [label, points] : series) {
+    panel.series.push_back(SeriesOf(label, points));
+    panel.series.back().colour = colours[label] = static_cast<int>(colours.size() % 10);
+    worth_plotting = worth_plotting || points.size() >= 2;
+    x_min = std::min(x_min, points.begin()->first);
+    x_max = std::max(x_max, points.rbegin()->first);
+  }
+  if (!worth_plotting) return std::nullopt;
+  for (const auto& [label, points] : flat) {
+    PlotSeries s = SeriesOf(label, points);
+    s.x = {x_min, x_max};
+    s.y.push_back(s.y[0]), s.low.push_back(s.low[0]), s.high.push_back(s.high[0]);
+    s.style = LineStyle::kDashed;
+    s.markers = false;
+    const std::string setting = "pi_MD" + label.substr(label.find(", "));
+    if (colours.contains(setting)) s.colour = colours[setting];
+    panel.series.push_back(std::move(s));
+  }
+  PlaceLegend(panel);
+  PlotFigure figure;
+  if (panel.legend == LegendPlace::kRight) figure.width = 1400;  // the axes keep their width
+  figure.panels.push_back(std::move(panel));
+  return figure;
+}
+
+// The plots of every world; their file names.
+std::vector<std::string> WritePlots(const OutputDirectory& output,
+                                    const std::vector<PlannedJob>& jobs) {
+  std::map<std::string, std::vector<const Json*>> by_world;  // world file -> rows
+  for (const PlannedJob& j : jobs) {
+    if (j.row) by_world[(*j.row)["world_file"].get<std::string>()].push_back(&*j.row);
+  }
+  std::vector<std::string> files;
+  std::map<std::string, int> stems;  // worlds of one file stem get -2, -3, ...
+  std::map<std::string, int> names;  // world names of several files
+  for (const auto& [file, rows] : by_world) ++names[(*rows.front())["world"].get<std::string>()];
+  for (const auto& [file, rows] : by_world) {
+    std::string world = (*rows.front())["world"].get<std::string>();
+    if (names[world] > 1) world += " (" + file + ")";
+    std::string stem = FileName(std::filesystem::path(file).stem().string());
+    if (const int n = ++stems[stem]; n > 1) stem += "-" + std::to_string(n);
+    for (const Axis& axis : Axes()) {
+      const std::optional<PlotFigure> figure = AxisPlot(axis, world, rows);
+      if (!figure) continue;
+      const std::string name = "success_vs_" + axis.name + "_" + stem + ".png";
+      WritePlot(output.path() / name, *figure);
+      files.push_back(name);
+    }
+  }
+  return files;
+}
+
+// ---- results/ --------------------------------------------------------------
+
+// Jobs whose grid episodes often end with two robots passing through each
+// other: a policy planned under a rule that allows it (same_cell), which the
+// physics counts as contact.
+std::vector<std::string> SwapWarnings(const std::vector<PlannedJob>& jobs) {
+  std::vector<std::string> warnings;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (!jobs[k].row) continue;
+    const Json& rate = At(*jobs[k].row, {"grid_swap", "rate"});
+    const double swaps = rate.is_number() ? rate.get<double>() : 0.0;
+    if (swaps < 0.05) continue;
+    char text[96];
+    std::snprintf(text, sizeof text, "%.0f%%", 100 * swaps);
+    warnings.push_back("job " + std::to_string(k) + " (" + Describe(jobs[k].job) + "): " + text +
+                       " of the grid episodes");
+  }
+  return warnings;
+}
+
+std::string SummaryText(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
+                        const std::vector<std::string>& plots) {
+  std::size_t complete = 0;
+  std::string failures;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (jobs[k].row) ++complete;
+    if (jobs[k].failure) {
+      failures += "- job " + std::to_string(k) + " (" + Describe(jobs[k].job) +
+                  "): " + *jobs[k].failure + "\n";
+    }
+  }
+  std::string text = "# hush sweep " + sweep.name + "\n\n";
+  if (!sweep.description.empty()) text += sweep.description + "\n\n";
+  text += std::to_string(complete) + " of " + std::to_string(jobs.size()) +
+          " jobs complete; one row each in results.csv and results.dat.\n";
+  if (!failures.empty()) text += "\n## Failed jobs (run the sweep again to retry)\n\n" + failures;
+  const std::vector<std::string> swaps = SwapWarnings(jobs);
+  if (!swaps.empty()) {
+    text +=
+        "\n## Policies that pass robots through each other\n\n"
+        "These jobs' grid episodes often end with two robots swapping cells, through each "
+        "other: the world's collision rule (`same_cell`) lets the planner do so, and the "
+        "physics counts it as contact. A grid world's `collision: adjacent`, a continuous "
+        "world's `no_swap`, plans against it.\n\n";
+    for (const std::string& w : swaps) text += "- " + w + "\n";
+  }
+  if (!plots.empty()) {
+    text += "\n## Plots\n\n";
+    for (const std::string& p : plots) text += "- " + p + "\n";
+  }
+  return text;
+}
+
+Json TimingsJson(const std::vector<PlannedJob>& jobs, double total_seconds, int ranks,
+                 int workers) {
+  Json rows = Json::array();
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (jobs[k].rank < 0) continue;  // not run in this run
+    rows.push_back({{"job", k},
+                    {"id", jobs[k].id},
+                    {"rank", jobs[k].rank},
+                    {"seconds", jobs[k].seconds},
+                    {"estimate_seconds", jobs[k].estimate}});
+  }
+  return {{"ranks", ranks},
+          {"workers_per_rank", workers},
+          {"wall_seconds", total_seconds},
+          {"jobs", rows}};
+}
+
+void WriteResults(const std::filesystem::path& dir, const SweepSpec& sweep,
+                  const std::vector<PlannedJob>& jobs, const Json& timings, bool force) {
+  OutputDirectory output(dir / "results", {"sweep", force});
+  output.Write("results.csv", Table(jobs, true));
+  output.Write("results.dat", Table(jobs, false));
+  const std::vector<std::string> plots = WritePlots(output, jobs);
+  output.Write("summary.md", SummaryText(sweep, jobs, plots));
+  output.Write("timings.json", timings.dump(2) + "\n");
+  output.Write("sweep.yaml", ReadFileText(sweep.source));
+  output.Commit();
+}
+
+// ---- running ---------------------------------------------------------------
+
+std::string MarkerText(const SweepSpec& sweep) {
+  return Json{{"format", "hush-sweep/1"}, {"sweep", sweep.name}, {"file", sweep.source.string()}}
+             .dump(2) +
+         "\n";
+}
+
+// Rank 0: the jobs not complete, the costliest first.
+std::vector<std::size_t> Pending(const std::vector<PlannedJob>& jobs) {
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (!jobs[k].row) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return jobs[a].estimate > jobs[b].estimate;
+  });
+  return order;
+}
+
+// Runs `order` over the cluster; on rank 0 fills the jobs' rows and failures.
+void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
+                std::vector<PlannedJob>& jobs, const std::filesystem::path& dir,
+                const SweepSpec& sweep, int workers, const StageProgress& progress) {
+  const int job_threads = std::max(1, DefaultWorkers() / workers);
+  auto run = [&](std::size_t task) {
+    const auto start = std::chrono::steady_clock::now();
+    const PlannedJob& j = jobs.at(task);
+    Json row = RunJob(j.job, sweep.outputs, j.key, dir / "jobs" / j.id, job_threads);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return Json{{"seconds", seconds}, {"row", std::move(row)}}.dump();
+  };
+  const auto total = static_cast<long long>(order.size());
+  if (cluster.rank() == 0 && progress) progress("sweep jobs", 0, total);
+  WorkQueueOptions queue;
+  queue.workers = workers;
+  queue.on_result = [&](const TaskResult& result, std::size_t finished) {
+    PlannedJob& j = jobs[result.task];
+    j.rank = result.rank;
+    if (result.ok) {
+      const Json payload = Json::parse(result.payload);
+      j.row = payload["row"];
+      j.seconds = payload["seconds"].get<double>();
+    } else {
+      j.failure = result.payload;
+      spdlog::error("job {} ({}) failed on rank {}: {}", result.task, Describe(j.job), result.rank,
+                    result.payload);
+    }
+    if (progress) progress("sweep jobs", static_cast<long long>(finished), total);
+  };
+  RunTasks(cluster, order, run, queue);
+}
+
+// The sweep a DIR's marker names, when DIR has one.
+std::optional<std::string> MarkedSweep(const std::filesystem::path& dir) {
+  const Json marker = Json::parse(ReadFileText(dir / kMarkerName), nullptr, false);
+  if (marker.is_discarded() || !marker.contains("sweep") || !marker["sweep"].is_string()) {
+    return std::nullopt;
+  }
+  return marker["sweep"].get<std::string>();
+}
+
+// --out for this sweep: hush's rules for output directories, and not the
+// directory of another sweep. Creates runs/ for the default.
+std::filesystem::path CheckOut(const SweepOptions& options, const SweepSpec& sweep,
+                               bool create_default_parent) {
+  const std::filesystem::path out = options.out.value_or(DefaultSweepOut(sweep));
+  if (out.empty()) throw std::invalid_argument("--out: the path is empty");
+  if (!options.out && create_default_parent) std::filesystem::create_directories(out.parent_path());
+  const std::filesystem::path dir = CheckOutputTree(out, {"sweep", options.force}, kMarkerName);
+  const std::optional<std::string> other = MarkedSweep(dir);
+  if (other && *other != sweep.name) {
+    throw OutputError("--out " + out.string() + ": " + dir.string() + " holds the sweep `" +
+                      *other + "`; give the sweep `" + sweep.name + "` a directory of its own");
+  }
+  return dir;
+}
+
+// Directories in jobs/ that are no job of this sweep (earlier parameters or
+// world files): left alone, and counted.
+std::size_t ForeignJobDirectories(const std::filesystem::path& dir,
+                                  const std::vector<PlannedJob>& jobs) {
+  std::set<std::string> ids;
+  for (const PlannedJob& j : jobs) ids.insert(j.id);
+  std::size_t count = 0;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "jobs", error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".partial-") == std::string::npos && !ids.contains(name)) ++count;
+  }
+  return count;
+}
+
+}  // namespace
+
+std::filesystem::path DefaultSweepOut(const SweepSpec& sweep) {
+  return std::filesystem::path("runs") / ("sweep-" + FileName(sweep.name));
+}
+
+Status RunSweep(const SweepOptions& options, Cluster& cluster) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  const SweepSpec sweep = LoadSweep(options.sweep);
+  const bool root = cluster.rank() == 0;
+  if (root) {
+    for (const std::string& warning : sweep.warnings) spdlog::warn("{}", warning);
+  }
+  std::vector<PlannedJob> jobs = Plan(sweep);
+  const std::filesystem::path out = options.out.value_or(DefaultSweepOut(sweep));
+  const int workers = options.threads > 0 ? options.threads : DefaultWorkers();
+  if (options.dry_run) {
+    if (!root) return Status::kDone;
+    const std::filesystem::path dir = CheckOut(options, sweep, false);
+    for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
+    PrintDryRun(sweep, jobs, out);
+    return Status::kDone;
+  }
+  const std::filesystem::path dir = std::filesystem::absolute(out).lexically_normal();
+  std::vector<std::size_t> order;
+  // The other ranks start only once --out is known to be good.
+  const bool prepared = PrepareOnRoot(cluster, kStartTag, [&] {
+    CheckOut(options, sweep, true);
+    PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep), {"jobs"});
+    // results/ can be written (and the file system renames atomically),
+    // before any job runs: its staging directory is made and removed.
+    OutputDirectory probe(dir / "results", {"sweep", options.force});
+  });
+  if (!prepared) return Status::kBadInput;  // rank 0 threw
+  if (root) {
+    for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
+    order = Pending(jobs);
+    spdlog::info(
+        "sweep {}: {} jobs, {} complete from an earlier run, {} to run on {} ({} "
+        "worker{} per rank)",
+        sweep.name, jobs.size(), jobs.size() - order.size(), order.size(), cluster.Description(),
+        workers, workers == 1 ? "" : "s");
+    if (const std::size_t stale = ForeignJobDirectories(dir, jobs)) {
+      spdlog::warn(
+          "{} directories in {} are of no job of this sweep (earlier parameters or "
+          "world files); hush leaves them alone",
+          stale, (out / "jobs").string());
+    }
+  }
+  // The jobs' own messages would drown the sweep's: warnings and errors only.
+  const spdlog::level::level_enum level = spdlog::get_level();
+  spdlog::set_level(std::max(level, spdlog::level::warn));
+  RunPending(cluster, order, jobs, dir, sweep, workers, options.progress);
+  spdlog::set_level(level);
+  if (!root) return Status::kDone;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WriteResults(dir, sweep, jobs, TimingsJson(jobs, seconds, cluster.size(), workers),
+               options.force);
+  if (const std::size_t swaps = SwapWarnings(jobs).size()) {
+    spdlog::warn("{} jobs end often with robots swapping cells through each other (see {})", swaps,
+                 (out / "results" / "summary.md").string());
+  }
+  const auto failed = std::count_if(jobs.begin(), jobs.end(),
+                                    [](const PlannedJob& j) { return j.failure.has_value(); });
+  std::printf("sweep %s: %zu jobs complete, %td failed; table %s\n", sweep.name.c_str(),
+              jobs.size() - static_cast<std::size_t>(failed), failed,
+              (out / "results" / "results.csv").string().c_str());
+  return failed == 0 ? Status::kDone : Status::kFailed;
+}
+
+}  // namespace hush
