@@ -90,6 +90,9 @@ find_package(hush 0.1 REQUIRED)
 add_library(all_headers OBJECT all_headers.cpp)
 target_link_libraries(all_headers PRIVATE hush::hush)
 set_target_properties(all_headers PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
+# OpenCV's own headers (render/ includes them) stay system headers: GCC
+# drops an -I of a directory that is also -isystem.
+target_include_directories(all_headers SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 ]])
 build_against_prefix(headers ${headers_dir})
 message(STATUS "${header_count} installed headers compile through hush::hush")
