@@ -20,6 +20,8 @@ using internal::PixelRect;
 
 constexpr Rgb kPaper{255, 255, 255};
 constexpr Rgb kInk{25, 25, 25};
+constexpr Rgb kNever{196, 196, 196};  // free cells never visited
+constexpr Rgb kHatch{150, 150, 150};
 
 // Where the title, the map and the colour bar go.
 struct HeatmapLayout {
@@ -36,8 +38,9 @@ struct HeatmapLayout {
     const double bar_room = std::max(110.0, w * 0.2);
     map_area = {margin, title_height + 0.0, w - bar_room - margin, h - margin};
     const double bar_width = std::max(14.0, w * 0.03);
+    // Below the bar: the legend of "never visited" and of blank values.
     bar = {w - bar_room + margin, title_height + h * 0.06, w - bar_room + margin + bar_width,
-           h - margin - h * 0.06};
+           h - margin - h * 0.06 - 3.2 * font};
   }
 };
 
@@ -67,6 +70,16 @@ void CheckHeatmapInput(const SceneSpec& scene, const std::vector<double>& occupa
     throw std::invalid_argument("heatmap robot " + std::to_string(options.robot) +
                                 " is not a robot of the scene");
   }
+  if (!options.terrain_cells.empty() &&
+      std::ssize(options.terrain_cells) != scene.grid->cell_count()) {
+    throw std::invalid_argument("heatmap: " + std::to_string(options.terrain_cells.size()) +
+                                " terrain flags for " + std::to_string(scene.grid->cell_count()) +
+                                " cells");
+  }
+}
+
+bool IsTerrain(const HeatmapOptions& options, int cell) {
+  return !options.terrain_cells.empty() && options.terrain_cells[cell];
 }
 
 double ScaleTop(const std::vector<double>& occupancy, double max_value) {
@@ -81,14 +94,45 @@ std::string FormatValue(double value) {
   return text;
 }
 
-void DrawCells(const CellGrid& grid, const std::vector<double>& occupancy, double top,
-               const MapTransform& map) {
-  for (int cell = 0; cell < grid.cell_count(); ++cell) {
-    if (occupancy[cell] <= 0.0) continue;
-    const Box box = grid.CellBox(cell);
-    const Pixel a = map.ToPixel({box.min.x, box.max.y}), b = map.ToPixel({box.max.x, box.min.y});
-    internal::FillRect({a.x, a.y, b.x, b.y}, Viridis(occupancy[cell] / top), 0.88);
+// Diagonal lines (x - y constant, `spacing` px apart) across `rect`.
+void Hatch(const PixelRect& rect, double spacing, Rgb colour) {
+  for (double c = rect.left - rect.bottom; c < rect.right - rect.top; c += spacing) {
+    const double low = std::max(rect.top, rect.left - c);
+    const double high = std::min(rect.bottom, rect.right - c);
+    if (low < high) internal::StrokePath({{low + c, low}, {high + c, high}}, false, 1.2, colour);
   }
+}
+
+// The "never visited" look of a free cell.
+void DrawNever(const PixelRect& rect, double spacing) {
+  internal::FillRect(rect, kNever, 0.92);
+  Hatch(rect, spacing, kHatch);
+}
+
+PixelRect CellRect(const CellGrid& grid, int cell, const MapTransform& map) {
+  const Box box = grid.CellBox(cell);
+  const Pixel a = map.ToPixel({box.min.x, box.max.y}), b = map.ToPixel({box.max.x, box.min.y});
+  return {a.x, a.y, b.x, b.y};
+}
+
+void DrawCells(const CellGrid& grid, const std::vector<double>& occupancy, double top,
+               const HeatmapOptions& options, const MapTransform& map, double hatch) {
+  for (int cell = 0; cell < grid.cell_count(); ++cell) {
+    if (IsTerrain(options, cell)) continue;
+    const PixelRect rect = CellRect(grid, cell, map);
+    if (occupancy[cell] <= 0.0) {
+      DrawNever(rect, hatch);
+    } else {
+      internal::FillRect(rect, Viridis(occupancy[cell] / top), 0.88);
+    }
+  }
+}
+
+// The swatch of "never visited" under the bar (the text comes later).
+PixelRect NeverSwatch(const HeatmapLayout& layout) {
+  const PixelRect& bar = layout.bar;
+  const double top = bar.bottom + 1.4 * layout.font;
+  return {bar.left, top, bar.right, top + layout.font * 1.1};
 }
 
 void DrawRobotMarks(const SceneSpec& scene, int robot, const MapTransform& map) {
@@ -148,14 +192,27 @@ void BarText(cv::Mat& image, const HeatmapLayout& layout, double top, const std:
   rotated(cv::Rect(0, 0, inside.width, inside.height)).copyTo(image(inside));
 }
 
+// "never visited" beside its swatch, and what a blank cell means.
+void LegendText(cv::Mat& image, const HeatmapLayout& layout, const TextPainter& text) {
+  const PixelRect swatch = NeverSwatch(layout);
+  const int font = layout.font * 9 / 10;
+  const int x = static_cast<int>(swatch.right + 8);
+  text.Draw(image, "never visited", {x, static_cast<int>(swatch.bottom - 0.15 * font)}, font, kInk);
+  text.Draw(image, "blank: below " + FormatValue(kBlankBelow),
+            {static_cast<int>(swatch.left), static_cast<int>(swatch.bottom + 1.5 * font)}, font,
+            kInk);
+}
+
 void CellText(cv::Mat& image, const CellGrid& grid, const std::vector<double>& occupancy,
-              double top, const MapTransform& map, const TextPainter& text) {
+              double top, const HeatmapOptions& options, const MapTransform& map,
+              const TextPainter& text) {
   const double cell_px = std::min(grid.cell_width(), grid.cell_height()) * map.scale();
   const int font = static_cast<int>(cell_px * 0.2);
   if (font < 10 || grid.cell_count() > 400) return;
   for (int cell = 0; cell < grid.cell_count(); ++cell) {
-    if (occupancy[cell] <= 0.0) continue;
-    const std::string value = FormatValue(occupancy[cell]);
+    if (IsTerrain(options, cell)) continue;
+    const std::string value = CellValueText(occupancy[cell]);
+    if (value.empty()) continue;
     const Pixel centre = map.ToPixel(grid.Centre(cell));
     const cv::Size size = text.Measure(value, font);
     // Dark text on the bright end of the map, light on the dark end.
@@ -168,6 +225,14 @@ void CellText(cv::Mat& image, const CellGrid& grid, const std::vector<double>& o
 }
 
 }  // namespace
+
+std::string CellValueText(double value) {
+  if (!(value >= kBlankBelow)) return "";
+  char text[32];
+  const char* format = value < 10.0 ? "%.2f" : value < 100.0 ? "%.1f" : "%.0f";
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
 
 std::vector<double> RoundTicks(double top, int count) {
   if (!(top > 0.0) || !std::isfinite(top) || count < 1) return {0.0};
@@ -201,11 +266,13 @@ cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>
   context.Begin(Sampling::kMultisampled);
   internal::BeginCanvas(options.width, options.height, &kPaper);
   internal::DrawTerrain(scene.physics.bounds, scene.physics.terrain, map);
-  DrawCells(grid, occupancy, top, map);
+  const double hatch = std::max(6.0, layout.font * 0.6);
+  DrawCells(grid, occupancy, top, options, map, hatch);
   internal::DrawGridLines(grid, map);
   DrawRobotMarks(scene, options.robot, map);
   DrawBar(layout.bar);
   DrawBarTicks(layout.bar, top);
+  DrawNever(NeverSwatch(layout), hatch);
   cv::Mat image;
   context.ReadBgr(image);
   // The words: title, bar values and label, cell values.
@@ -214,7 +281,8 @@ cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>
   bold.Draw(image, options.title, {left, layout.font * 17 / 10},
             bold.FitHeight(options.title, layout.font * 6 / 5, options.width - 2 * left), kInk);
   BarText(image, layout, top, options.bar_label, regular);
-  if (options.cell_values) CellText(image, grid, occupancy, top, map, regular);
+  LegendText(image, layout, regular);
+  if (options.cell_values) CellText(image, grid, occupancy, top, options, map, regular);
   return image;
 }
 

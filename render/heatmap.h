@@ -1,8 +1,12 @@
 // Occupancy heatmaps (the paper's appendix D figures): one agent's occupancy
 // measure x(s) over the cells of the grid abstraction, drawn over the
-// terrain in viridis with a labelled colour bar. Cells never visited (value
-// 0) are left clear so the terrain shows. And the same measure estimated
-// from recorded physics episodes: where a robot actually was.
+// terrain in viridis with a labelled colour bar. And the same measure
+// estimated from recorded physics episodes: where a robot actually was.
+// One convention for both: a free cell never visited (value 0) is grey and
+// hatched, "never visited" in the legend under the colour bar; terrain cells
+// (mountain, water) show their terrain whatever their value; a cell's value
+// is printed as NumberText gives it, blank below kBlankBelow (the legend
+// says so).
 #pragma once
 
 #include <filesystem>
@@ -24,13 +28,24 @@ struct HeatmapOptions {
   double max_value = 0.0;   // top of the colour scale (>= 0); 0: the largest value
   int robot = -1;           // robot whose start and goal are outlined; -1: none
   bool cell_values = true;  // print visited cells' values when the cells are large enough
+  // Per cell (numbered as CellGrid), whether it is terrain (mountain or
+  // water): drawn as terrain, not coloured. Empty: no cell is.
+  std::vector<bool> terrain_cells{};
 };
+
+// Cell values below this are not printed (the colour still shows them).
+inline constexpr double kBlankBelow = 0.005;
+
+// A cell's value as printed: two decimals below 10, one below 100, none
+// above ("0.44", "1.05", "12.3", "140"); empty below kBlankBelow.
+std::string CellValueText(double value);
 
 // The heatmap of `occupancy` (one value per cell of scene.grid, numbered as
 // CellGrid: row 0 at the top), 8-bit BGR, options.width x options.height.
 // Throws std::invalid_argument when scene.grid is not set, the value count
 // differs from its cell count, a value is negative or not finite, the
-// options are out of range, or options.robot is not a robot of the scene.
+// options are out of range, options.robot is not a robot of the scene, or
+// options.terrain_cells is neither empty nor one flag per cell.
 cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>& occupancy,
                                const HeatmapOptions& options = {});
 

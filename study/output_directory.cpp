@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -610,6 +611,13 @@ void InstallInterruptCleanup() {
     std::fprintf(stderr, "hush: interrupted by SIG%s\n", sigabbrev_np(signal_number));
     std::_Exit(128 + signal_number);
   }).detach();
+}
+
+std::string FileName(std::string text) {
+  for (char& c : text) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return text;
 }
 
 }  // namespace hush

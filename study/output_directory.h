@@ -137,4 +137,7 @@ void WriteFileChecked(const std::filesystem::path& path, std::string_view text);
 // thread exists, so that every thread inherits the blocked mask.
 void InstallInterruptCleanup();
 
+// `text` as a file name: every character but letters and digits made '_'.
+std::string FileName(std::string text);
+
 }  // namespace hush

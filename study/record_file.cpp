@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "study/output_directory.h"
+
 namespace hush {
 namespace {
 
@@ -89,6 +91,7 @@ nlohmann::json SavedEpisodeJson(const SavedEpisode& episode) {
   return {{"policy", episode.policy},
           {"communication", episode.communication},
           {"outcome", episode.outcome},
+          {"video", episode.video},
           {"record",
            {{"robot_count", r.robot_count},
             {"step_duration", r.step_duration},
@@ -100,6 +103,10 @@ nlohmann::json SavedEpisodeJson(const SavedEpisode& episode) {
             {"events", events}}}};
 }
 
+std::string VideoStem(const std::string& policy, const std::string& link) {
+  return "video_" + FileName(policy + "_" + link);
+}
+
 SavedEpisode ReadSavedEpisode(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path.string() + ": cannot be read");
@@ -107,7 +114,9 @@ SavedEpisode ReadSavedEpisode(const std::filesystem::path& path) {
     const Json j = Json::parse(in);
     SavedEpisode episode{j.at("policy").get<std::string>(),
                          j.at("communication").get<std::string>(),
-                         j.at("outcome").get<std::string>(), RecordOf(j.at("record"))};
+                         j.at("outcome").get<std::string>(), RecordOf(j.at("record")), ""};
+    episode.video = j.contains("video") ? j.at("video").get<std::string>()
+                                        : VideoStem(episode.policy, episode.communication);
     CheckRecordSizes(episode.record);
     return episode;
   } catch (const Json::exception& e) {

@@ -17,7 +17,14 @@ struct SavedEpisode {
   std::string communication;  // as the run named it
   std::string outcome;        // ToString(ClosedLoopOutcome)
   EpisodeRecord record;
+  // The stem of the episode's video ("video_pi_MD_none"), which `hush
+  // render` names its video by too; records without one get
+  // VideoStem(policy, communication).
+  std::string video;
 };
+
+// "video_<policy>_<link>", each as a file name (FileName: letters and digits).
+std::string VideoStem(const std::string& policy, const std::string& link);
 
 nlohmann::json SavedEpisodeJson(const SavedEpisode& episode);
 

@@ -137,11 +137,11 @@ void RecordEpisodes(const WorldSpec& world, const GridAbstraction& problem,
     const ClosedLoop closed = MakeClosedLoop(problem, *policy.policy);
     for (const RunLink& link : physics.links) {
       if (!link.recorded) continue;
-      SavedEpisode saved{policy.name, link.name, "", {}};
+      SavedEpisode saved{policy.name, link.name, "", {}, VideoStem(policy.name, link.file)};
       const ClosedLoopEpisode e = closed.RunEpisode(link.model, loop, 0, &saved.record);
       saved.outcome = ToString(e.outcome);
+      physics.stems.push_back(saved.video);
       physics.episodes.push_back(std::move(saved));
-      physics.stems.push_back("video_" + FileName(policy.name + "_" + link.file));
     }
     loop.frame_every = 1'000'000;
     for (int e = 0; e < kHeatmapEpisodes; ++e) {
@@ -195,12 +195,11 @@ void RenderRun(const RenderOptions& options) {
                                     std::to_string(k) + " has " +
                                     std::to_string(e.record.frame_count) + " frames");
       }
-      const std::string still =
-          "still_" + std::to_string(k) + "_" + std::to_string(*options.frame) + ".png";
+      const std::string still = e.video + "_frame" + std::to_string(*options.frame) + ".png";
       WriteFramePng(output.path() / still, renderer, e.record, *options.frame, caption);
       continue;
     }
-    const std::string name = "video_" + std::to_string(k) + ".mp4";
+    const std::string name = e.video + ".mp4";
     const VideoResult result =
         WriteEpisodeVideo(output.path() / name, renderer, {{&e.record, caption}},
                           {options.video.fps, options.video.speed, 1.0});

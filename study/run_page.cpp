@@ -28,11 +28,22 @@ std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& 
   return cells;
 }
 
-std::string FileName(std::string text) {
-  for (char& c : text) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+HeatmapOptions RobotHeatmap(const GridAbstraction& problem, int agent, const std::string& policy,
+                            const std::string& what) {
+  HeatmapOptions options;
+  options.robot = agent;
+  options.title = policy + ", " + problem.physics.physics.robots[agent].name + ": " + what;
+  options.terrain_cells.reserve(problem.map.terrain.size());
+  for (const Terrain terrain : problem.map.terrain) {
+    options.terrain_cells.push_back(terrain != Terrain::kFree);
   }
-  return text;
+  return options;
+}
+
+std::string HeatmapFileName(const GridAbstraction& problem, int agent, const std::string& policy,
+                            const std::string& side) {
+  const std::string& robot = problem.physics.physics.robots[agent].name;
+  return "heatmap_" + FileName(policy + "_" + robot) + "_" + side + ".png";
 }
 
 namespace {
@@ -41,17 +52,14 @@ void WriteHeatmaps(const OutputDirectory& output, const GridAbstraction& problem
                    const SceneSpec& scene, RunPhysics& physics) {
   for (const RunPolicy& policy : physics.policies) {
     for (int i = 0; i < problem.game.num_agents(); ++i) {
-      const std::string robot = problem.physics.physics.robots[i].name;
-      HeatmapOptions options;
-      options.robot = i;
-      options.title = policy.name + ", " + robot + ": occupancy x(s) on the grid";
-      std::string name = "heatmap_" + FileName(policy.name + "_" + robot) + "_grid.png";
+      HeatmapOptions options = RobotHeatmap(problem, i, policy.name, "occupancy x(s) on the grid");
+      std::string name = HeatmapFileName(problem, i, policy.name, "grid");
       WriteOccupancyHeatmap(output.path() / name, scene, CellOccupancy(problem, *policy.policy, i),
                             options);
       physics.heatmaps.push_back({options.title, name});
-      options.title = policy.name + ", " + robot + ": epochs per cell in the physics, no link";
+      options = RobotHeatmap(problem, i, policy.name, "epochs per cell in the physics, no link");
       options.bar_label = "decision epochs begun there, per episode";
-      name = "heatmap_" + FileName(policy.name + "_" + robot) + "_physics.png";
+      name = HeatmapFileName(problem, i, policy.name, "physics");
       WriteOccupancyHeatmap(output.path() / name, scene,
                             VisitedOccupancy(problem.cells, policy.visits, i), options);
       physics.heatmaps.push_back({options.title, name});

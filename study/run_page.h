@@ -11,6 +11,7 @@
 #include "abstraction/grid_abstraction.h"
 #include "abstraction/link_model.h"
 #include "planning/policy.h"
+#include "render/heatmap.h"
 #include "study/output_directory.h"
 #include "study/record_file.h"
 #include "study/report.h"
@@ -67,8 +68,16 @@ struct RunPhysics {
 // expected visits (and the end), numbered as problem.cells.
 std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy, int agent);
 
-// `text` as a file name: every character but letters and digits made '_'.
-std::string FileName(std::string text);
+// Robot `agent`'s heatmap on `problem`: titled "<policy>, <robot>: <what>",
+// its start and goal outlined, the abstraction's mountain and water cells
+// drawn as terrain.
+HeatmapOptions RobotHeatmap(const GridAbstraction& problem, int agent, const std::string& policy,
+                            const std::string& what);
+
+// The file name of that heatmap: heatmap_<policy>_<robot>_<side>.png, side
+// grid or physics.
+std::string HeatmapFileName(const GridAbstraction& problem, int agent, const std::string& policy,
+                            const std::string& side);
 
 // heatmaps/, plots/, videos/, records/ and world.yaml; fills the file lists.
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,

@@ -86,13 +86,11 @@ void WriteMedia(const OutputDirectory& output, const WorldSpec& world, const Wor
   const GridAbstraction& problem = *s.planning;
   const SceneSpec scene = MakeScene(problem.physics);
   std::lock_guard lock(RenderMutex());
+  const std::string policy = PolicyName(s.policy);
   for (int i = 0; i < problem.game.num_agents(); ++i) {
-    HeatmapOptions options;
-    options.robot = i;
-    options.title = PolicyName(s.policy) + ", " + problem.physics.physics.robots[i].name +
-                    ": occupancy x(s) on the grid";
-    WriteOccupancyHeatmap(output.path() / ("heatmap_robot" + std::to_string(i + 1) + ".png"), scene,
-                          CellOccupancy(problem, s.joint_policy, i), options);
+    WriteOccupancyHeatmap(output.path() / HeatmapFileName(problem, i, policy, "grid"), scene,
+                          CellOccupancy(problem, s.joint_policy, i),
+                          RobotHeatmap(problem, i, policy, "occupancy x(s) on the grid"));
   }
   const ClosedLoop loop = MakeClosedLoop(problem, s.joint_policy);
   ClosedLoopOptions options = ClosedLoopOptionsFromWorld(world, problem);

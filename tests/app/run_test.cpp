@@ -230,15 +230,17 @@ TEST_F(RunCommand, RenderDrawsTheSavedRecordsAgain) {
                  dir_->path() / "render.log"),
             0)
       << Text(dir_->path() / "render.log");
-  EXPECT_TRUE(fs::is_regular_file(again / "video_1.mp4"));
-  EXPECT_FALSE(fs::exists(again / "video_0.mp4"));
+  // Named as the run named them: record 1 is pi_base without communication.
+  EXPECT_TRUE(fs::is_regular_file(again / "video_pi_base_none.mp4"));
+  EXPECT_TRUE(fs::is_regular_file(run_ / "video_pi_base_none.mp4"));
+  EXPECT_FALSE(fs::exists(again / "video_pi_base_full.mp4"));
   const fs::path still = dir_->path() / "still";
   ASSERT_EQ(Hush("render " + run_.string() + " --out " + still.string() +
                      " --episode 0 --frame 3 --video-width 320 --video-height 180",
                  dir_->path() / "still.log"),
             0)
       << Text(dir_->path() / "still.log");
-  EXPECT_TRUE(fs::is_regular_file(still / "still_0_3.png"));
+  EXPECT_TRUE(fs::is_regular_file(still / "video_pi_base_full_frame3.png"));
   // A directory that is not a run, and an episode it does not have.
   EXPECT_EQ(Hush("render " + dir_->path().string() + " --out " + (dir_->path() / "x").string(),
                  dir_->path() / "bad.log"),

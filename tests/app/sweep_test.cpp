@@ -246,8 +246,9 @@ TEST_F(SweepCommand, FullOutputsAddHeatmapsAndAVideo) {
   int jobs = 0;
   for (const auto& entry : fs::directory_iterator(Out("f") / "jobs")) {
     ++jobs;
-    for (const char* file :
-         {"heatmap_robot1.png", "heatmap_robot2.png", "video.mp4", "video.png"}) {
+    // Named as `hush run` names them: policy and robot names.
+    for (const char* file : {"heatmap_pi_MD_robot1_grid.png", "heatmap_pi_MD_robot2_grid.png",
+                             "video.mp4", "video.png"}) {
       EXPECT_GT(fs::file_size(entry.path() / file), 1000u) << file;
     }
   }

@@ -66,6 +66,86 @@ TEST(OccupancyHeatmap, HasAColourBarFromDarkToBright) {
   EXPECT_GE(best, 640 / 2);
 }
 
+// Cells 0 (water) and 15 (mountain) of the known scene are terrain.
+std::vector<bool> KnownTerrainCells() {
+  std::vector<bool> terrain(16, false);
+  terrain[0] = terrain[15] = true;
+  return terrain;
+}
+
+// Pixels along the middle row of `cell`'s inner half.
+std::vector<cv::Vec3b> CellRow(const cv::Mat& image, const SceneSpec& scene,
+                               const HeatmapOptions& options, int cell) {
+  const Box box = scene.grid->CellBox(cell);
+  const double y = 0.5 * (box.min.y + box.max.y);
+  const double quarter = 0.25 * (box.max.x - box.min.x);
+  const double x0 = box.min.x + quarter, x1 = box.max.x - quarter;
+  const cv::Point2d a = HeatmapPixelOf(scene, options, {x0, y});
+  const cv::Point2d b = HeatmapPixelOf(scene, options, {x1, y});
+  std::vector<cv::Vec3b> row;
+  for (int x = static_cast<int>(a.x); x <= static_cast<int>(b.x); ++x) {
+    row.push_back(image.at<cv::Vec3b>(static_cast<int>(a.y), x));
+  }
+  return row;
+}
+
+TEST(OccupancyHeatmap, NeverVisitedFreeCellsAreGreyAndHatchedNotAColourOfTheScale) {
+  const SceneSpec scene = KnownScene();
+  std::vector<double> occupancy(16, 0.0);
+  occupancy[5] = 2.0;
+  HeatmapOptions options{.width = 640, .height = 480, .cell_values = false};
+  options.terrain_cells = KnownTerrainCells();
+  const cv::Mat image = RenderOccupancyHeatmap(scene, occupancy, options);
+  double darkest = 255.0, brightest = 0.0;
+  for (const cv::Vec3b& bgr : CellRow(image, scene, options, 6)) {  // free, never visited
+    EXPECT_LE(std::max({bgr[0], bgr[1], bgr[2]}) - std::min({bgr[0], bgr[1], bgr[2]}), 12)
+        << "a never-visited cell is grey, not coloured: " << bgr;
+    darkest = std::min(darkest, Luminance(bgr));
+    brightest = std::max(brightest, Luminance(bgr));
+  }
+  EXPECT_GT(brightest - darkest, 25.0) << "hatched: lighter and darker lines";
+  // The legend under the colour bar shows the same swatch: grey pixels right of the map.
+  int grey = 0;
+  for (int y = 480 * 3 / 4; y < 480; ++y) {
+    for (int x = 640 * 3 / 4; x < 640; ++x) {
+      const cv::Vec3b bgr = image.at<cv::Vec3b>(y, x);
+      grey += bgr[0] == bgr[1] && bgr[1] == bgr[2] && bgr[0] > 140 && bgr[0] < 215;
+    }
+  }
+  EXPECT_GT(grey, 40) << "no 'never visited' swatch in the legend";
+}
+
+TEST(OccupancyHeatmap, TerrainCellsShowTheirTerrainWhateverTheirValue) {
+  const SceneSpec scene = KnownScene();
+  std::vector<double> visited(16, 0.0), empty(16, 0.0);
+  visited[0] = visited[15] = 3.0;
+  visited[5] = 1.0;
+  empty[5] = 1.0;
+  HeatmapOptions options{.width = 640, .height = 480, .max_value = 3.0, .cell_values = false};
+  options.terrain_cells = KnownTerrainCells();
+  const cv::Mat with_visits = RenderOccupancyHeatmap(scene, visited, options);
+  const cv::Mat without = RenderOccupancyHeatmap(scene, empty, options);
+  for (const int cell : {0, 15}) {
+    EXPECT_EQ(CellRow(with_visits, scene, options, cell), CellRow(without, scene, options, cell))
+        << "cell " << cell;
+  }
+  // Without the flags the same values colour those cells.
+  options.terrain_cells.clear();
+  const cv::Mat coloured = RenderOccupancyHeatmap(scene, visited, options);
+  EXPECT_NE(CellRow(coloured, scene, options, 0), CellRow(without, scene, options, 0));
+}
+
+TEST(CellValueText, OneShortFormatBlankBelowTheThreshold) {
+  EXPECT_EQ(CellValueText(0.44), "0.44");
+  EXPECT_EQ(CellValueText(1.05), "1.05");
+  EXPECT_EQ(CellValueText(0.0486), "0.05");
+  EXPECT_EQ(CellValueText(12.34), "12.3");
+  EXPECT_EQ(CellValueText(140.2), "140");
+  for (const double tiny : {0.0, 1.86e-10, 5.59e-05, 0.000486, kBlankBelow * 0.99}) {
+    EXPECT_EQ(CellValueText(tiny), "") << tiny;
+  }
+}
+
 TEST(OccupancyHeatmap, RefusesBadInput) {
   const SceneSpec scene = KnownScene();
   EXPECT_THROW(RenderOccupancyHeatmap(scene, std::vector<double>(15, 0.0)), std::invalid_argument);
@@ -75,6 +155,10 @@ TEST(OccupancyHeatmap, RefusesBadInput) {
   std::vector<double> nan(16, 0.0);
   nan[3] = std::nan("");
   EXPECT_THROW(RenderOccupancyHeatmap(scene, nan), std::invalid_argument);
+  HeatmapOptions flags;
+  flags.terrain_cells.assign(15, false);
+  EXPECT_THROW(RenderOccupancyHeatmap(scene, std::vector<double>(16, 0.0), flags),
+               std::invalid_argument);
   SceneSpec gridless = scene;
   gridless.grid.reset();
   EXPECT_THROW(RenderOccupancyHeatmap(gridless, std::vector<double>(16, 0.0)),
