@@ -22,8 +22,10 @@ void WilsonInterval(long long successes, long long trials, double& low, double& 
   const double denominator = 1.0 + z * z / n;
   const double centre = (p + z * z / (2.0 * n)) / denominator;
   const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denominator;
-  low = std::max(0.0, centre - half);
-  high = std::min(1.0, centre + half);
+  // At the ends the bound is exactly 0 or 1 (centre - half cancels to a
+  // rounding residue such as 8.67e-19).
+  low = successes <= 0 ? 0.0 : std::max(0.0, centre - half);
+  high = successes >= trials ? 1.0 : std::min(1.0, centre + half);
 }
 
 namespace {

@@ -99,6 +99,31 @@ Range AxisRange(const std::vector<PlotSeries>& all, bool x_axis, std::optional<d
   return {given_min.value_or(low - room), given_max.value_or(high + room)};
 }
 
+// A probability axis: the data's range within [0, 1], at least
+// kMinProbabilitySpan wide, with 4% room; given ends as given.
+Range ProbabilityRange(const std::vector<PlotSeries>& all, std::optional<double> given_min,
+                       std::optional<double> given_max) {
+  double low = INFINITY, high = -INFINITY;
+  for (const PlotSeries& series : all) {
+    for (const auto* values : {&series.y, &series.low, &series.high}) {
+      for (const double v : *values) {
+        low = std::min(low, v);
+        high = std::max(high, v);
+      }
+    }
+  }
+  low = std::clamp(low, 0.0, 1.0);
+  high = std::clamp(high, 0.0, 1.0);
+  if (high - low < kMinProbabilitySpan) {
+    const double centre =
+        std::clamp(0.5 * (low + high), 0.5 * kMinProbabilitySpan, 1.0 - 0.5 * kMinProbabilitySpan);
+    low = centre - 0.5 * kMinProbabilitySpan;
+    high = centre + 0.5 * kMinProbabilitySpan;
+  }
+  const double room = 0.04 * (high - low);
+  return {given_min.value_or(low - room), given_max.value_or(high + room)};
+}
+
 int SeriesColour(const PlotSeries& series, std::size_t position) {
   return series.colour >= 0 ? series.colour : static_cast<int>(position % kPalette.size());
 }
@@ -148,10 +173,15 @@ void DrawBand(const PlotSeries& series, int colour) {
   plfill(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
 }
 
-void DrawSeries(const PlotSeries& series, int colour) {
+// Line `position` of `count`: the first widest, the last 2 px.
+double LineWidth(std::size_t position, std::size_t count) {
+  return count < 2 ? 2.4 : 2.0 + 3.0 * static_cast<double>(count - 1 - position) / (count - 1);
+}
+
+void DrawSeries(const PlotSeries& series, int colour, double width) {
   plcol0(kSeriesColour + colour);
   pllsty(LineStyleCode(series.style));
-  plwidth(2.4);
+  plwidth(width);
   plline(static_cast<PLINT>(series.x.size()), series.x.data(), series.y.data());
   pllsty(1);
   if (series.markers) {
@@ -219,12 +249,15 @@ void DrawLegend(const PlotPanel& panel) {
            symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
 
-void DrawPanel(const PlotPanel& panel) {
+// `rows` of panels stacked: room below each for its x label clear of the
+// next panel's title.
+void DrawPanel(const PlotPanel& panel, int rows) {
   const Range x = AxisRange(panel.series, true, panel.x_min, panel.x_max);
-  const Range y = AxisRange(panel.series, false, panel.y_min, panel.y_max);
+  const auto [y_min, y_max] = PanelYRange(panel);
   pladv(0);
-  plvpor(0.1, panel.legend == LegendPlace::kRight ? 0.6 : 0.96, 0.15, 0.89);
-  plwind(x.min, x.max, y.min, y.max);
+  plvpor(0.1, panel.legend == LegendPlace::kRight ? 0.6 : 0.96, rows > 1 ? 0.2 : 0.15,
+         rows > 1 ? 0.85 : 0.89);
+  plwind(x.min, x.max, y_min, y_max);
   // Grid first, so the data lies over it; then bands, lines, frame, labels.
   plcol0(kGridColour);
   plwidth(1.0);
@@ -232,13 +265,17 @@ void DrawPanel(const PlotPanel& panel) {
   for (std::size_t k = 0; k < panel.series.size(); ++k) {
     if (HasBand(panel.series[k])) DrawBand(panel.series[k], SeriesColour(panel.series[k], k));
   }
-  for (std::size_t k = 0; k < panel.series.size(); ++k) {
-    DrawSeries(panel.series[k], SeriesColour(panel.series[k], k));
+  const std::size_t count = panel.series.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    DrawSeries(panel.series[k], SeriesColour(panel.series[k], k), LineWidth(k, count));
   }
   plcol0(kInk);
   plwidth(1.2);
+  plsxax(8, 0);  // plain decimals up to 8 digits: no "(x10^-1)" beside the axis
+  plsyax(8, 0);
   plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-  pllab(panel.x_label.c_str(), panel.y_label.c_str(), panel.title.c_str());
+  pllab(panel.x_label.c_str(), panel.y_label.c_str(), "");
+  plmtex("t", 1.2, 0.0, 0.0, panel.title.c_str());  // from the axes' left edge
   DrawLegend(panel);
 }
 
@@ -272,6 +309,23 @@ std::string FormatNumber(double value) {
 }
 
 }  // namespace
+
+void AddPoint(PlotSeries& series, double x, double y) {
+  series.x.push_back(x);
+  series.y.push_back(y);
+}
+
+void AddPoint(PlotSeries& series, double x, double y, double low, double high) {
+  AddPoint(series, x, y);
+  series.low.push_back(low);
+  series.high.push_back(high);
+}
+
+std::pair<double, double> PanelYRange(const PlotPanel& panel) {
+  const Range y = panel.probability ? ProbabilityRange(panel.series, panel.y_min, panel.y_max)
+                                    : AxisRange(panel.series, false, panel.y_min, panel.y_max);
+  return {y.min, y.max};
+}
 
 void CheckPlotFigure(const PlotFigure& figure) {
   if (figure.panels.empty()) throw std::invalid_argument("plot figure without panels");
@@ -315,7 +369,7 @@ void WritePlotPng(const std::filesystem::path& path, const PlotFigure& figure) {
   plinit();
   // PLplot shrinks the text with the subpages; a little less here.
   plschr(0.0, rows > 1 || columns > 1 ? 1.35 : 1.1);
-  for (const PlotPanel& panel : figure.panels) DrawPanel(panel);
+  for (const PlotPanel& panel : figure.panels) DrawPanel(panel, rows);
   plend1();
   if (!std::filesystem::exists(partial)) {
     throw std::runtime_error("PLplot did not write " + path.string());

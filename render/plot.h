@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hush {
@@ -29,6 +30,10 @@ struct PlotSeries {
   bool markers = true;  // a dot at every point
 };
 
+// Appends the point (x, y) to `series`, and (low, high) to its band.
+void AddPoint(PlotSeries& series, double x, double y);
+void AddPoint(PlotSeries& series, double x, double y, double low, double high);
+
 // kRight: beside the axes, which then end at 60% of the panel's width.
 enum class LegendPlace { kTopRight, kTopLeft, kBottomRight, kBottomLeft, kRight, kNone };
 
@@ -39,16 +44,32 @@ struct PlotPanel {
   std::vector<PlotSeries> series{};
   std::optional<double> x_min{}, x_max{};  // axis range; unset: the data's, with 4% room
   std::optional<double> y_min{}, y_max{};
+  // y is a probability: unset ends are the data's (bands included) kept
+  // within [0, 1], at least kMinProbabilitySpan apart, with 4% room, so
+  // differences of a few percent show.
+  bool probability = false;
   LegendPlace legend = LegendPlace::kTopRight;
   std::string band_label = "shaded: 95% interval";  // legend entry when a series has a band
 };
 
+inline constexpr double kMinProbabilitySpan = 0.02;
+
+// Every panel's series are drawn in order, each line narrower than the one
+// before, so series that coincide show as stripes of their colours. Axis
+// labels print plain decimals (0.960, not 9.60 with x10^-1), titles start
+// at the left edge of the axes, and stacked panels keep their x labels
+// clear of the titles below.
 struct PlotFigure {
   std::vector<PlotPanel> panels{};  // laid out in `columns` columns, row by row
   int columns = 1;
   int width = 1000;  // px, 200..8192
   int height = 640;  // px, 150..8192
 };
+
+// The y range `panel` is drawn with (its ends, min then max): given ends,
+// else the data's (bands included) with 4% room; for a probability panel
+// kept within [0, 1] and at least kMinProbabilitySpan wide, before the room.
+std::pair<double, double> PanelYRange(const PlotPanel& panel);
 
 // Throws std::invalid_argument naming the panel and series when the figure
 // is malformed: no panels, a panel without series, sizes that differ,

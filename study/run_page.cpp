@@ -75,13 +75,6 @@ PlotSeries Series(std::string label, int colour, LineStyle style) {
   return s;
 }
 
-void AddPoint(PlotSeries& s, double x, double rate, double low, double high) {
-  s.x.push_back(x);
-  s.y.push_back(rate);
-  s.low.push_back(low);
-  s.high.push_back(high);
-}
-
 // The links on the plot (those with a q) in increasing q, for lines that join
 // the points in order (the links run full, none, then the q list).
 std::vector<size_t> ByQ(const std::vector<RunLink>& links) {
@@ -101,7 +94,8 @@ PlotFigure SuccessVersusQ(const RunPhysics& physics) {
   panel.title = "Success versus q (link down with probability q per step)";
   panel.x_label = "q";
   panel.y_label = "success rate";
-  panel.legend = LegendPlace::kBottomLeft;
+  panel.legend = LegendPlace::kRight;  // off the data
+  panel.probability = true;
   for (size_t p = 0; p < physics.policies.size(); ++p) {
     const RunPolicy& policy = physics.policies[p];
     PlotSeries grid = Series(policy.name + " grid", 2 * static_cast<int>(p), LineStyle::kSolid);
@@ -117,8 +111,7 @@ PlotFigure SuccessVersusQ(const RunPhysics& physics) {
     panel.series.push_back(std::move(grid));
     panel.series.push_back(std::move(box));
   }
-  panel.y_max = 1.0;
-  return PlotFigure{{panel}, 1, 1000, 640};
+  return PlotFigure{{panel}, 1, 1400, 640};  // the axes keep their width beside the legend
 }
 
 // C-bar and v_full of pi_MD over the CCP iterations.
@@ -129,6 +122,8 @@ PlotFigure CcpTrace(const SynthesisReport& report) {
   bound.x_label = reach.x_label = "CCP iteration";
   bound.y_label = "C-bar (nats)";
   reach.y_label = "v_full";
+  reach.probability = true;
+  bound.legend = reach.legend = LegendPlace::kNone;  // one series each: the title names it
   PlotSeries c = Series("C-bar", 0, LineStyle::kSolid), v = Series("v_full", 1, LineStyle::kSolid);
   c.markers = v.markers = false;
   for (const CcpIterate& it : report.min_dependency.result.trace) {
@@ -414,22 +409,23 @@ Json PhysicsJson(const RunPhysics& physics) {
       const ClosedLoopStatistics& s = physics.policies[p].physics[l];
       const SuccessEstimate& g = physics.policies[p].grid[l];
       const RunLink& link = physics.links[l];
-      points.push_back({{"link", link.name},
-                        {"q", link.q ? Json(*link.q) : Json(nullptr)},
-                        {"comm", LinkSpelling(link.model)},
-                        {"world_link", link.world_own},
-                        {"success",
-                         {{"physics", {{"rate", s.rate}, {"ci95", {s.ci_low, s.ci_high}}}},
-                          {"grid", {{"rate", g.rate}, {"ci95", {g.ci_low, g.ci_high}}}}}},
-                        {"episodes", s.episodes},
-                        {"contact", s.contact},
-                        {"separation", s.separation},
-                        {"water", s.water},
-                        {"stuck", s.stuck},
-                        {"timeout", s.timeout},
-                        {"swap_contacts", s.swap_contacts},
-                        {"closest_gap_median_m", s.closest_gap.median},
-                        {"mean_time_to_goal_s", s.mean_time_to_goal}});
+      points.push_back(
+          {{"link", link.name},
+           {"q", link.q ? Json(*link.q) : Json(nullptr)},
+           {"comm", LinkSpelling(link.model)},
+           {"world_link", link.world_own},
+           {"success",
+            {{"physics", {{"rate", s.rate}, {"ci95", {s.ci_low, s.ci_high}}}},
+             {"grid", {{"rate", g.rate}, {"ci95", {g.ci_low, g.ci_high}}}}}},
+           {"episodes", s.episodes},
+           {"contact", s.contact},
+           {"separation", s.separation},
+           {"water", s.water},
+           {"stuck", s.stuck},
+           {"timeout", s.timeout},
+           {"swap_contacts", s.swap_contacts},
+           {"closest_gap_median_m", s.closest_gap.median},
+           {"mean_time_to_goal_s", s.successes > 0 ? Json(s.mean_time_to_goal) : Json(nullptr)}});
     }
     json.push_back({{"policy", physics.policies[p].name}, {"points", points}});
   }

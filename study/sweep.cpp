@@ -320,39 +320,6 @@ PlotSeries SeriesOf(const std::string& label, const std::map<double, Pooled>& po
   return s;
 }
 
-// Where the legend goes: the corner of the panel (y from 0 to 1) that no
-// series passes through, sampled along its lines; when every corner is
-// crossed, beside the axes.
-void PlaceLegend(PlotPanel& panel) {
-  double x_min = 1e300, x_max = -1e300;
-  for (const PlotSeries& s : panel.series) {
-    for (double x : s.x) x_min = std::min(x_min, x), x_max = std::max(x_max, x);
-  }
-  const double width = std::max(x_max - x_min, 1e-12);
-  const std::array<LegendPlace, 4> corners = {LegendPlace::kBottomRight, LegendPlace::kBottomLeft,
-                                              LegendPlace::kTopRight, LegendPlace::kTopLeft};
-  std::array<int, 4> crowd{};
-  // The legend's box, in axis fractions: half the width, ~7% of the height per entry.
-  const double high = std::min(0.9, 0.075 * static_cast<double>(panel.series.size() + 1));
-  for (const PlotSeries& s : panel.series) {
-    for (std::size_t k = 0; k + 1 < s.x.size(); ++k) {
-      for (int step = 0; step <= 20; ++step) {
-        const double t = step / 20.0;
-        const double u = ((1 - t) * s.x[k] + t * s.x[k + 1] - x_min) / width;
-        const double v = (1 - t) * s.y[k] + t * s.y[k + 1];
-        const bool left = u<0.55, right = u> 0.45, low = v<high, top = v> 1 - high;
-        crowd[0] += right && low;
-        crowd[1] += left && low;
-        crowd[2] += right && top;
-        crowd[3] += left && top;
-      }
-    }
-  }
-  const std::size_t best = std::min_element(crowd.begin(), crowd.end()) - crowd.begin();
-  panel.legend = corners[best];
-  if (crowd[best] > 0) panel.legend = LegendPlace::kRight;
-}
-
 // The plot of `axis` for one world's rows, when some series has two x values.
 // Against beta, the policies without one (the baseline) are dashed lines
 // across the range, in the colour of the pi_MD line of the same setting.
@@ -372,8 +339,7 @@ std::optional<PlotFigure> AxisPlot(const Axis& axis, const std::string& world,
   panel.title = world + ": success versus " + axis.name;
   panel.x_label = axis.label;
   panel.y_label = "physics success rate (seeds pooled)";
-  panel.y_min = -0.02;  // lines at 0 and 1 clear of the frame
-  panel.y_max = 1.02;
+  panel.probability = true;  // the data's range, so differences of a few percent show
   bool worth_plotting = false;
   double x_min = 1e300, x_max = -1e300;
   std::map<std::string, int> colours;
@@ -395,9 +361,9 @@ std::optional<PlotFigure> AxisPlot(const Axis& axis, const std::string& world,
     if (colours.contains(setting)) s.colour = colours[setting];
     panel.series.push_back(std::move(s));
   }
-  PlaceLegend(panel);
+  panel.legend = LegendPlace::kRight;  // off the data
   PlotFigure figure;
-  if (panel.legend == LegendPlace::kRight) figure.width = 1400;  // the axes keep their width
+  figure.width = 1400;  // the axes keep their width beside the legend
   figure.panels.push_back(std::move(panel));
   return figure;
 }

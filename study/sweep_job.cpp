@@ -68,7 +68,9 @@ Json RowJson(const SweepJob& job, const WorldSpec& world, const WorldStatistics&
   row["contacts_per_episode"] = s.physics.contacts_per_episode;
   const double gap = s.physics.closest_gap.median;
   row["closest_gap_median_m"] = std::isfinite(gap) ? Json(gap) : Json(nullptr);
-  row["time_to_goal_s"] = s.physics.mean_time_to_goal;
+  // Means over successful episodes: none without any (an empty field, nan in .dat).
+  row["time_to_goal_s"] =
+      s.physics.successes > 0 ? Json(s.physics.mean_time_to_goal) : Json(nullptr);
   row["grid_steps"] = s.grid.mean_steps;
   return row;
 }

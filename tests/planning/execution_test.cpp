@@ -140,6 +140,21 @@ TEST(WilsonInterval, ContainsTheRateAndShrinks) {
   EXPECT_NEAR(hi2, 0.9058, 5e-4);
 }
 
+TEST(WilsonInterval, EndsAtExactlyZeroAndOne) {
+  for (const long long n : {1LL, 7LL, 300LL, 1000LL, 123457LL}) {
+    double lo, hi;
+    WilsonInterval(0, n, lo, hi);
+    EXPECT_EQ(lo, 0.0) << n;  // not a rounding residue such as 8.67e-19
+    EXPECT_GT(hi, 0.0) << n;
+    WilsonInterval(n, n, lo, hi);
+    EXPECT_EQ(hi, 1.0) << n;
+    EXPECT_LT(lo, 1.0) << n;
+    // The z^2 / (n + z^2) closed form of the end points.
+    const double z2 = 1.959963984540054 * 1.959963984540054;
+    EXPECT_NEAR(1.0 - lo, z2 / (n + z2), 1e-12) << n;
+  }
+}
+
 // Paper fig. 4 and appendix E: the reference baseline policies under
 // Algorithm 2 with the uniform believed-end behaviour, point by point.
 struct Reproduction {

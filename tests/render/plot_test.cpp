@@ -126,3 +126,52 @@ TEST(CheckPlotFigure, NamesWhatIsWrong) {
 
 }  // namespace
 }  // namespace hush
+
+namespace hush {
+namespace {
+
+PlotPanel ProbabilityPanel(std::vector<double> y, std::vector<double> low,
+                           std::vector<double> high) {
+  PlotSeries s;
+  s.label = "success";
+  s.x = {0.0, 0.5, 1.0};
+  s.y = std::move(y);
+  s.low = std::move(low);
+  s.high = std::move(high);
+  PlotPanel panel;
+  panel.series = {s};
+  panel.probability = true;
+  return panel;
+}
+
+TEST(PanelYRange, AProbabilityAxisSpansTheDataAndItsBandsNotZeroToOne) {
+  const auto [low, high] =
+      PanelYRange(ProbabilityPanel({0.95, 0.97, 0.99}, {0.93, 0.95, 0.98}, {0.97, 0.98, 1.0}));
+  const double room = 0.04 * (1.0 - 0.93);
+  EXPECT_NEAR(low, 0.93 - room, 1e-12);
+  EXPECT_NEAR(high, 1.0 + room, 1e-12);
+}
+
+TEST(PanelYRange, AFlatProbabilityKeepsAVisibleSpanInsideZeroToOne) {
+  for (const double p : {0.0, 0.5, 1.0}) {
+    const auto [low, high] = PanelYRange(ProbabilityPanel({p, p, p}, {p, p, p}, {p, p, p}));
+    const double room = 0.04 * kMinProbabilitySpan;
+    EXPECT_NEAR(high - low, kMinProbabilitySpan + 2.0 * room, 1e-12) << p;
+    EXPECT_GE(low, -room - 1e-12) << p;
+    EXPECT_LE(high, 1.0 + room + 1e-12) << p;
+  }
+}
+
+TEST(PanelYRange, GivenEndsWinAndOtherAxesAreTheData) {
+  PlotPanel panel = ProbabilityPanel({0.5, 0.6, 0.7}, {0.4, 0.5, 0.6}, {0.6, 0.7, 0.8});
+  panel.y_min = 0.0;
+  panel.y_max = 1.0;
+  EXPECT_EQ(PanelYRange(panel), std::make_pair(0.0, 1.0));
+  panel = ProbabilityPanel({2.0, 3.0, 4.0}, {}, {});
+  panel.probability = false;
+  EXPECT_NEAR(PanelYRange(panel).first, 2.0 - 0.08, 1e-12);
+  EXPECT_NEAR(PanelYRange(panel).second, 4.0 + 0.08, 1e-12);
+}
+
+}  // namespace
+}  // namespace hush

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -55,6 +56,18 @@ TEST(Tradeoff, HigherBetaLowerCorrelationOnThePaperMap) {
   std::getline(dat, comment);
   std::getline(dat, header);
   EXPECT_EQ(header, "beta v_full success_no_comm ci_low ci_high expected_length cbar objective");
+  // The curve as a picture, and numbers a reader can read (no 17-digit floats).
+  EXPECT_GT(std::filesystem::file_size(options.out / "tradeoff.png"), 10000u);
+  std::ifstream csv(options.out / "tradeoff.csv");
+  std::string line;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) {
+    std::size_t digits = 0;
+    for (const char c : line) {
+      digits = std::isdigit(static_cast<unsigned char>(c)) ? digits + 1 : 0;
+      EXPECT_LE(digits, 8u) << line;
+    }
+  }
 }
 
 TEST(Tradeoff, ContainsThePapersPointWithThePapersStart) {
