@@ -129,7 +129,8 @@ CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_opt
       "report, summary, heatmaps, plots, videos and index.html (warnings in the log, "
       "summary.md, report.json and a box at the top of index.html); the grid follows the "
       "world's collision rule (same_cell_or_swap: swaps collide, as in the physics)");
-  run->add_option("world", flags.world, "world file (default worlds/paper_two_agent.yaml)")
+  run->add_option("world", flags.world,
+                  "world file (default worlds/paper_two_agent.yaml, here or as installed)")
       ->check(kUtf8Path)
       ->capture_default_str();
   run->add_option("--out", run_options.out,
@@ -312,6 +313,24 @@ std::unique_ptr<hush::Cluster> ConnectRanks(int* argc, char*** argv) {
   return cluster;
 }
 
+// The world `hush run` takes when given none: worlds/paper_two_agent.yaml
+// here, else beside the binary (../share/hush/worlds of an installed hush,
+// ../../worlds of the build tree's), else the relative path (whose error
+// then says where it was looked for).
+std::filesystem::path DefaultWorld() {
+  const std::filesystem::path name = "worlds/paper_two_agent.yaml";
+  std::error_code error;
+  if (std::filesystem::exists(name, error)) return name;
+  const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return name;
+  const std::filesystem::path dir = binary.parent_path();
+  for (const std::filesystem::path& candidate :
+       {dir / "../share/hush" / name, dir / "../.." / name}) {
+    if (std::filesystem::exists(candidate, error)) return candidate.lexically_normal();
+  }
+  return name;
+}
+
 // `hush evaluate`'s output on stdout: the table, a `warning: ` line per
 // warning (EvaluationWarnings) and the expectations with their figures.
 void PrintEvaluation(const hush::EvaluateResult& result) {
@@ -362,7 +381,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", hush::VersionText());
 
   WorldFlags run_flags;
-  run_flags.world = "worlds/paper_two_agent.yaml";
+  run_flags.world = DefaultWorld();
   hush::MainJobOptions run_options;
   CLI::App* run = AddRun(app, run_flags, run_options);
   hush::RenderOptions render_options;
@@ -393,8 +412,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = root ? app.exit(e) : e.get_exit_code();
-    return code == 0 ? hush::kExitDone : hush::kExitBadInput;
+    if (e.get_exit_code() == 0) return root ? app.exit(e) : hush::kExitDone;  // --help, --version
+    // The prefix of every error hush reports (app/errors.h).
+    if (root) std::fprintf(stderr, "hush: error: %s\nRun `hush --help` for more.\n", e.what());
+    return hush::kExitBadInput;
   }
   // Rank 0 reports errors; the others, which meet the same ones, stay quiet.
   return hush::RunCommand(root, [&] {

@@ -590,7 +590,10 @@ Status RunSweep(const SweepOptions& options, Cluster& cluster) {
   const int workers = options.threads > 0 ? options.threads : DefaultWorkers();
   if (options.dry_run) {
     if (!root) return Status::kDone;
-    const std::filesystem::path dir = CheckOut(options, sweep, false);
+    // The default runs/ not made yet: nothing is complete, and the run makes it.
+    std::error_code error;
+    const bool fresh = !options.out && !std::filesystem::exists(out.parent_path(), error);
+    const std::filesystem::path dir = fresh ? out : CheckOut(options, sweep, false);
     for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
     PrintDryRun(sweep, jobs, out);
     return Status::kDone;

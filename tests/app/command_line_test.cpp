@@ -69,6 +69,36 @@ TEST(CommandLine, NumbersOutOfRangeNameTheFlag) {
   ExpectNothingWritten(dir);
 }
 
+TEST(CommandLine, EveryErrorCarriesTheSamePrefix) {
+  const std::string two_agent = testing::WorldPath("paper_two_agent").string();
+  for (const std::string& args :
+       {"synthesize " + two_agent + " --episodes abc", std::string("synthesize"),
+        std::string("frobnicate"), "evaluate " + two_agent + " --no-such-flag",
+        std::string("synthesize missing_world.yaml")}) {
+    testing::TempDir dir;
+    const Outcome run = Hush(dir, args);
+    EXPECT_EQ(run.status, 2) << args;
+    EXPECT_EQ(run.errors.rfind("hush: error: ", 0), 0u) << args << ": " << run.errors;
+    ExpectNothingWritten(dir);
+  }
+}
+
+TEST(CommandLine, RunWithoutAWorldFindsTheDefaultOutsideTheRepository) {
+  testing::TempDir dir;
+  const std::string command = "cd " + dir.path().string() + " && " + HUSH_BINARY +
+                              " run --quiet --physics-episodes 2 --episodes 50 --iterations 2"
+                              " --single-start --video-width 160 --video-height 120 --out run"
+                              " > log 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  std::ifstream log(dir.path() / "log");
+  EXPECT_EQ(WEXITSTATUS(status), 0) << std::string(std::istreambuf_iterator<char>(log), {});
+  const nlohmann::json report =
+      nlohmann::json::parse(std::ifstream(dir.path() / "run" / "report.json"), nullptr, false);
+  ASSERT_TRUE(report.is_object());
+  EXPECT_EQ(report["world"]["name"], "paper_two_agent");
+}
+
 TEST(CommandLine, ExactIntegerFormsAreReadAsInTheWorldFile) {
   testing::TempDir dir;
   const Outcome run = Hush(dir, "synthesize " + testing::WorldPath("paper_two_agent").string() +

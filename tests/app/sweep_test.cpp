@@ -145,6 +145,13 @@ TEST_F(SweepCommand, ADryRunListsTheJobsAndWritesNothing) {
             std::string::npos);
 }
 
+TEST_F(SweepCommand, ADryRunNeedsNoRunsDirectory) {
+  const Result r = Sweep(dir_, "small.yaml --dry-run");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("4 jobs, 0 done"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_.path() / "runs"));
+}
+
 TEST_F(SweepCommand, AFailedJobIsReportedTheOthersKeptAndARerunRetriesIt) {
   dir_.Write("bad_policy.csv", "state,action,probability\n0,0,2\n");
   dir_.Write("mixed.yaml",
