@@ -280,13 +280,28 @@ std::string HtmlTable(const std::vector<std::vector<std::string>>& rows) {
   return html + "</table>\n";
 }
 
-std::string Figures(const std::vector<RunFile>& files, const char* tag) {
+// Videos are shown 640 px wide with their last frame (the still beside
+// each, same stem) as the poster, in a box 48 px taller than the frame: the
+// picture at its top, the browser's controls over the strip below, where
+// they hide nothing of the world.
+constexpr int kVideoWidth = 640, kControlsHeight = 48;
+
+std::string VideoHtml(const RunFile& f, const VideoFormat& format) {
+  std::filesystem::path poster = f.path;
+  poster.replace_extension(".png");
+  const int height = kVideoWidth * format.height / std::max(1, format.width) + kControlsHeight;
+  return "<video src=\"" + Escaped(f.path) + "\" poster=\"" + Escaped(poster.string()) +
+         "\" controls autoplay muted loop playsinline width=\"" + std::to_string(kVideoWidth) +
+         "\" height=\"" + std::to_string(height) + "\"></video>";
+}
+
+std::string Figures(const std::vector<RunFile>& files, const char* tag,
+                    const VideoFormat& format = {}) {
   std::string html;
   for (const RunFile& f : files) {
     html += "<figure>";
     if (std::string(tag) == "video") {
-      html += "<video src=\"" + Escaped(f.path) +
-              "\" controls autoplay muted loop playsinline width=\"640\"></video>";
+      html += VideoHtml(f, format);
     } else {
       html += "<img src=\"" + Escaped(f.path) + "\" alt=\"" + Escaped(f.caption) + "\">";
     }
@@ -375,6 +390,7 @@ std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
       "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:4px 8px;"
       "text-align:right}th{background:#eee}figure{display:inline-block;margin:8px;"
       "vertical-align:top}img{max-width:640px}figcaption{font-size:90%;color:#333}"
+      "video{object-fit:contain;object-position:top;background:#1e2230}"
       "</style></head><body>\n";
   html += "<h1>hush run: " + Escaped(world.name) + "</h1>\n" +
           WarningsHtml(AllWarnings(report, physics)) + "<p>" + Escaped(world.description) +
@@ -385,7 +401,7 @@ std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
   html += "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(SwapsCountedNote(report)) +
           "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
   html += "<h2>Videos</h2>\n<p>Codec: " + Escaped(physics.codec) + ".</p>\n" +
-          Figures(physics.videos, "video");
+          Figures(physics.videos, "video", physics.video_format);
   html += "<h2>Plots</h2>\n" + Figures(physics.plots, "img");
   html += "<h2>Occupancy heatmaps</h2>\n" + Figures(physics.heatmaps, "img");
   html +=
@@ -456,6 +472,7 @@ void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    RunPhysics& physics, const VideoFormat& format) {
   const SceneSpec scene = MakeScene(problem.physics);
+  physics.video_format = format;
   spdlog::info("rendering heatmaps, plots and {} videos", physics.episodes.size());
   WriteHeatmaps(output, problem, scene, physics);
   WritePlots(output, report, physics);

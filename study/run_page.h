@@ -58,6 +58,7 @@ struct RunPhysics {
   std::vector<std::string> stems;      // per episode: its files' stem, video_<policy>_<link file>
   std::vector<RunFile> heatmaps, plots, videos, stills, records;
   std::string codec;                  // of the videos
+  VideoFormat video_format;           // their frames, for the page's layout
   std::vector<std::string> warnings;  // RunPhysicsWarnings; the synthesis' are the report's
   double synthesis_seconds = 0.0;
   double physics_seconds = 0.0;

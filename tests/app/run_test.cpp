@@ -163,7 +163,7 @@ TEST_F(RunCommand, ReportHasTheDocumentedFields) {
 TEST_F(RunCommand, IndexRefersOnlyToFilesThatExist) {
   ASSERT_EQ(code_, 0);
   const std::string html = Text(run_ / "index.html");
-  const std::regex reference("(?:src|href)=\"([^\"]+)\"");
+  const std::regex reference("(?:src|href|poster)=\"([^\"]+)\"");
   int references = 0;
   for (auto it = std::sregex_iterator(html.begin(), html.end(), reference);
        it != std::sregex_iterator(); ++it) {
@@ -172,8 +172,13 @@ TEST_F(RunCommand, IndexRefersOnlyToFilesThatExist) {
     EXPECT_TRUE(fs::is_regular_file(run_ / target)) << target;
     ++references;
   }
-  EXPECT_GE(references, 4 + 2 + 8);  // videos, plots, heatmaps
-  EXPECT_NE(html.find("<video"), std::string::npos);
+  EXPECT_GE(references, 2 * 4 + 2 + 8);  // videos and their posters, plots, heatmaps
+  // Each video has a poster, and a box taller than its frame (320 x 180 shown
+  // 640 wide: 360 px) so that the controls sit below the world.
+  const std::regex video("<video src=\"[^\"]+\" poster=\"[^\"]+\\.png\"[^>]* height=\"408\"");
+  EXPECT_EQ(
+      std::distance(std::sregex_iterator(html.begin(), html.end(), video), std::sregex_iterator()),
+      4);
 }
 
 TEST_F(RunCommand, ShowsEveryWarningWhereTheUserLooks) {
