@@ -13,8 +13,8 @@
 
 #include "abstraction/physics_slip.h"
 #include "abstraction/slip_calibration.h"
+#include "base/parallel.h"
 #include "planning/execution.h"
-#include "planning/internal/parallel.h"
 #include "sim/epoch.h"
 
 namespace hush {
@@ -320,7 +320,7 @@ std::vector<ClosedLoopEpisode> ClosedLoop::RunEpisodes(
   CheckLinkModel(link);
   std::vector<ClosedLoopEpisode> episodes(static_cast<std::size_t>(options.episodes));
   std::atomic<long long> done{0};
-  internal::ParallelFor(options.episodes, options.threads, 1, [&](long long begin, long long end) {
+  ParallelFor(options.episodes, options.threads, 1, [&](long long begin, long long end) {
     for (long long e = begin; e < end; ++e) {
       const auto number = static_cast<std::uint64_t>(options.first_episode + e);
       episodes[e] = RunEpisode(link, options, number);

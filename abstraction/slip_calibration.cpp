@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "abstraction/physics_slip.h"
-#include "planning/internal/parallel.h"
+#include "base/parallel.h"
 #include "sim/epoch.h"
 
 namespace hush {
@@ -230,7 +230,7 @@ SlipCalibration CalibrateSlip(const PhysicsSpec& physics, int robot, const CellG
   // The trials of every free cell's valid actions, one batch per row.
   std::vector<Batch> batches(rows);
   std::atomic<long long> done{0};
-  internal::ParallelFor(rows, options.threads, 1, [&](long long begin, long long end) {
+  ParallelFor(rows, options.threads, 1, [&](long long begin, long long end) {
     for (long long row = begin; row < end; ++row) {
       const int cell = static_cast<int>(row / kNumGridActions);
       const int action = static_cast<int>(row % kNumGridActions);

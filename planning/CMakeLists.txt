@@ -20,11 +20,10 @@ add_library(hush_planning
   multistart.cpp
   constrained.cpp
   internal/transient_chain.cpp
-  internal/parallel.cpp
 )
 target_include_directories(hush_planning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # Lets min/max and selects in the numeric kernels vectorize; hush never reads
 # floating-point exception flags. (Not -ffast-math: results stay IEEE exact.)
 target_compile_options(hush_planning PRIVATE -fno-trapping-math)
 # Eigen is PUBLIC: internal headers used by tests expose Eigen sparse types.
-target_link_libraries(hush_planning PUBLIC Eigen3::Eigen hush_base PRIVATE PkgConfig::IPOPT Threads::Threads)
+target_link_libraries(hush_planning PUBLIC Eigen3::Eigen hush_base PRIVATE PkgConfig::IPOPT)

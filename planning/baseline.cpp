@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <memory>
 
-#include "planning/internal/parallel.h"
+#include "planning/internal/parallel_states.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/transition_kernel.h"
 

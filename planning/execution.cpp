@@ -6,7 +6,7 @@
 #include <mutex>
 #include <optional>
 
-#include "planning/internal/parallel.h"
+#include "base/parallel.h"
 
 namespace hush {
 
@@ -123,43 +123,42 @@ SuccessEstimate PolicyExecutor::Estimate(const CommunicationModel& comm,
                                          const RolloutOptions& options) const {
   SuccessEstimate total;
   std::mutex merge;
-  internal::ParallelFor(
-      options.episodes, options.threads, 1024, [&](long long begin, long long end) {
-        SuccessEstimate part;
-        long long part_steps = 0;
-        for (long long e = begin; e < end; ++e) {
-          int steps = 0;
-          const auto number = static_cast<std::uint64_t>(options.first_episode + e);
-          switch (RunEpisode(comm, options, number, &steps)) {
-            case EpisodeOutcome::kSuccess:
-              ++part.successes;
-              part.success_steps += steps;
-              break;
-            case EpisodeOutcome::kCollision:
-              ++part.collisions;
-              break;
-            case EpisodeOutcome::kSwap:
-              ++part.collisions;
-              ++part.swaps;
-              break;
-            case EpisodeOutcome::kWater:
-              ++part.water;
-              break;
-            case EpisodeOutcome::kTimeout:
-              ++part.timeouts;
-              break;
-          }
-          part_steps += steps;
-        }
-        std::lock_guard<std::mutex> lock(merge);
-        total.successes += part.successes;
-        total.collisions += part.collisions;
-        total.swaps += part.swaps;
-        total.water += part.water;
-        total.timeouts += part.timeouts;
-        total.steps += part_steps;
-        total.success_steps += part.success_steps;
-      });
+  ParallelFor(options.episodes, options.threads, 1024, [&](long long begin, long long end) {
+    SuccessEstimate part;
+    long long part_steps = 0;
+    for (long long e = begin; e < end; ++e) {
+      int steps = 0;
+      const auto number = static_cast<std::uint64_t>(options.first_episode + e);
+      switch (RunEpisode(comm, options, number, &steps)) {
+        case EpisodeOutcome::kSuccess:
+          ++part.successes;
+          part.success_steps += steps;
+          break;
+        case EpisodeOutcome::kCollision:
+          ++part.collisions;
+          break;
+        case EpisodeOutcome::kSwap:
+          ++part.collisions;
+          ++part.swaps;
+          break;
+        case EpisodeOutcome::kWater:
+          ++part.water;
+          break;
+        case EpisodeOutcome::kTimeout:
+          ++part.timeouts;
+          break;
+      }
+      part_steps += steps;
+    }
+    std::lock_guard<std::mutex> lock(merge);
+    total.successes += part.successes;
+    total.collisions += part.collisions;
+    total.swaps += part.swaps;
+    total.water += part.water;
+    total.timeouts += part.timeouts;
+    total.steps += part_steps;
+    total.success_steps += part.success_steps;
+  });
   total.episodes = options.episodes;
   return Merge({total});
 }

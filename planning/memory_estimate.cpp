@@ -6,7 +6,7 @@
 #include <fstream>
 #include <limits>
 
-#include "planning/internal/parallel.h"
+#include "base/parallel.h"
 
 namespace hush {
 
@@ -15,7 +15,7 @@ double EstimatePeakBytes(const GameDimensions& game, const SynthesisFootprint& s
   const double dense = 8.0 * pairs;  // D
   const double chain = 40.0 * game.transient_states * (game.successors + 1.0);
   const double runs = std::max(1, synthesis.ccp_runs);
-  const int threads = synthesis.threads > 0 ? synthesis.threads : internal::HardwareThreads();
+  const int threads = synthesis.threads > 0 ? synthesis.threads : HardwareThreads();
   const double concurrent = std::min(runs, static_cast<double>(std::max(1, threads)));
   // Ipopt: Jacobian (a diagonal and the successors per column), Hessian (two
   // entries per x, one per y) and the variables.

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "base/parallel.h"
 #include "base/random.h"
-#include "planning/internal/parallel.h"
 #include "planning/occupancy.h"
 
 namespace hush {
@@ -154,7 +154,7 @@ MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAn
                           : -std::numeric_limits<double>::infinity();
     }
   };
-  internal::ParallelFor(static_cast<long long>(names.size()), starts.threads, 1, run);
+  ParallelFor(static_cast<long long>(names.size()), starts.threads, 1, run);
   for (size_t i = 0; i < result.starts.size(); ++i) {
     if (!std::isfinite(result.starts[i].objective)) continue;
     if (result.best < 0 || result.starts[i].objective > result.starts[result.best].objective) {

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "planning/internal/fast_math.h"
-#include "planning/internal/parallel.h"
+#include "planning/internal/parallel_states.h"
 #include "planning/internal/transient_chain.h"
 #include "planning/occupancy.h"
 #include "planning/transition_kernel.h"

@@ -38,9 +38,9 @@ endfunction()
 set(planning hush_abstraction)  # hush_planning, and the fixture's world loading
 
 hush_test(random_test SOURCES base/random_test.cpp LIBS hush_base)
+hush_test(parallel_test SOURCES base/parallel_test.cpp LIBS hush_base)
 
 hush_test(fast_math_test SOURCES planning/internal/fast_math_test.cpp LIBS ${planning})
-hush_test(parallel_test SOURCES planning/internal/parallel_test.cpp LIBS ${planning})
 hush_test(gridworld_test SOURCES planning/gridworld_test.cpp LIBS ${planning})
 hush_test(reach_avoid_test SOURCES planning/reach_avoid_test.cpp LIBS ${planning})
 hush_test(swap_collision_test SOURCES planning/swap_collision_test.cpp LIBS ${planning})

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "planning/internal/parallel.h"
+#include "planning/internal/parallel_states.h"
 #include "planning/transition_kernel.h"
 
 namespace hush::internal {

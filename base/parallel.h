@@ -4,15 +4,17 @@
 // jobs, so the many short sweeps of a CCP cost no thread start-up); a call made
 // while the pool is busy (from another thread, or nested) starts threads of its
 // own instead.
+//
+// Below every other module: planning/'s sweeps and abstraction/'s physics
+// rollouts both use it.
 #pragma once
 
 #include <algorithm>
 #include <functional>
 #include <thread>
-#include <utility>
 #include <vector>
 
-namespace hush::internal {
+namespace hush {
 
 // The number of hardware threads, read once (glibc reads /sys on every call).
 int HardwareThreads();
@@ -42,17 +44,4 @@ void ParallelFor(long long count, int threads, long long min_per_thread, Body&& 
   for (auto& worker : pool) worker.join();
 }
 
-// The fewest state-action pairs of a sweep (a soft backup, a chain fill, a
-// value-iteration sweep) worth handing to one more thread: below it the pool
-// hand-off costs more than the thread saves (bench/RESULTS.md).
-inline constexpr long long kPairsPerThread = 16384;
-
-// ParallelFor over `states` states of `actions` actions each, with at least
-// kPairsPerThread state-action pairs per thread.
-template <typename Body>
-void ParallelForStates(long long states, int actions, int threads, Body&& body) {
-  ParallelFor(states, threads, std::max(1LL, kPairsPerThread / std::max(1, actions)),
-              std::forward<Body>(body));
-}
-
-}  // namespace hush::internal
+}  // namespace hush

@@ -1,4 +1,4 @@
-#include "planning/internal/parallel.h"
+#include "base/parallel.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-namespace hush::internal {
+namespace hush {
 namespace {
 
 // Every index of [0, count) is visited exactly once, for any thread count.
@@ -67,4 +67,4 @@ TEST(ParallelFor, NestedAndConcurrentCallsComplete) {
 }
 
 }  // namespace
-}  // namespace hush::internal
+}  // namespace hush

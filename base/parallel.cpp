@@ -1,4 +1,4 @@
-#include "planning/internal/parallel.h"
+#include "base/parallel.h"
 
 #include <atomic>
 #include <chrono>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <mutex>
 
-namespace hush::internal {
+namespace hush {
 namespace {
 
 // Workers wait for a new job on `job_`: they spin for a short while (CCP
@@ -118,4 +118,4 @@ bool RunOnPool(int tasks, const std::function<void(int)>& task) {
   return pool.Run(tasks, task);
 }
 
-}  // namespace hush::internal
+}  // namespace hush
