@@ -22,24 +22,6 @@ PolicyRowFn RowsOf(const Policy& policy) {
   };
 }
 
-namespace {
-
-std::string NeverEndsMessage(const MarkovGame& game, int joint_state) {
-  std::vector<int> locals(game.num_agents());
-  game.DecodeState(joint_state, locals);
-  std::ostringstream text;
-  text << "the policy never ends: it reaches joint state " << joint_state << " (local states";
-  for (int local : locals) text << ' ' << local;
-  text << ") and from there neither the target nor the avoid set, so its expected length is "
-          "infinite; a policy must end with probability 1";
-  return text.str();
-}
-
-}  // namespace
-
-ImproperPolicyError::ImproperPolicyError(const MarkovGame& game, int joint_state)
-    : std::invalid_argument(NeverEndsMessage(game, joint_state)), joint_state_(joint_state) {}
-
 int NeverEndingState(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                      const PolicyRowFn& policy, int threads) {
   internal::TransientChainSolver chain(game, analysis);

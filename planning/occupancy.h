@@ -14,23 +14,6 @@
 
 namespace hush {
 
-// Fills the dense row pi(. | s) (|A| entries) of a transient joint state.
-using PolicyRowFn = std::function<void(int joint_state, std::span<double> row)>;
-
-// A policy that does not end with probability 1: from a transient joint state
-// it reaches from the initial state it can enter neither T nor the avoid set
-// (possible when moves are deterministic, e.g. slip 0 or calibrated rows), so
-// its occupancy measure and expected length are infinite. Such a policy can
-// only come from outside (a policy CSV): bad input.
-class ImproperPolicyError : public std::invalid_argument {
- public:
-  ImproperPolicyError(const MarkovGame& game, int joint_state);
-  int joint_state() const { return joint_state_; }
-
- private:
-  int joint_state_;
-};
-
 // Row function of a sparse policy; transient states without a row are uniform
 // (the paper's convention for states of zero occupancy).
 PolicyRowFn RowsOf(const Policy& policy);

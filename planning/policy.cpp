@@ -9,13 +9,33 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "planning/game_fingerprint.h"
 
 namespace hush {
+
+namespace {
+
+std::string NeverEndsMessage(const MarkovGame& game, int joint_state) {
+  std::vector<int> locals(game.num_agents());
+  game.DecodeState(joint_state, locals);
+  std::ostringstream text;
+  text << "the policy never ends: it reaches joint state " << joint_state << " (local states";
+  for (int local : locals) text << ' ' << local;
+  text << ") and from there neither the target nor the avoid set, so its expected length is "
+          "infinite; a policy must end with probability 1";
+  return text.str();
+}
+
+}  // namespace
+
+ImproperPolicyError::ImproperPolicyError(const MarkovGame& game, int joint_state)
+    : std::invalid_argument(NeverEndsMessage(game, joint_state)), joint_state_(joint_state) {}
 
 Policy::Policy(int num_actions, std::vector<std::vector<PolicyEntry>> rows)
     : num_actions_(num_actions) {

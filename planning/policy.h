@@ -1,15 +1,36 @@
 // Policy: a stationary joint policy pi(a | s) with sparse rows, and its CSV
-// form `state,action,probability` (public joint indices, nonzero rows only).
+// form `state,action,probability` (public joint indices, nonzero rows only);
+// PolicyRowFn, any policy as the rows it fills, and ImproperPolicyError, the
+// error of a policy that never ends.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "planning/markov_game.h"
 
 namespace hush {
+
+// Fills the dense row pi(. | s) (|A| entries) of a transient joint state.
+using PolicyRowFn = std::function<void(int joint_state, std::span<double> row)>;
+
+// A policy that does not end with probability 1: from a transient joint state
+// it reaches from the initial state it can enter neither T nor the avoid set
+// (possible when moves are deterministic, e.g. slip 0 or calibrated rows), so
+// its occupancy measure and expected length are infinite. Such a policy can
+// only come from outside (a policy CSV): bad input.
+class ImproperPolicyError : public std::invalid_argument {
+ public:
+  ImproperPolicyError(const MarkovGame& game, int joint_state);
+  int joint_state() const { return joint_state_; }
+
+ private:
+  int joint_state_;
+};
 
 struct PolicyEntry {
   int action = 0;

@@ -10,7 +10,9 @@
 #include <span>
 #include <vector>
 
-#include "planning/occupancy.h"
+#include "planning/markov_game.h"
+#include "planning/policy.h"
+#include "planning/reach_avoid.h"
 #include "planning/transition_kernel.h"
 
 namespace hush::internal {
