@@ -10,6 +10,7 @@
 #include "abstraction/cell_classification.h"
 #include "abstraction/physics_slip.h"
 #include "planning/memory_estimate.h"
+#include "sim/limits.h"
 
 namespace hush {
 namespace {

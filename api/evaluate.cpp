@@ -8,6 +8,7 @@
 #include "abstraction/world_settings.h"
 #include "api/hush.h"
 #include "api/policies.h"
+#include "sim/limits.h"
 
 namespace hush {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "api/policies.h"
 #include "app/output_directory.h"
-#include "sim/world_file.h"
+#include "sim/input_error.h"
 
 namespace hush {
 namespace {

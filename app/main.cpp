@@ -17,8 +17,9 @@
 #include "app/sweep.h"
 #include "app/synthesize.h"
 #include "app/tradeoff.h"
+#include "sim/limits.h"
+#include "sim/setting_names.h"
 #include "sim/setting_text.h"
-#include "sim/world_file.h"
 
 namespace {
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "api/hush.h"
+#include "sim/limits.h"
 #include "sim/yaml_document.h"
 
 namespace hush {

@@ -1,6 +1,7 @@
 add_library(hush_sim
-  world_file.cpp
+  input_error.cpp
   yaml_document.cpp
+  world_file.cpp
   geometry.cpp
   physics_world.cpp
   waypoint_controller.cpp

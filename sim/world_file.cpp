@@ -6,6 +6,7 @@
 #include <yaml-cpp/parser.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -18,25 +19,26 @@
 #include <set>
 #include <sstream>
 
+#include "sim/limits.h"
+#include "sim/setting_names.h"
 #include "sim/setting_text.h"
 #include "sim/yaml_document.h"
 
 namespace hush {
-
-WorldError::WorldError(const std::filesystem::path& file, int line, const std::string& message)
-    : std::runtime_error(file.string() + ":" + std::to_string(line) + ": " + message),
-      file_(file),
-      line_(line) {}
-
-WorldError::WorldError(const std::filesystem::path& file, int line, int column,
-                       const std::string& message)
-    : std::runtime_error(file.string() + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                         ": " + message),
-      file_(file),
-      line_(line),
-      column_(column) {}
-
 namespace {
+
+// terrain[].kind
+constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
+    {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
+// communication.model; `los` is a synonym of `line_of_sight`, as on the
+// command line.
+constexpr std::array<SettingName<LinkModel::Kind>, 6> kCommunicationNames{
+    {{"full", LinkModel::Kind::kPerfect},
+     {"none", LinkModel::Kind::kNever},
+     {"bernoulli", LinkModel::Kind::kBernoulli},
+     {"loss", LinkModel::Kind::kGeometricLoss},
+     {"line_of_sight", LinkModel::Kind::kLineOfSight},
+     {"los", LinkModel::Kind::kLineOfSight}}};
 
 // A length or time for a message: up to 6 significant digits.
 std::string Metres(double value) {

@@ -5,143 +5,19 @@
 // also has a continuous form (ExpandGridShorthand).
 #pragma once
 
-#include <array>
-#include <cstddef>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "sim/geometry.h"
+#include "sim/input_error.h"
 #include "sim/link_model.h"
 #include "sim/physics_world.h"
+#include "sim/setting_names.h"
 
 namespace hush {
-
-// Limits of the numeric settings, in world files and on the command line
-// alike (README "World files"). Integer settings take exact integers only.
-namespace limits {
-inline constexpr int kAgents = 8;                      // robots in a world
-inline constexpr long long kEpisodes = 1'000'000'000;  // evaluation.episodes, --episodes
-inline constexpr int kMaxSteps = 1'000'000;            // evaluation.max_steps
-inline constexpr int kIterations = 1'000'000;          // synthesis.iterations, --iterations
-inline constexpr int kStarts = 1000;                   // synthesis.starts, --starts
-inline constexpr int kThreads = 1024;                  // --threads
-inline constexpr int kQValues = 1000;                  // entries of evaluation.q, --betas
-inline constexpr double kMinWeight = 1e-6;             // every objective weight and beta
-inline constexpr double kMaxWeight = 1e6;
-inline constexpr double kMaxLength = 1e9;                  // max_length caps (>= 1)
-inline constexpr std::size_t kFileBytes = 1 << 20;         // size of a world file
-inline constexpr int kNesting = 32;                        // YAML nesting depth
-inline constexpr double kCoordinate = 1e5;                 // m, |x| and |y| of every point (100 km)
-static_assert(kMaxLineOfSightRange == 2.0 * kCoordinate);  // communication.range, --comm los:R
-inline constexpr int kTerrainItems = 1024;                 // items of terrain:
-inline constexpr int kPolygonVertices = 256;               // vertices of one terrain polygon
-inline constexpr int kCells = 10'000;                      // abstraction rows and columns, each
-inline constexpr double kRate = 10'000.0;                  // Hz, physics.rate
-inline constexpr double kEpoch = 3600.0;                   // s, physics.epoch
-inline constexpr int kCalibrationSamples = 10'000'000;     // abstraction.calibrate.samples
-}  // namespace limits
-
-// A problem in a world file: what and where. what() reads "file:line: message",
-// or "file:line:column: message" where the column is known (1-based; 0 when
-// not); problems of the whole file (it cannot be read, it is too large) are
-// on line 1.
-class WorldError : public std::runtime_error {
- public:
-  WorldError(const std::filesystem::path& file, int line, const std::string& message);
-  WorldError(const std::filesystem::path& file, int line, int column, const std::string& message);
-  const std::filesystem::path& file() const { return file_; }
-  int line() const { return line_; }
-  int column() const { return column_; }
-
- private:
-  std::filesystem::path file_;
-  int line_;
-  int column_ = 0;
-};
-
-// Settings that are names in a world file, parsed once into enums. Each has
-// one name table, used by the parser and the command line alike.
-enum class CollisionSetting { kSameCell, kSameCellOrSwap, kAdjacent };
-enum class BaselineSetting { kGreedy, kLp };
-enum class SolverSetting { kFast, kIpopt };
-enum class BelievedEndSetting { kUniform, kStay, kResample };
-
-template <typename Enum>
-struct SettingName {
-  std::string_view name;
-  Enum value;
-};
-inline constexpr std::array<SettingName<CollisionSetting>, 3> kCollisionNames{
-    {{"same_cell", CollisionSetting::kSameCell},
-     {"same_cell_or_swap", CollisionSetting::kSameCellOrSwap},
-     {"adjacent", CollisionSetting::kAdjacent}}};
-inline constexpr std::array<SettingName<BaselineSetting>, 2> kBaselineNames{
-    {{"greedy", BaselineSetting::kGreedy}, {"lp", BaselineSetting::kLp}}};
-inline constexpr std::array<SettingName<SolverSetting>, 2> kSolverNames{
-    {{"fast", SolverSetting::kFast}, {"ipopt", SolverSetting::kIpopt}}};
-inline constexpr std::array<SettingName<BelievedEndSetting>, 3> kBelievedEndNames{
-    {{"uniform", BelievedEndSetting::kUniform},
-     {"stay", BelievedEndSetting::kStay},
-     {"resample", BelievedEndSetting::kResample}}};
-
-// Continuous worlds: the collision rule of the abstraction (same cell; same
-// cell or two robots exchanging cells in one step; 4-adjacent cells; centres
-// closer than the sum of the radii plus physics.min_separation; or that and
-// 4-adjacent cells: no swaps; see planning/gridworld.h) and the
-// communication model's names.
-enum class AbstractionCollisionSetting {
-  kSameCell,
-  kSameCellOrSwap,
-  kAdjacent,
-  kCentreDistance,
-  kNoSwap
-};
-inline constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
-    {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
-inline constexpr std::array<SettingName<AbstractionCollisionSetting>, 5> kAbstractionCollisionNames{
-    {{"same_cell", AbstractionCollisionSetting::kSameCell},
-     {"same_cell_or_swap", AbstractionCollisionSetting::kSameCellOrSwap},
-     {"adjacent", AbstractionCollisionSetting::kAdjacent},
-     {"centre_distance", AbstractionCollisionSetting::kCentreDistance},
-     {"no_swap", AbstractionCollisionSetting::kNoSwap}}};
-// communication.model; `los` is a synonym of `line_of_sight`, as on the
-// command line.
-inline constexpr std::array<SettingName<LinkModel::Kind>, 6> kCommunicationNames{
-    {{"full", LinkModel::Kind::kPerfect},
-     {"none", LinkModel::Kind::kNever},
-     {"bernoulli", LinkModel::Kind::kBernoulli},
-     {"loss", LinkModel::Kind::kGeometricLoss},
-     {"line_of_sight", LinkModel::Kind::kLineOfSight},
-     {"los", LinkModel::Kind::kLineOfSight}}};
-
-// The value named `text` in `names`, or nothing.
-template <typename Enum, std::size_t N>
-std::optional<Enum> FindSetting(const std::array<SettingName<Enum>, N>& names,
-                                std::string_view text) {
-  for (const auto& entry : names) {
-    if (entry.name == text) return entry.value;
-  }
-  return std::nullopt;
-}
-// The name of `value` in `names`.
-template <typename Enum, std::size_t N>
-std::string_view SettingNameOf(const std::array<SettingName<Enum>, N>& names, Enum value) {
-  for (const auto& entry : names) {
-    if (entry.value == value) return entry.name;
-  }
-  return "unknown";
-}
-// The names of `names`, e.g. for a command-line check.
-template <typename Enum, std::size_t N>
-std::vector<std::string> SettingNames(const std::array<SettingName<Enum>, N>& names) {
-  std::vector<std::string> out;
-  for (const auto& entry : names) out.emplace_back(entry.name);
-  return out;
-}
 
 struct GridAgentSpec {
   int start_row = -1, start_col = -1;

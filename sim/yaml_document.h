@@ -1,8 +1,9 @@
 // The YAML reading every hush input file shares (world files, sweep files):
 // the checks of the text as a whole, one document read into a tree of plain
 // nodes with their lines and columns, and typed values with messages that
-// say what and where. Errors are WorldError (file, line[, column], message),
-// whichever the kind of file.
+// say what and where. Errors are WorldError (sim/input_error.h: file,
+// line[, column], message), whichever the kind of file. It stands below the
+// parsers of the files (sim/world_file.h, app/sweep_file.h).
 #pragma once
 
 #include <array>
@@ -15,9 +16,11 @@
 #include <string_view>
 #include <vector>
 
+#include "sim/input_error.h"
+#include "sim/limits.h"
 #include "sim/link_model.h"
+#include "sim/setting_names.h"
 #include "sim/setting_text.h"
-#include "sim/world_file.h"
 
 namespace hush {
 
