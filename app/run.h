@@ -8,23 +8,9 @@
 #include <filesystem>
 #include <optional>
 
-#include "app/settings.h"
+#include "app/run_options.h"
 
 namespace hush {
-
-struct RunOptions {
-  std::filesystem::path world = "worlds/paper_two_agent.yaml";
-  std::optional<std::filesystem::path> out;  // default runs/<world>-<timestamp>
-  bool force = false;
-  bool quiet = false;                // no progress bars
-  SettingOverrides overrides;        // --seed, --episodes (grid), --iterations, ...
-  long long physics_episodes = 300;  // per policy and link
-  int threads = 0;
-  int width = 960;  // video frames, px (even)
-  int height = 540;
-  double fps = 30.0;
-  double speed = 3.0;  // simulated seconds per second of video
-};
 
 // Returns the exit code (1 when no pi_MD was found). Throws as `hush
 // synthesize` does; OutputError on a bad --out before any computation.

@@ -13,7 +13,7 @@
 #include "app/output_directory.h"
 #include "app/record_file.h"
 #include "app/report.h"
-#include "app/run.h"
+#include "app/run_options.h"
 #include "planning/policy.h"
 
 namespace hush {
