@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "api/policies.h"
-#include "sim/world_file.h"
+#include "sim/input_error.h"
 #include "study/output_directory.h"
 
 namespace hush {

@@ -11,6 +11,8 @@
 #include "app/errors.h"
 #include "app/overrides.h"
 #include "app/progress.h"
+#include "sim/limits.h"
+#include "sim/setting_names.h"
 #include "sim/setting_text.h"
 #include "sim/world_file.h"
 #include "study/abstract.h"

@@ -13,16 +13,9 @@
 #include "sim/world_file.h"
 #include "study/settings.h"
 #include "study/status.h"
+#include "study/video_format.h"
 
 namespace hush {
-
-// The videos' frames and pace.
-struct VideoFormat {
-  int width = 960;  // px, even, 160..8192
-  int height = 540;
-  double fps = 30.0;
-  double speed = 3.0;  // simulated seconds per second of video
-};
 
 struct MainJobOptions {
   std::optional<std::filesystem::path> out;  // default runs/<world>-<timestamp>

@@ -15,7 +15,7 @@
 #include "study/output_directory.h"
 #include "study/record_file.h"
 #include "study/report.h"
-#include "study/run.h"
+#include "study/video_format.h"
 
 namespace hush {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "api/policies.h"
-#include "sim/world_file.h"
+#include "sim/input_error.h"
 #include "study/output_directory.h"
 
 namespace hush {
