@@ -22,19 +22,7 @@ namespace {
 
 constexpr int kMaxAgents = ImaginaryPlay::kMaxAgents;
 
-// What one episode reads: the loop's fixed parts.
-struct Setting {
-  const PhysicsSpec& physics;
-  const CellGrid& grid;
-  const GridMap& map;
-  const MarkovGame& game;
-  const ReachAvoidAnalysis& analysis;
-  const JointPolicySampler& policy;
-  const LocalTransitionSampler& transitions;
-  const LocalMdp& targets;
-};
-
-void CheckOptions(const ClosedLoopOptions& options) {
+const ClosedLoopOptions& CheckOptions(const ClosedLoopOptions& options) {
   if (options.episodes < 0) throw std::invalid_argument("closed loop: episodes must be >= 0");
   if (options.first_episode < 0) {
     throw std::invalid_argument("closed loop: first_episode must be >= 0");
@@ -47,174 +35,7 @@ void CheckOptions(const ClosedLoopOptions& options) {
     throw std::invalid_argument("closed loop: epoch_duration must be >= 0 s");
   }
   if (options.frame_every < 1) throw std::invalid_argument("closed loop: frame_every must be >= 1");
-}
-
-// One episode in progress (the steps of the header comment).
-class Episode {
- public:
-  Episode(const Setting& setting, const LinkModel& link, const ClosedLoopOptions& options,
-          std::uint64_t episode, EpisodeRecord* record);
-  ClosedLoopEpisode Run();
-
- private:
-  std::optional<ClosedLoopOutcome> EndAtBoundary(int epoch);
-  bool TeamLinkUp(int epoch);
-  void CommandWaypoints();
-  void RecordEpoch(int epoch, std::int64_t step);
-  std::optional<ClosedLoopOutcome> Failure(std::size_t first_event, bool& swap) const;
-
-  const Setting& s_;
-  const ClosedLoopOptions& options_;
-  const int n_;
-  const double duration_;
-  EpisodeRecord* record_;
-  PhysicsWorld world_;
-  RandomStream team_;
-  std::vector<RandomStream> own_;  // reserved once: own_pointers_ stay valid
-  std::array<RandomStream*, kMaxAgents> own_pointers_;
-  std::vector<WaypointController> controllers_;
-  std::unique_ptr<CommChannel> channel_;
-  ImaginaryPlay play_;
-  std::array<int, kMaxAgents> cells_{};         // observed at this epoch
-  std::array<int, kMaxAgents> actions_{};       // chosen by ImaginaryPlay
-  std::array<int, kMaxAgents> destinations_{};  // cells the waypoints are in
-  std::vector<std::uint8_t> links_;             // per pair (PairIndex)
-  int last_joint_ = -1;
-  int unchanged_ = 0;
-};
-
-Episode::Episode(const Setting& setting, const LinkModel& link, const ClosedLoopOptions& options,
-                 std::uint64_t episode, EpisodeRecord* record)
-    : s_(setting),
-      options_(options),
-      n_(setting.game.num_agents()),
-      duration_(options.epoch_duration > 0.0 ? options.epoch_duration
-                                             : DecisionEpoch(setting.grid, setting.physics)),
-      record_(record),
-      world_(setting.physics),
-      team_(RandomStream::For(options.seed, episode * (2 * n_ + 1))),
-      own_pointers_{},
-      play_(setting.game, setting.analysis, setting.policy, setting.transitions,
-            options.believed_end),
-      links_(PairCount(n_), 0) {
-  const std::uint64_t base = episode * (2 * n_ + 1);
-  own_.reserve(n_);
-  for (int i = 0; i < n_; ++i) {
-    own_.push_back(RandomStream::For(options.seed, base + 1 + i));
-    own_pointers_[i] = &own_[i];
-    controllers_.emplace_back(s_.physics.robots[i].limits, s_.physics.disturbances,
-                              RandomStream::For(options.seed, base + 1 + n_ + i));
-  }
-  channel_ = MakeEpisodeChannel(link, options.max_epochs, team_);
-  play_.Reset(s_.game.initial_local_states());
-  if (record_ != nullptr) {
-    const std::int64_t steps_per_epoch = std::max(1L, std::lround(duration_ * s_.physics.rate));
-    *record_ = StartRecord(world_, options.frame_every, steps_per_epoch * options.max_epochs);
-  }
-}
-
-// Observes the cells; success, stuck or timeout at this boundary.
-std::optional<ClosedLoopOutcome> Episode::EndAtBoundary(int epoch) {
-  for (int i = 0; i < n_; ++i) {
-    cells_[i] = ObservedCell(s_.grid, s_.map, world_.Position(RobotId{i}));
-  }
-  const int joint = s_.game.EncodeState({cells_.data(), static_cast<std::size_t>(n_)});
-  if (s_.game.IsTarget(joint)) return ClosedLoopOutcome::kSuccess;
-  unchanged_ = joint == last_joint_ ? unchanged_ + 1 : 0;
-  last_joint_ = joint;
-  if (options_.stuck_epochs > 0 && unchanged_ >= options_.stuck_epochs) {
-    return ClosedLoopOutcome::kStuck;
-  }
-  if (epoch >= options_.max_epochs) return ClosedLoopOutcome::kTimeout;
-  return std::nullopt;
-}
-
-// Every pair's link at this epoch; the team's is up when all are.
-bool Episode::TeamLinkUp(int epoch) {
-  for (int i = 0; i < n_; ++i) {
-    for (int j = i + 1; j < n_; ++j) {
-      const bool link = channel_->LinkUp(epoch, world_, RobotId{i}, RobotId{j});
-      links_[PairIndex(i, j, n_)] = link ? 1 : 0;
-    }
-  }
-  return hush::TeamLinkUp(links_);
-}
-
-// Each robot's waypoint: the centre of a cell drawn from its action's row of
-// the target kernel, from the robot's own stream (physics_slip.h).
-void Episode::CommandWaypoints() {
-  for (int i = 0; i < n_; ++i) {
-    destinations_[i] = DrawTargetCell(s_.targets, cells_[i], actions_[i], own_[i]);
-    controllers_[i].SetTarget(s_.grid.Centre(destinations_[i]));
-  }
-}
-
-void Episode::RecordEpoch(int epoch, std::int64_t step) {
-  EpochEntry entry;
-  entry.epoch = epoch;
-  entry.step = step;
-  entry.believed.resize(static_cast<std::size_t>(n_) * n_);
-  for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j < n_; ++j) {
-      entry.believed[i * n_ + j] =
-          i == j ? world_.Position(RobotId{i}) : s_.grid.Centre(play_.belief(i, j));
-    }
-  }
-  entry.links = links_;
-  record_->epochs.push_back(std::move(entry));
-}
-
-// The failure the events from `first_event` on amount to, if any; `swap`
-// tells whether a touching pair was swapping cells.
-std::optional<ClosedLoopOutcome> Episode::Failure(std::size_t first_event, bool& swap) const {
-  const std::vector<PhysicsEvent>& events = world_.events();
-  bool contact = false, water = false, separation = false;
-  for (std::size_t k = first_event; k < events.size(); ++k) {
-    const PhysicsEvent& event = events[k];
-    contact = contact || event.kind == EventKind::kRobotContact;
-    water = water || event.kind == EventKind::kWaterEntry;
-    separation = separation || event.kind == EventKind::kSeparation;
-    if (event.kind == EventKind::kRobotContact) {
-      const int i = event.robot.index, j = event.other.index;
-      swap = swap || Swapped(cells_[i], cells_[j], destinations_[i], destinations_[j]);
-    }
-  }
-  if (contact) return ClosedLoopOutcome::kContact;
-  if (water) return ClosedLoopOutcome::kWater;
-  if (separation) return ClosedLoopOutcome::kSeparation;
-  return std::nullopt;
-}
-
-ClosedLoopEpisode Episode::Run() {
-  ClosedLoopEpisode result;
-  for (int epoch = 0;; ++epoch) {
-    result.epochs = epoch;
-    if (const auto end = EndAtBoundary(epoch)) {
-      result.outcome = *end;
-      break;
-    }
-    const bool up = TeamLinkUp(epoch);
-    play_.Step({cells_.data(), static_cast<std::size_t>(n_)}, up, team_,
-               {own_pointers_.data(), static_cast<std::size_t>(n_)},
-               {actions_.data(), static_cast<std::size_t>(n_)});
-    CommandWaypoints();
-    if (record_ != nullptr) RecordEpoch(epoch, world_.step_count());
-    const std::size_t first_event = world_.events().size();
-    RunEpoch(world_, controllers_, {.duration = duration_}, record_);
-    if (const auto failure = Failure(first_event, result.swap_contact)) {
-      result.outcome = *failure;
-      result.epochs = epoch + 1;
-      break;
-    }
-  }
-  result.time = world_.time();
-  for (const PhysicsEvent& event : world_.events()) {
-    result.contacts += event.kind == EventKind::kRobotContact ? 1 : 0;
-    result.separations += event.kind == EventKind::kSeparation ? 1 : 0;
-  }
-  result.swap_contact = result.swap_contact && result.outcome == ClosedLoopOutcome::kContact;
-  result.closest_gap = world_.ClosestGap();
-  return result;
+  return options;
 }
 
 // Quantile q of sorted values, linear between order statistics.
@@ -306,11 +127,189 @@ ClosedLoop::ClosedLoop(const PhysicsSpec& physics, const CellGrid& grid, const G
   }
 }
 
+ClosedLoopEpisodeRun::ClosedLoopEpisodeRun(const ClosedLoop& loop, const LinkModel& link,
+                                           const ClosedLoopOptions& options, std::uint64_t episode,
+                                           EpisodeRecord* record)
+    : loop_(loop),
+      options_(CheckOptions(options)),
+      n_(loop.game_.num_agents()),
+      duration_(options.epoch_duration > 0.0 ? options.epoch_duration
+                                             : DecisionEpoch(loop.grid_, loop.physics_)),
+      record_(record),
+      world_(loop.physics_),
+      team_(RandomStream::For(options.seed, episode * (2 * n_ + 1))),
+      own_pointers_{},
+      play_(loop.game_, loop.analysis_, loop.policy_, loop.transitions_, options.believed_end),
+      links_(PairCount(n_), 0) {
+  const std::uint64_t base = episode * (2 * n_ + 1);
+  own_.reserve(n_);
+  for (int i = 0; i < n_; ++i) {
+    own_.push_back(RandomStream::For(options.seed, base + 1 + i));
+    own_pointers_[i] = &own_[i];
+    controllers_.emplace_back(loop_.physics_.robots[i].limits, loop_.physics_.disturbances,
+                              RandomStream::For(options.seed, base + 1 + n_ + i));
+  }
+  channel_ = MakeEpisodeChannel(link, options.max_epochs, team_);
+  play_.Reset(loop_.game_.initial_local_states());
+  if (record_ != nullptr) {
+    const std::int64_t steps_per_epoch = std::max(1L, std::lround(duration_ * loop_.physics_.rate));
+    *record_ = StartRecord(world_, options.frame_every, steps_per_epoch * options.max_epochs);
+  }
+}
+
+ClosedLoopEpisodeRun::~ClosedLoopEpisodeRun() = default;
+
+// Observes the cells; success, stuck or timeout at this boundary.
+std::optional<ClosedLoopOutcome> ClosedLoopEpisodeRun::EndAtBoundary() {
+  for (int i = 0; i < n_; ++i) {
+    cells_[i] = ObservedCell(loop_.grid_, loop_.map_, world_.Position(RobotId{i}));
+  }
+  const int joint = loop_.game_.EncodeState({cells_.data(), static_cast<std::size_t>(n_)});
+  if (loop_.game_.IsTarget(joint)) return ClosedLoopOutcome::kSuccess;
+  unchanged_ = joint == last_joint_ ? unchanged_ + 1 : 0;
+  last_joint_ = joint;
+  if (options_.stuck_epochs > 0 && unchanged_ >= options_.stuck_epochs) {
+    return ClosedLoopOutcome::kStuck;
+  }
+  if (epoch_ >= options_.max_epochs) return ClosedLoopOutcome::kTimeout;
+  return std::nullopt;
+}
+
+bool ClosedLoopEpisodeRun::Observe() {
+  if (!outcome_) outcome_ = EndAtBoundary();
+  return done();
+}
+
+bool ClosedLoopEpisodeRun::ExchangeLinks() {
+  for (int i = 0; i < n_; ++i) {
+    for (int j = i + 1; j < n_; ++j) {
+      const bool link = channel_->LinkUp(epoch_, world_, RobotId{i}, RobotId{j});
+      links_[PairIndex(i, j, n_)] = link ? 1 : 0;
+    }
+  }
+  team_up_ = TeamLinkUp(links_);
+  return team_up_;
+}
+
+void ClosedLoopEpisodeRun::Decide() {
+  const bool up = ExchangeLinks();
+  play_.Step({cells_.data(), static_cast<std::size_t>(n_)}, up, team_,
+             {own_pointers_.data(), static_cast<std::size_t>(n_)},
+             {actions_.data(), static_cast<std::size_t>(n_)});
+}
+
+void ClosedLoopEpisodeRun::SetActions(std::span<const int> actions) {
+  if (actions.size() != static_cast<std::size_t>(n_)) {
+    throw std::invalid_argument("closed loop: one action per robot needed");
+  }
+  for (int i = 0; i < n_; ++i) {
+    if (actions[i] < 0 || actions[i] >= kNumGridActions) {
+      throw std::invalid_argument("closed loop: robot " + std::to_string(i) + "'s action " +
+                                  std::to_string(actions[i]) + " is not a grid action (0.." +
+                                  std::to_string(kNumGridActions - 1) + ")");
+    }
+    actions_[i] = actions[i];
+  }
+}
+
+// Each robot's waypoint: the centre of a cell drawn from its action's row of
+// the target kernel, from the robot's own stream (physics_slip.h).
+void ClosedLoopEpisodeRun::CommandWaypoints() {
+  for (int i = 0; i < n_; ++i) {
+    destinations_[i] = DrawTargetCell(loop_.targets_, cells_[i], actions_[i], own_[i]);
+    controllers_[i].SetTarget(loop_.grid_.Centre(destinations_[i]));
+  }
+}
+
+void ClosedLoopEpisodeRun::RecordEpoch(std::int64_t step) {
+  EpochEntry entry;
+  entry.epoch = epoch_;
+  entry.step = step;
+  entry.believed.resize(static_cast<std::size_t>(n_) * n_);
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j < n_; ++j) {
+      entry.believed[i * n_ + j] =
+          i == j ? world_.Position(RobotId{i}) : loop_.grid_.Centre(play_.belief(i, j));
+    }
+  }
+  entry.links = links_;
+  record_->epochs.push_back(std::move(entry));
+}
+
+// The failure the events from `first_event` on amount to, if any; notes
+// whether a touching pair was swapping cells (waypoint epochs only).
+std::optional<ClosedLoopOutcome> ClosedLoopEpisodeRun::Failure(std::size_t first_event) {
+  const std::vector<PhysicsEvent>& events = world_.events();
+  bool contact = false, water = false, separation = false;
+  for (std::size_t k = first_event; k < events.size(); ++k) {
+    const PhysicsEvent& event = events[k];
+    contact = contact || event.kind == EventKind::kRobotContact;
+    water = water || event.kind == EventKind::kWaterEntry;
+    separation = separation || event.kind == EventKind::kSeparation;
+    if (event.kind == EventKind::kRobotContact && waypoints_) {
+      const int i = event.robot.index, j = event.other.index;
+      swap_contact_ =
+          swap_contact_ || Swapped(cells_[i], cells_[j], destinations_[i], destinations_[j]);
+    }
+  }
+  if (contact) return ClosedLoopOutcome::kContact;
+  if (water) return ClosedLoopOutcome::kWater;
+  if (separation) return ClosedLoopOutcome::kSeparation;
+  return std::nullopt;
+}
+
+// One epoch of physics under the controllers' commands, and its failure.
+void ClosedLoopEpisodeRun::RunPhysics() {
+  if (record_ != nullptr) RecordEpoch(world_.step_count());
+  const std::size_t first_event = world_.events().size();
+  RunEpoch(world_, controllers_, {.duration = duration_}, record_);
+  ++epoch_;
+  outcome_ = Failure(first_event);
+}
+
+void ClosedLoopEpisodeRun::Move() {
+  waypoints_ = true;
+  CommandWaypoints();
+  RunPhysics();
+}
+
+void ClosedLoopEpisodeRun::MoveAtVelocities(std::span<const Vec2> velocities) {
+  if (velocities.size() != static_cast<std::size_t>(n_)) {
+    throw std::invalid_argument("closed loop: one velocity per robot needed");
+  }
+  waypoints_ = false;
+  for (int i = 0; i < n_; ++i) {
+    if (!std::isfinite(velocities[i].x) || !std::isfinite(velocities[i].y)) {
+      throw std::invalid_argument("closed loop: robot " + std::to_string(i) +
+                                  "'s velocity is not finite");
+    }
+    controllers_[i].HoldVelocity(velocities[i]);
+  }
+  RunPhysics();
+}
+
+ClosedLoopEpisode ClosedLoopEpisodeRun::Result() const {
+  ClosedLoopEpisode result;
+  result.outcome = outcome_.value_or(ClosedLoopOutcome::kTimeout);
+  result.epochs = epoch_;
+  result.time = world_.time();
+  for (const PhysicsEvent& event : world_.events()) {
+    result.contacts += event.kind == EventKind::kRobotContact ? 1 : 0;
+    result.separations += event.kind == EventKind::kSeparation ? 1 : 0;
+  }
+  result.swap_contact = swap_contact_ && result.outcome == ClosedLoopOutcome::kContact;
+  result.closest_gap = world_.ClosestGap();
+  return result;
+}
+
 ClosedLoopEpisode ClosedLoop::RunEpisode(const LinkModel& link, const ClosedLoopOptions& options,
                                          std::uint64_t episode, EpisodeRecord* record) const {
-  CheckOptions(options);
-  const Setting setting{physics_, grid_, map_, game_, analysis_, policy_, transitions_, targets_};
-  return Episode(setting, link, options, episode, record).Run();
+  ClosedLoopEpisodeRun run(*this, link, options, episode, record);
+  while (!run.Observe()) {
+    run.Decide();
+    run.Move();
+  }
+  return run.Result();
 }
 
 std::vector<ClosedLoopEpisode> ClosedLoop::RunEpisodes(

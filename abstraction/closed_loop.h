@@ -39,9 +39,14 @@
 // thread count.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
 
 #include "abstraction/cell_grid.h"
 #include "abstraction/link_model.h"
@@ -53,7 +58,9 @@
 #include "planning/reach_avoid.h"
 #include "planning/samplers.h"
 #include "sim/episode_record.h"
+#include "sim/line_of_sight.h"
 #include "sim/physics_world.h"
+#include "sim/waypoint_controller.h"
 
 namespace hush {
 
@@ -131,6 +138,8 @@ struct ClosedLoopStatistics {
   bool operator==(const ClosedLoopStatistics&) const = default;
 };
 
+class ClosedLoopEpisodeRun;
+
 class ClosedLoop {
  public:
   // The game's agents are the robots of `physics`, in order; its local states
@@ -166,6 +175,8 @@ class ClosedLoop {
                                 const std::function<void(long long done)>& progress = {}) const;
 
  private:
+  friend class ClosedLoopEpisodeRun;
+
   const PhysicsSpec& physics_;
   const CellGrid& grid_;
   const GridMap& map_;
@@ -174,6 +185,98 @@ class ClosedLoop {
   JointPolicySampler policy_;
   LocalTransitionSampler transitions_;
   LocalMdp targets_;  // MakeGridMdp(map, grid_slip): the waypoints' cells
+};
+
+// One episode of a ClosedLoop, epoch by epoch (the steps of the header
+// comment). ClosedLoop::RunEpisode is the loop
+//   ClosedLoopEpisodeRun run(loop, link, options, episode, record);
+//   while (!run.Observe()) {
+//     run.Decide();
+//     run.Move();
+//   }
+//   return run.Result();
+// A driver that chooses the robots' moves itself (the Python environment,
+// python/env.cpp) calls ExchangeLinks and SetActions instead of Decide, or
+// MoveAtVelocities instead of Move; the streams, links, physics and
+// outcomes are the same.
+class ClosedLoopEpisodeRun {
+ public:
+  // Episode `episode` of `loop` (it names the random streams), recorded
+  // into `record` when given (see ClosedLoop::RunEpisode). Keeps references:
+  // all arguments must outlive it. Throws std::invalid_argument on bad options.
+  ClosedLoopEpisodeRun(const ClosedLoop& loop, const LinkModel& link,
+                       const ClosedLoopOptions& options, std::uint64_t episode,
+                       EpisodeRecord* record = nullptr);
+  ~ClosedLoopEpisodeRun();
+  ClosedLoopEpisodeRun(const ClosedLoopEpisodeRun&) = delete;
+  ClosedLoopEpisodeRun& operator=(const ClosedLoopEpisodeRun&) = delete;
+
+  // Steps 1-2 at the start of epoch epoch(): observes every robot's cell;
+  // true when the episode is over (success, stuck or timeout here, or the
+  // last epoch's failure), and then stays so.
+  bool Observe();
+  // Steps 3-4: ExchangeLinks, then ImaginaryPlay's local action of every robot.
+  void Decide();
+  // Step 3: every pair's link at this epoch (from the episode's channel);
+  // returns the team's.
+  bool ExchangeLinks();
+  // Step 4 from outside, after ExchangeLinks: robot i takes grid action
+  // actions[i] (0..kNumGridActions - 1, else std::invalid_argument).
+  void SetActions(std::span<const int> actions);
+  // Steps 5-6: the waypoints of the actions, one epoch of physics, and the
+  // failure it brought, if any.
+  void Move();
+  // Step 6 with robot i holding velocities[i] (m/s, clipped to its limits;
+  // WaypointController::HoldVelocity) for the epoch instead of a waypoint.
+  void MoveAtVelocities(std::span<const Vec2> velocities);
+
+  bool done() const { return outcome_.has_value(); }
+  // The outcome, once done.
+  std::optional<ClosedLoopOutcome> outcome() const { return outcome_; }
+  // The episode's figures so far (its outcome once done; kTimeout before).
+  ClosedLoopEpisode Result() const;
+
+  int robot_count() const { return n_; }
+  int epoch() const { return epoch_; }  // epochs run
+  const PhysicsWorld& world() const { return world_; }
+  double epoch_duration() const { return duration_; }  // s
+  // Observed at the last Observe.
+  std::span<const int> cells() const { return {cells_.data(), static_cast<std::size_t>(n_)}; }
+  // Every pair's link at the last ExchangeLinks (PairIndex), 1 when up.
+  std::span<const std::uint8_t> links() const { return links_; }
+  std::span<const int> actions() const { return {actions_.data(), static_cast<std::size_t>(n_)}; }
+
+ private:
+  std::optional<ClosedLoopOutcome> EndAtBoundary();
+  void CommandWaypoints();
+  void RecordEpoch(std::int64_t step);
+  void RunPhysics();
+  std::optional<ClosedLoopOutcome> Failure(std::size_t first_event);
+
+  static constexpr int kMaxAgents = ImaginaryPlay::kMaxAgents;
+  const ClosedLoop& loop_;
+  const ClosedLoopOptions& options_;
+  const int n_;
+  const double duration_;
+  EpisodeRecord* record_;
+  PhysicsWorld world_;
+  RandomStream team_;
+  std::vector<RandomStream> own_;  // reserved once: own_pointers_ stay valid
+  std::array<RandomStream*, kMaxAgents> own_pointers_;
+  std::vector<WaypointController> controllers_;
+  std::unique_ptr<CommChannel> channel_;
+  ImaginaryPlay play_;
+  std::array<int, kMaxAgents> cells_{};         // observed at this epoch
+  std::array<int, kMaxAgents> actions_{};       // chosen by ImaginaryPlay or SetActions
+  std::array<int, kMaxAgents> destinations_{};  // cells the waypoints are in
+  std::vector<std::uint8_t> links_;             // per pair (PairIndex)
+  bool team_up_ = false;
+  bool waypoints_ = true;  // this epoch heads for waypoints (else it holds velocities)
+  int epoch_ = 0;
+  int last_joint_ = -1;
+  int unchanged_ = 0;
+  bool swap_contact_ = false;
+  std::optional<ClosedLoopOutcome> outcome_;
 };
 
 // Statistics of a set of episodes (in order; the sums run in that order).

@@ -72,7 +72,10 @@ WorldStatistics EvaluateWorld(const std::filesystem::path& path, const Evaluatio
   return EvaluateWorld(LoadWorld(path), request);
 }
 
-WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request) {
+namespace {
+
+// The statistics' settings and games, before any episode.
+WorldStatistics Prepare(const WorldSpec& world, const EvaluationRequest& request) {
   CheckRequest(request);
   WorldStatistics stats;
   stats.world = world.name;
@@ -95,10 +98,13 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
     options.calibrate = CalibrationOptions{.trials = *request.calibrate, .seed = physics.seed};
     stats.dynamics = std::make_shared<const GridAbstraction>(BuildGridAbstraction(world, options));
   }
-  const GridAbstraction& problem = *stats.planning;
-  stats.joint_policy = ObtainPolicy(world, problem, request.policy, request.threads);
-  const BelievedEnd believed_end = ToBelievedEnd(world.evaluation.believed_end);
+  return stats;
+}
 
+// stats.joint_policy's episodes in the physics, then on the grid.
+void RunEpisodes(const WorldSpec& world, const EvaluationRequest& request, WorldStatistics& stats) {
+  const GridAbstraction& problem = *stats.planning;
+  const BelievedEnd believed_end = ToBelievedEnd(world.evaluation.believed_end);
   std::function<void(long long)> progress;
   if (request.progress) {
     progress = [&](long long done) { request.progress("physics episodes", done, stats.episodes); };
@@ -133,6 +139,31 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
                                   .threads = request.threads,
                                   .believed_end = believed_end,
                                   .swaps_collide = true});
+}
+
+}  // namespace
+
+WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request) {
+  WorldStatistics stats = Prepare(world, request);
+  stats.joint_policy = ObtainPolicy(world, *stats.planning, request.policy, request.threads);
+  RunEpisodes(world, request, stats);
+  return stats;
+}
+
+WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request,
+                              const Policy& policy) {
+  WorldStatistics stats = Prepare(world, request);
+  const MarkovGame& game = stats.planning->game;
+  if (policy.num_states() != game.num_joint_states() ||
+      policy.num_actions() != game.num_joint_actions()) {
+    throw std::invalid_argument("the policy has " + std::to_string(policy.num_states()) +
+                                " joint states and " + std::to_string(policy.num_actions()) +
+                                " joint actions, the world's game " +
+                                std::to_string(game.num_joint_states()) + " and " +
+                                std::to_string(game.num_joint_actions()));
+  }
+  stats.joint_policy = policy;
+  RunEpisodes(world, request, stats);
   return stats;
 }
 

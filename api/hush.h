@@ -102,6 +102,12 @@ struct WorldStatistics {
 WorldStatistics EvaluateWorld(const std::filesystem::path& world, const EvaluationRequest& request);
 // The same for a loaded (and possibly edited) world.
 WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request);
+// The same with the joint policy given (a policy of the world's grid game,
+// e.g. one synthesized earlier and kept in memory, or the Python module's
+// tables); request.policy only names it. Throws std::invalid_argument when
+// its joint states or actions are not the game's.
+WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request,
+                              const Policy& policy);
 
 // The warnings of an evaluation, each with the fix it suggests
 // (abstraction/physics_warnings.h): physics without disturbances beside a

@@ -74,6 +74,7 @@ Vec2 WaypointController::RandomDirection(int directions) {
 }
 
 void WaypointController::SetTarget(Vec2 target) {
+  holding_ = false;
   target_ = target;
   slipped_ =
       disturbances_.slip_probability > 0.0 && stream_.Bernoulli(disturbances_.slip_probability);
@@ -83,6 +84,13 @@ void WaypointController::SetTarget(Vec2 target) {
   }
 }
 
+void WaypointController::HoldVelocity(Vec2 velocity) {
+  holding_ = true;
+  slipped_ = false;
+  const double speed = Length(velocity);
+  held_ = speed > limits_.max_speed ? (limits_.max_speed / speed) * velocity : velocity;
+}
+
 Vec2 WaypointController::Command(Vec2 position, Vec2 velocity, double dt) {
   const double a = limits_.max_acceleration;
   const Vec2 error = target_ - position;
@@ -90,9 +98,11 @@ Vec2 WaypointController::Command(Vec2 position, Vec2 velocity, double dt) {
 
   // Cruise at v_max until near its braking distance, then follow V(d). The
   // bound v^2 / (2 a) + (v + a dt) dt >= BrakingDistance(v) spares the
-  // exact distance on the common path.
+  // exact distance on the common path. Holding a velocity: that one.
   Vec2 desired;
-  if (distance > 0.0) {
+  if (holding_) {
+    desired = held_;
+  } else if (distance > 0.0) {
     const double v_max = limits_.max_speed;
     const double cruise = 0.5 * v_max * v_max / a + (v_max + a * dt) * dt;
     const double speed =

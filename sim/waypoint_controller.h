@@ -76,6 +76,12 @@ class WaypointController {
   // slip_distance for this epoch.
   void SetTarget(Vec2 target);
   Vec2 target() const { return target_; }  // after any slip
+  // Starts an epoch holding `velocity` (m/s; its length clipped to
+  // max_speed) instead of heading for a target: the commands approach it
+  // under the acceleration limit, with the disturbances' noise and pushes
+  // (no slip, which displaces targets). The next SetTarget ends it.
+  void HoldVelocity(Vec2 velocity);
+  bool holding_velocity() const { return holding_; }
   bool slipped() const { return slipped_; }
 
   // The velocity (m/s) to command for the next physics step of dt seconds,
@@ -96,6 +102,8 @@ class WaypointController {
   RandomStream stream_;
   Vec2 target_;
   bool slipped_ = false;
+  bool holding_ = false;  // HoldVelocity until the next SetTarget
+  Vec2 held_;             // m/s, the velocity held
 };
 
 }  // namespace hush
