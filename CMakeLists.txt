@@ -13,6 +13,18 @@ option(HUSH_WERROR "Treat warnings as errors" OFF)
 option(HUSH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HUSH_BUILD_BENCH "Build the benchmark programs in bench/" ON)
 option(HUSH_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang)" OFF)
+# Off by default in sanitizer and fuzzer builds: an instrumented extension
+# cannot be loaded into an uninstrumented Python.
+if(HUSH_SANITIZE OR HUSH_FUZZ)
+  set(hush_python_default OFF)
+else()
+  set(hush_python_default ON)
+endif()
+option(HUSH_PYTHON "Build the Python module hush (python/, pybind11)" ${hush_python_default})
+if(HUSH_PYTHON)
+  # The static libraries are linked into the Python extension, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HUSH_WERROR)
@@ -65,6 +77,9 @@ add_subdirectory(abstraction)
 add_subdirectory(api)
 add_subdirectory(render)
 add_subdirectory(app)
+if(HUSH_PYTHON)
+  add_subdirectory(python)
+endif()
 # cmake --install: the libraries, headers, package config, hush and the worlds
 include(cmake/HushInstall.cmake)
 

@@ -14,6 +14,7 @@ packages=(
   libplplot-dev plplot-driver-cairo          # render/: plots as PNG (PLplot's pngcairo device)
   libavformat-dev libavcodec-dev libavutil-dev  # render/: MP4 index moved to the front
   openmpi-bin libopenmpi-dev  # hush sweep / evaluate over MPI ranks (libhush_mpi.so, mpirun tests)
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest  # python/: the module hush, its tests
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
 )
 

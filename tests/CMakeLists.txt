@@ -78,6 +78,8 @@ hush_test(cell_classification_test SOURCES abstraction/cell_classification_test.
 hush_test(slip_calibration_test SOURCES abstraction/slip_calibration_test.cpp
           LIBS hush_abstraction hush_sim)
 hush_test(closed_loop_test SOURCES abstraction/closed_loop_test.cpp LIBS hush_abstraction hush_sim)
+hush_test(closed_loop_episode_run_test SOURCES abstraction/closed_loop_episode_run_test.cpp
+          LIBS hush_abstraction hush_sim)
 hush_test(physics_warnings_test SOURCES abstraction/physics_warnings_test.cpp
           LIBS hush_abstraction hush_sim)
 hush_test(physics_slip_test SOURCES abstraction/physics_slip_test.cpp LIBS hush_abstraction hush_sim)
@@ -129,6 +131,22 @@ endif()
 # docs/api.md shows tests/consumer/ verbatim and every metric.
 hush_test(api_doc_test SOURCES docs/api_doc_test.cpp LIBS hush_api)
 
+# The Python module (python/, docs/python.md): pytest under the interpreter
+# it was built for, one ctest per test file, on the module in build/python.
+if(HUSH_PYTHON)
+  file(GLOB python_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/python
+       ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file IN LISTS python_tests)
+    string(REGEX REPLACE "^test_(.*)\\.py$" "\\1" name ${file})
+    add_test(NAME python.${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/${file}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${name} PROPERTIES LABELS quick TIMEOUT 1200 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HUSH_CACHE_DIR=off;HUSH_SOURCE_DIR=${PROJECT_SOURCE_DIR};HUSH_BINARY=$<TARGET_FILE:hush>")
+  endforeach()
+endif()
+
 # The installed package (cmake/HushInstall.cmake) as a user builds against it:
 # tests/package_test.cmake installs this build tree into a fresh prefix and
 # builds and runs tests/consumer/ there. Not in sanitizer or fuzzer builds,
@@ -141,6 +159,7 @@ if(NOT HUSH_SANITIZE AND NOT HUSH_FUZZ)
                    "-DGENERATOR=${CMAKE_GENERATOR}" -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
                    -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
                    "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+                   "-DPYTHON=$<$<BOOL:${HUSH_PYTHON}>:${Python_EXECUTABLE}>"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
   set_tests_properties(package.InstallBuildAndRunTheConsumer PROPERTIES LABELS package TIMEOUT 1200)
 endif()

@@ -6,7 +6,11 @@
 #
 #   cmake -DBUILD_DIR=... -DCONSUMER_DIR=... -DWORK_DIR=... -DGENERATOR=...
 #         -DMAKE_PROGRAM=... -DCXX_COMPILER=... -DBUILD_TYPE=... [-DLAUNCHER=...]
-#         -P tests/package_test.cmake
+#         [-DPYTHON=...] -P tests/package_test.cmake
+#
+# With PYTHON (a build with the Python module), that interpreter imports
+# hush from the prefix's lib/python3/dist-packages and evaluates the
+# installed world, as docs/python.md tells users to.
 #
 # WORK_DIR is removed and made again. The consumer builds with the build's
 # generator, compiler and compiler launcher, and with warnings as errors.
@@ -107,4 +111,21 @@ execute_process(COMMAND ${program} ${world} "collision_rate<=0.001" RESULT_VARIA
 if(NOT status EQUAL 1)
   message(FATAL_ERROR "package test: collision_check with an unmet expectation exited "
                       "${status}, not 1")
+endif()
+
+# The Python module from the prefix, as docs/python.md says: PYTHONPATH is
+# the prefix's lib/python3/dist-packages, and hush comes from there.
+if(PYTHON)
+  set(site ${prefix}/lib/python3/dist-packages)
+  execute_process(
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} HUSH_CACHE_DIR=off ${PYTHON} -c
+            "import hush, sys; assert hush.__file__.startswith(sys.argv[1]), hush.__file__; \
+s = hush.evaluate(sys.argv[2], policy='baseline', comm='full', episodes=50); \
+print(hush.__file__, s.success.physics.rate)"
+            ${site} ${world}
+    RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE output)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "package test: import hush from ${site} failed (${status}):\n${output}")
+  endif()
+  message(STATUS "installed Python module: ${output}")
 endif()
