@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "abstraction/grid_abstraction.h"
@@ -22,12 +23,14 @@ class World {
   const WorldSpec& spec() const { return *spec_; }
   const ContinuousSpec& continuous() const { return continuous_; }
   // The grid game, built (BuildGridAbstraction, slip calibrations kept in
-  // the cache the command line keeps them in) on first use.
+  // the cache the command line keeps them in) on first use, once whatever
+  // the Python threads asking.
   const std::shared_ptr<const GridAbstraction>& grid() const;
 
  private:
   std::shared_ptr<const WorldSpec> spec_;
-  ContinuousSpec continuous_;  // ContinuousForm(spec)
+  ContinuousSpec continuous_;    // ContinuousForm(spec)
+  mutable std::mutex building_;  // guards grid_
   mutable std::shared_ptr<const GridAbstraction> grid_;
 };
 

@@ -21,10 +21,11 @@ World::World(WorldSpec spec)
       continuous_(ContinuousForm(*spec_)) {}
 
 const std::shared_ptr<const GridAbstraction>& World::grid() const {
+  py::gil_scoped_release release;  // a calibration may take minutes
+  const std::lock_guard<std::mutex> lock(building_);
   if (!grid_) {
     GridAbstractionOptions options;
     options.calibration_cache = DefaultCalibrationCache().value_or(std::filesystem::path());
-    py::gil_scoped_release release;
     grid_ = std::make_shared<const GridAbstraction>(BuildGridAbstraction(*spec_, options));
   }
   return grid_;
