@@ -27,9 +27,6 @@
 namespace hush {
 namespace {
 
-// terrain[].kind
-constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
-    {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
 // communication.model; `los` is a synonym of `line_of_sight`, as on the
 // command line.
 constexpr std::array<SettingName<LinkModel::Kind>, 6> kCommunicationNames{

@@ -19,6 +19,11 @@
 
 namespace hush {
 
+// terrain[].kind as world files spell it (the parser's, and the Python
+// module's terrain items).
+inline constexpr std::array<SettingName<TerrainKind>, 2> kTerrainKindNames{
+    {{"mountain", TerrainKind::kMountain}, {"water", TerrainKind::kWater}}};
+
 struct GridAgentSpec {
   int start_row = -1, start_col = -1;
   int goal_row = -1, goal_col = -1;
