@@ -1,9 +1,9 @@
-# hush_render: offscreen frames (OSMesa), videos (OpenCV, FFmpeg's libavformat to put the MP4
-# index first), heatmaps and plots (PLplot).
+# hush_render: offscreen frames (OSMesa), videos (FFmpeg: libavcodec's
+# libx264, libavformat's MP4 muxer), heatmaps and plots (PLplot).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-pkg_check_modules(AVFORMAT REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio freetype)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs freetype)
 
 add_library(hush_render
   colour.cpp
@@ -12,7 +12,6 @@ add_library(hush_render
   text.cpp
   internal/gl_canvas.cpp
   internal/map_layers.cpp
-  internal/mp4_faststart.cpp
   scene.cpp
   video.cpp
   heatmap.cpp
@@ -21,7 +20,7 @@ target_include_directories(hush_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
 # PUBLIC: frames are cv::Mat in the headers, and CellGrid (hush_abstraction) names the cells.
 target_link_libraries(hush_render
   PUBLIC hush_sim hush_abstraction ${OpenCV_LIBS}
-  PRIVATE PkgConfig::OSMESA PkgConfig::PLPLOT PkgConfig::AVFORMAT spdlog::spdlog)
+  PRIVATE PkgConfig::OSMESA PkgConfig::PLPLOT PkgConfig::FFMPEG spdlog::spdlog)
 target_compile_definitions(hush_render PRIVATE
   HUSH_FONT_REGULAR="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
   HUSH_FONT_BOLD="/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf")

@@ -1,8 +1,9 @@
-// Videos and stills of recorded episodes. MP4 files through OpenCV's
-// VideoWriter (FFmpeg): H.264 ('avc1', yuv420p), which browsers play;
-// MPEG-4 Part 2 ('mp4v') only when H.264 cannot be opened, with a logged
-// warning. The index (moov) is moved to the front, so playback starts
-// before the whole file is loaded.
+// Videos and stills of recorded episodes. MP4 files through FFmpeg's
+// libavcodec and libavformat: H.264 (libx264, High profile, yuv420p,
+// 'avc1'), which browsers play; MPEG-4 Part 2 ('mp4v') only when H.264
+// cannot be opened, with a logged warning. The index (moov) comes before the
+// media data (the muxer's faststart), so playback starts before the whole
+// file is loaded.
 #pragma once
 
 #include <filesystem>
@@ -17,15 +18,27 @@ namespace hush {
 enum class VideoCodec { kH264, kMpeg4Part2 };
 const char* ToString(VideoCodec codec);  // "h264 (avc1)", "mpeg4 part 2 (mp4v)"
 
+// How H.264 is encoded. The defaults are a picture where the difference to
+// the rendered frame is not visible (bench/RESULTS.md: PSNR, sizes, speed).
+struct EncoderOptions {
+  double crf = 23.0;                 // x264's constant rate factor, 0 (lossless) to 51
+  const char* preset = "superfast";  // x264's speed preset (ultrafast .. placebo)
+  // Encoder threads, >= 1. The bytes of a video depend on it (and only on
+  // it and the frames): keep it fixed and run videos side by side instead.
+  int threads = 1;
+};
+
 // An MP4 file being written: frames go to a temporary file beside `path`,
 // renamed to `path` by Finish(); destroyed unfinished, it leaves nothing.
+// The same frames with the same options give the same bytes.
 class VideoEncoder {
  public:
   // Throws std::invalid_argument when `path` does not end in .mp4, fps is
-  // outside (0, 240], or the size is odd or below 16x16 px;
-  // std::runtime_error naming the path when its directory does not exist or
-  // neither codec can be opened there.
-  VideoEncoder(const std::filesystem::path& path, cv::Size size, double fps);
+  // outside (0, 240], the size is odd or below 16x16 px, or the options are
+  // out of range; std::runtime_error naming the path when its directory
+  // does not exist or neither codec can be opened there.
+  VideoEncoder(const std::filesystem::path& path, cv::Size size, double fps,
+               const EncoderOptions& options = {});
   ~VideoEncoder();
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
@@ -33,11 +46,14 @@ class VideoEncoder {
   VideoCodec codec() const;
   int frames() const;  // written so far
 
-  // Appends an 8-bit BGR frame of the encoder's size (else std::invalid_argument).
+  // Appends an 8-bit BGR frame of the encoder's size (else
+  // std::invalid_argument); std::runtime_error naming the path when the
+  // encoder or the file refuses it, std::logic_error after Finish().
   void Write(const cv::Mat& frame);
-  // Closes the file, moves its index to the front (on failure: a logged
-  // warning, the index stays last) and renames it into place
-  // (std::runtime_error when the rename fails).
+  // Encodes what is left, writes the index at the front, closes the file and
+  // renames it into place. Throws std::runtime_error naming the path when
+  // any of that fails (nothing is left then), std::logic_error when called
+  // twice.
   void Finish();
 
  private:
@@ -49,6 +65,7 @@ struct VideoOptions {
   double fps = 30.0;          // video frames per second
   double speed = 1.0;         // simulated seconds per second of video (> 0)
   double hold_seconds = 1.0;  // s of video the last frame of each episode stays (>= 0)
+  EncoderOptions encoder{};
 };
 
 // One episode of a video. `record` is not owned and must outlive the call.

@@ -12,7 +12,8 @@ packages=(
   libbox2d-dev libopencv-dev libosmesa6-dev
   libopencv-contrib-dev fonts-dejavu-core    # render/: cv::freetype text with DejaVu Sans
   libplplot-dev plplot-driver-cairo          # render/: plots as PNG (PLplot's pngcairo device)
-  libavformat-dev libavcodec-dev libavutil-dev  # render/: MP4 index moved to the front
+  libavformat-dev libavcodec-dev libavutil-dev  # render/: H.264 MP4 videos
+  libswscale-dev  # tests/render/video_test: decoded frames back to BGR
   openmpi-bin libopenmpi-dev  # hush sweep / evaluate over MPI ranks (libhush_mpi.so, mpirun tests)
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
 )

@@ -87,7 +87,9 @@ hush_test(calibration_cache_test SOURCES abstraction/calibration_cache_test.cpp
 hush_test(offscreen_context_test SOURCES render/offscreen_context_test.cpp LIBS hush_render)
 hush_test(text_test SOURCES render/text_test.cpp LIBS hush_render)
 hush_test(scene_test SOURCES render/scene_test.cpp LIBS hush_render)
-hush_test(video_test SOURCES render/video_test.cpp LIBS hush_render)
+# The video test reads its MP4s back with FFmpeg's demuxer and decoder.
+pkg_check_modules(FFMPEG_DECODE REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+hush_test(video_test SOURCES render/video_test.cpp LIBS hush_render PkgConfig::FFMPEG_DECODE)
 hush_test(heatmap_test SOURCES render/heatmap_test.cpp LIBS hush_render)
 hush_test(plot_test SOURCES render/plot_test.cpp LIBS hush_render)
 
