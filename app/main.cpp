@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string_view>
 
@@ -151,6 +152,14 @@ CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_opt
   AddOverrides(run, flags.overrides, true);
   run->add_option("--threads", run_options.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
+  const std::map<std::string, hush::VideoSelection> videos = {{"none", hush::VideoSelection::kNone},
+                                                              {"one", hush::VideoSelection::kOne},
+                                                              {"all", hush::VideoSelection::kAll}};
+  run->add_option("--videos", run_options.videos,
+                  "videos to write: none, one (pi_MD without communication, else pi_base) or "
+                  "all; the records are saved either way (`hush render` draws them)")
+      ->transform(CLI::CheckedTransformer(videos))
+      ->default_str("all");
   return run;
 }
 

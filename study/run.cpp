@@ -237,7 +237,8 @@ MainJobResult RunMainJob(const WorldSpec& world, const MainJobOptions& options) 
   physics.physics_seconds = Since(started) - physics.synthesis_seconds;
 
   WritePolicyFiles(output, report, min_dependency);
-  WriteRunMedia(output, world, problem, report, physics, options.video);
+  WriteRunMedia(output, world, problem, report, physics, options.video, options.videos,
+                options.threads);
   physics.total_seconds = Since(started);
   WriteRunPages(output, world, problem, report, physics);
   output.Commit();

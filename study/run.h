@@ -24,12 +24,20 @@ struct VideoFormat {
   double speed = 3.0;  // simulated seconds per second of video
 };
 
+// Which videos the main job writes (each with its still).
+enum class VideoSelection {
+  kNone,  // none; the episodes' records are still saved (`hush render` draws them)
+  kOne,   // pi_MD without communication (pi_base when there is no pi_MD)
+  kAll,   // both policies with full, no and the world's own communication
+};
+
 struct MainJobOptions {
   std::optional<std::filesystem::path> out;  // default runs/<world>-<timestamp>
   bool force = false;                        // write beside files hush did not write
   long long physics_episodes = 300;          // per policy and link
-  int threads = 0;                           // 0: all cores; the figures do not depend on it
+  int threads = 0;  // 0: all cores; the figures and the files do not depend on it
   VideoFormat video;
+  VideoSelection videos = VideoSelection::kAll;
   StageProgress progress;  // "slip calibration of ...", "physics episodes"
 };
 

@@ -3,9 +3,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <exception>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include "abstraction/physics_warnings.h"
 #include "planning/occupancy.h"
@@ -26,6 +30,18 @@ std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& 
   std::vector<double> cells(problem.cells.cell_count(), 0.0);
   for (size_t k = 0; k < local[agent].size(); ++k) cells[k / columns] += local[agent][k];
   return cells;
+}
+
+const char* VideoSelectionName(VideoSelection selection) {
+  switch (selection) {
+    case VideoSelection::kNone:
+      return "none";
+    case VideoSelection::kOne:
+      return "one";
+    case VideoSelection::kAll:
+      break;
+  }
+  return "all";
 }
 
 std::string FileName(std::string text) {
@@ -144,32 +160,105 @@ void WritePlots(const OutputDirectory& output, const SynthesisReport& report, Ru
   }
 }
 
-void WriteVideos(const OutputDirectory& output, const WorldSpec& world, const SceneSpec& scene,
-                 RunPhysics& physics, const VideoFormat& format) {
+// The recorded episodes (indices into physics.episodes) whose videos
+// `selection` asks for.
+std::vector<std::size_t> ChosenVideos(const RunPhysics& physics, VideoSelection selection) {
+  std::vector<std::size_t> chosen;
+  if (selection == VideoSelection::kAll) {
+    for (std::size_t k = 0; k < physics.episodes.size(); ++k) chosen.push_back(k);
+  } else if (selection == VideoSelection::kOne) {
+    for (const char* policy : {"pi_MD", "pi_base"}) {
+      for (std::size_t k = 0; k < physics.episodes.size() && chosen.empty(); ++k) {
+        const SavedEpisode& e = physics.episodes[k];
+        if (e.policy == policy && e.communication == "none") chosen.push_back(k);
+      }
+    }
+  }
+  return chosen;
+}
+
+// The chosen videos and their stills, each rendered and encoded on one of
+// up to `threads` worker threads. Every worker makes its own SceneRenderer
+// (an OSMesa context is current on one thread at a time; Mesa's llvmpipe
+// shares one rasterizer between contexts and serializes its use), and
+// every encoder runs on one thread, so the bytes are the same at any count.
+std::vector<VideoResult> DrawVideos(const OutputDirectory& output, const WorldSpec& world,
+                                    const SceneSpec& scene, const RunPhysics& physics,
+                                    const VideoFormat& format,
+                                    const std::vector<std::size_t>& chosen, int threads) {
   FrameOptions frame;
   frame.width = format.width;
   frame.height = format.height;
-  SceneRenderer renderer(scene, frame);
-  VideoOptions video{format.fps, format.speed, 1.0};
-  for (size_t k = 0; k < physics.episodes.size(); ++k) {
-    const SavedEpisode& e = physics.episodes[k];
-    const Caption caption{world.name, e.policy, e.communication, e.outcome};
-    const std::string& stem = physics.stems[k];
-    const VideoResult result =
-        WriteEpisodeVideo(output.path() / (stem + ".mp4"), renderer, {{&e.record, caption}}, video);
-    spdlog::info("video {}/{}: {}.mp4, {} frames", k + 1, physics.episodes.size(), stem,
-                 result.frames);
-    physics.codec = ToString(result.codec);
+  const VideoOptions video{format.fps, format.speed, 1.0};
+  std::vector<VideoResult> results(chosen.size());
+  std::vector<std::exception_ptr> errors(chosen.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    std::optional<SceneRenderer> renderer;  // made on this thread, at its first video
+    for (std::size_t i = next++; i < chosen.size(); i = next++) {
+      try {
+        if (!renderer) renderer.emplace(scene, frame);
+        const SavedEpisode& e = physics.episodes[chosen[i]];
+        const Caption caption{world.name, e.policy, e.communication, e.outcome};
+        const std::string& stem = physics.stems[chosen[i]];
+        results[i] = WriteEpisodeVideo(output.path() / (stem + ".mp4"), *renderer,
+                                       {{&e.record, caption}}, video);
+        WriteFramePng(output.path() / (stem + ".png"), *renderer, e.record,
+                      e.record.frame_count - 1, caption);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers = static_cast<int>(std::min<std::size_t>(threads, chosen.size()));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return results;
+}
+
+void WriteVideos(const OutputDirectory& output, const WorldSpec& world, const SceneSpec& scene,
+                 RunPhysics& physics, const VideoFormat& format, VideoSelection selection,
+                 int threads) {
+  physics.video_selection = selection;
+  const std::vector<std::size_t> chosen = ChosenVideos(physics, selection);
+  const std::vector<VideoResult> results =
+      DrawVideos(output, world, scene, physics, format, chosen, threads);
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    const SavedEpisode& e = physics.episodes[chosen[i]];
+    const std::string& stem = physics.stems[chosen[i]];
+    spdlog::info("video {}/{}: {}.mp4, {} frames", i + 1, chosen.size(), stem, results[i].frames);
+    physics.codec = ToString(results[i].codec);
     physics.videos.push_back(
         {e.policy + ", link " + e.communication + ": " + e.outcome, stem + ".mp4"});
-    WriteFramePng(output.path() / (stem + ".png"), renderer, e.record, e.record.frame_count - 1,
-                  caption);
     physics.stills.push_back(
         {e.policy + ", link " + e.communication + ", last frame", stem + ".png"});
+  }
+  // Every recorded episode's record, videos or not (`hush render` draws them).
+  for (std::size_t k = 0; k < physics.episodes.size(); ++k) {
+    const SavedEpisode& e = physics.episodes[k];
     const std::string record = "record_" + std::to_string(k) + ".json";
     output.Write(record, SavedEpisodeJson(e).dump() + "\n");
     physics.records.push_back({e.policy + ", link " + e.communication, record});
   }
+}
+
+// What index.html says of the videos above them.
+std::string VideosNote(const RunPhysics& physics) {
+  if (physics.videos.empty()) {
+    return "No videos were written (--videos none); `hush render` draws them from the saved "
+           "records.";
+  }
+  std::string note = "Codec: " + physics.codec + ".";
+  if (physics.video_selection == VideoSelection::kOne) {
+    note += " One video (--videos one); `hush render` draws the others from the saved records.";
+  }
+  return note;
 }
 
 std::string Rate(double rate, double low, double high) {
@@ -381,7 +470,7 @@ std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
   }
   html += "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(SwapsCountedNote(report)) +
           "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
-  html += "<h2>Videos</h2>\n<p>Codec: " + Escaped(physics.codec) + ".</p>\n" +
+  html += "<h2>Videos</h2>\n<p>" + Escaped(VideosNote(physics)) + "</p>\n" +
           Figures(physics.videos, "video");
   html += "<h2>Plots</h2>\n" + Figures(physics.plots, "img");
   html += "<h2>Occupancy heatmaps</h2>\n" + Figures(physics.heatmaps, "img");
@@ -450,12 +539,13 @@ std::vector<std::string> RunPhysicsWarnings(const GridAbstraction& problem,
 
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
-                   RunPhysics& physics, const VideoFormat& format) {
+                   RunPhysics& physics, const VideoFormat& format, VideoSelection selection,
+                   int threads) {
   const SceneSpec scene = MakeScene(problem.physics);
-  spdlog::info("rendering heatmaps, plots and {} videos", physics.episodes.size());
+  spdlog::info("rendering heatmaps, plots and {} videos", ChosenVideos(physics, selection).size());
   WriteHeatmaps(output, problem, scene, physics);
   WritePlots(output, report, physics);
-  WriteVideos(output, world, scene, physics, format);
+  WriteVideos(output, world, scene, physics, format, selection, threads);
   output.Write("world.yaml", ReadFileText(world.source));
 }
 
@@ -467,9 +557,13 @@ void WriteRunPages(const OutputDirectory& output, const WorldSpec& world,
   json["physics"] = PhysicsJson(physics);
   json["warnings"] = AllWarnings(report, physics);
   json["abstraction"] = AbstractionJson(problem);
-  json["files"] = {{"heatmaps", FilesJson(physics.heatmaps)}, {"plots", FilesJson(physics.plots)},
-                   {"videos", FilesJson(physics.videos)},     {"stills", FilesJson(physics.stills)},
-                   {"records", FilesJson(physics.records)},   {"video_codec", physics.codec}};
+  json["files"] = {{"heatmaps", FilesJson(physics.heatmaps)},
+                   {"plots", FilesJson(physics.plots)},
+                   {"videos", FilesJson(physics.videos)},
+                   {"stills", FilesJson(physics.stills)},
+                   {"records", FilesJson(physics.records)},
+                   {"video_codec", physics.codec.empty() ? Json(nullptr) : Json(physics.codec)},
+                   {"video_selection", VideoSelectionName(physics.video_selection)}};
   output.Write("report.json", json.dump(2) + "\n");
   output.Write("timings.json", TimingsJson(report, physics.total_seconds).dump(2) + "\n");
   output.Write("summary.md", SummaryText(world, report, physics));

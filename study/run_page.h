@@ -56,7 +56,8 @@ struct RunPhysics {
   std::vector<SavedEpisode> episodes;  // recorded for the videos
   std::vector<std::string> stems;      // per episode: its files' stem, video_<policy>_<link file>
   std::vector<RunFile> heatmaps, plots, videos, stills, records;
-  std::string codec;                  // of the videos
+  std::string codec;  // of the videos; empty when none were written
+  VideoSelection video_selection = VideoSelection::kAll;
   std::vector<std::string> warnings;  // RunPhysicsWarnings; the synthesis' are the report's
   double synthesis_seconds = 0.0;
   double physics_seconds = 0.0;
@@ -67,13 +68,21 @@ struct RunPhysics {
 // expected visits (and the end), numbered as problem.cells.
 std::vector<double> CellOccupancy(const GridAbstraction& problem, const Policy& policy, int agent);
 
+// "none", "one", "all".
+const char* VideoSelectionName(VideoSelection selection);
+
 // `text` as a file name: every character but letters and digits made '_'.
 std::string FileName(std::string text);
 
-// heatmaps/, plots/, videos/, records/ and world.yaml; fills the file lists.
+// heatmaps/, plots/, the videos of `selection` with their stills, every
+// recorded episode's record, and world.yaml; fills the file lists. The
+// videos are rendered and encoded side by side on up to `threads` threads
+// (0: all cores), one renderer and one single-threaded encoder each, so
+// their bytes do not depend on `threads`.
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
-                   RunPhysics& physics, const VideoFormat& format);
+                   RunPhysics& physics, const VideoFormat& format, VideoSelection selection,
+                   int threads);
 
 // The physics sweep's warnings (abstraction/physics_warnings.h): physics
 // without disturbances beside a grid that slips, and per policy (listing its

@@ -251,6 +251,88 @@ TEST_F(RunCommand, RenderDrawsTheSavedRecordsAgain) {
   EXPECT_FALSE(fs::exists(dir_->path() / "y"));
 }
 
+std::string Bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// The files of `run` whose names start with video_.
+std::vector<std::string> VideoFiles(const fs::path& run) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(run)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("video_", 0) == 0) names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// The fixture's run (tiny.yaml in `dir`) again with `flags` into dir/name; its report.
+nlohmann::json RunAgain(const fs::path& dir, const std::string& name, const std::string& flags) {
+  const fs::path run = dir / name;
+  EXPECT_EQ(Hush("run " + (dir / "tiny.yaml").string() + " --out " + run.string() +
+                     " --physics-episodes 20 --video-width 320 --video-height 180 --quiet " + flags,
+                 dir / (name + ".log")),
+            0)
+      << Text(dir / (name + ".log"));
+  return nlohmann::json::parse(std::ifstream(run / "report.json"));
+}
+
+TEST_F(RunCommand, TheVideosAreTheSameBytesOnOneThread) {
+  ASSERT_EQ(code_, 0);
+  RunAgain(dir_->path(), "one_thread", "--threads 1");
+  const std::vector<std::string> videos = VideoFiles(run_);
+  ASSERT_EQ(videos.size(), 8u);  // 4 videos, 4 stills
+  EXPECT_EQ(VideoFiles(dir_->path() / "one_thread"), videos);
+  for (const std::string& name : videos) {
+    EXPECT_EQ(Bytes(dir_->path() / "one_thread" / name), Bytes(run_ / name)) << name;
+  }
+}
+
+TEST_F(RunCommand, VideosNoneWritesNoVideoAndSaysSo) {
+  ASSERT_EQ(code_, 0);
+  const auto report = RunAgain(dir_->path(), "no_videos", "--videos none");
+  const fs::path run = dir_->path() / "no_videos";
+  EXPECT_TRUE(VideoFiles(run).empty());
+  EXPECT_TRUE(report["files"]["videos"].empty());
+  EXPECT_TRUE(report["files"]["stills"].empty());
+  EXPECT_TRUE(report["files"]["video_codec"].is_null());
+  EXPECT_EQ(report["files"]["video_selection"], "none");
+  // The records stay, for `hush render`.
+  EXPECT_EQ(report["files"]["records"].size(), 4u);
+  for (const auto& record : report["files"]["records"]) {
+    EXPECT_TRUE(fs::is_regular_file(run / record["path"].get<std::string>())) << record;
+  }
+  const std::string html = Text(run / "index.html");
+  EXPECT_EQ(html.find("<video"), std::string::npos);
+  EXPECT_NE(html.find("No videos were written (--videos none)"), std::string::npos) << html;
+}
+
+TEST_F(RunCommand, VideosOneWritesPiMdWithoutCommunication) {
+  ASSERT_EQ(code_, 0);
+  const auto report = RunAgain(dir_->path(), "one_video", "--videos one");
+  const fs::path run = dir_->path() / "one_video";
+  EXPECT_EQ(VideoFiles(run),
+            (std::vector<std::string>{"video_pi_MD_none.mp4", "video_pi_MD_none.png"}));
+  ASSERT_EQ(report["files"]["videos"].size(), 1u);
+  EXPECT_EQ(report["files"]["videos"][0]["path"], "video_pi_MD_none.mp4");
+  EXPECT_EQ(report["files"]["stills"][0]["path"], "video_pi_MD_none.png");
+  EXPECT_EQ(report["files"]["video_selection"], "one");
+  EXPECT_EQ(report["files"]["records"].size(), 4u);
+  // The same video as the full run's, and the only one on the page.
+  EXPECT_EQ(Bytes(run / "video_pi_MD_none.mp4"), Bytes(run_ / "video_pi_MD_none.mp4"));
+  const std::string html = Text(run / "index.html");
+  EXPECT_NE(html.find("<video src=\"video_pi_MD_none.mp4\""), std::string::npos) << html;
+  EXPECT_EQ(html.find("<video"), html.rfind("<video"));
+  EXPECT_NE(html.find("One video (--videos one)"), std::string::npos);
+  EXPECT_EQ(Hush("run " + (dir_->path() / "tiny.yaml").string() + " --out " +
+                     (dir_->path() / "bad").string() + " --videos some",
+                 dir_->path() / "bad_videos.log"),
+            2);
+}
+
 // The table's row of `link` in summary.md: its cells after the name.
 std::vector<std::string> SummaryRow(const std::string& summary, const std::string& link) {
   const size_t at = summary.find("| " + link + " |");
