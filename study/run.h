@@ -21,8 +21,9 @@ struct MainJobOptions {
   std::optional<std::filesystem::path> out;  // default runs/<world>-<timestamp>
   bool force = false;                        // write beside files hush did not write
   long long physics_episodes = 300;          // per policy and link
-  int threads = 0;                           // 0: all cores; the figures do not depend on it
+  int threads = 0;  // 0: all cores; the figures and the files do not depend on it
   VideoFormat video;
+  VideoSelection videos = VideoSelection::kAll;
   StageProgress progress;  // "slip calibration of ...", "physics episodes"
 };
 

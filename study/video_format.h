@@ -1,4 +1,4 @@
-// The frames and pace of the videos a study writes.
+// The frames and pace of the videos a study writes, and which it writes.
 #pragma once
 
 namespace hush {
@@ -8,6 +8,13 @@ struct VideoFormat {
   int height = 540;
   double fps = 30.0;
   double speed = 3.0;  // simulated seconds per second of video
+};
+
+// Which videos the main job writes (each with its still).
+enum class VideoSelection {
+  kNone,  // none; the episodes' records are still saved (`hush render` draws them)
+  kOne,   // pi_MD without communication (pi_base when there is no pi_MD)
+  kAll,   // both policies with full, no and the world's own communication
 };
 
 }  // namespace hush
