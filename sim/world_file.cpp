@@ -705,7 +705,8 @@ class Parser : public YamlReader {
 
   WorldSpec Parse(std::string_view text) {
     if (FindInvalidUtf8(file_.string()) != std::string::npos) {
-      FailAt(1, "the file name is not UTF-8 (rename the file: the name goes into the report)");
+      FailAt(WorldError::kWholeFile,
+             "the file name is not UTF-8 (rename the file: the name goes into the report)");
     }
     const YamlNode root = ReadYamlDocument(text, file_, "world file");
     text_ = WithoutByteOrderMark(text);  // yaml-cpp's offsets start after it

@@ -154,7 +154,8 @@ void CheckText(std::string_view text, const std::filesystem::path& file, const s
     throw WorldError(file, line, message);
   };
   if (text.size() > limits::kFileBytes) {
-    FailAt(1, kind + " is larger than " + std::to_string(limits::kFileBytes >> 20) + " MiB");
+    FailAt(WorldError::kWholeFile,
+           kind + " is larger than " + std::to_string(limits::kFileBytes >> 20) + " MiB");
   }
   const size_t invalid = FindInvalidUtf8(text);
   if (invalid != std::string_view::npos) {
@@ -198,15 +199,17 @@ YamlNode ReadTree(std::string_view text, const std::filesystem::path& file,
 std::string ReadInputFile(const std::filesystem::path& path, const std::string& kind) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
-    throw WorldError(path, 1, "cannot read the " + kind + ": it is a directory");
+    throw WorldError(path, WorldError::kWholeFile,
+                     "cannot read the " + kind + ": it is a directory");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw WorldError(path, 1, "cannot open the " + kind + ": " + std::strerror(errno));
+    throw WorldError(path, WorldError::kWholeFile,
+                     "cannot open the " + kind + ": " + std::strerror(errno));
   }
   std::string text(limits::kFileBytes + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw WorldError(path, 1, "cannot read the " + kind);
+  if (in.bad()) throw WorldError(path, WorldError::kWholeFile, "cannot read the " + kind);
   text.resize(static_cast<size_t>(in.gcount()));
   return text;
 }

@@ -238,7 +238,7 @@ class SweepParser : public YamlReader {
 
 std::string ReadBytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw WorldError(path, 1, "cannot open the file");
+  if (!in) throw WorldError(path, WorldError::kWholeFile, "cannot open the file");
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();

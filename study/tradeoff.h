@@ -1,7 +1,8 @@
 // `hush tradeoff`: sweeps the correlation weight beta and tabulates, for each
 // point, v_full, the success rate without communication (Monte Carlo, Wilson
 // 95% interval), the expected length and C-bar: the curve a researcher reads
-// to choose beta. Writes DIR/tradeoff.csv and DIR/tradeoff.dat (pgfplots).
+// to choose beta. Writes DIR/tradeoff.csv, DIR/tradeoff.dat (pgfplots) and
+// DIR/tradeoff.png (the curve and C-bar against beta).
 #pragma once
 
 #include <filesystem>

@@ -33,7 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
   } catch (const hush::WorldError& e) {
-    if (e.file() != "fuzz/sweep.yaml" || e.line() < 1) Report("error names no place", e.what());
+    if (e.file() != "fuzz/sweep.yaml" || e.line() < WorldError::kWholeFile)
+      Report("error names no place", e.what());
   } catch (const std::exception& e) {
     Report("unexpected exception", e.what());
   }

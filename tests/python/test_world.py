@@ -1,5 +1,7 @@
 """hush.load_world, hush.World and hush.Grid, and the world errors."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -80,7 +82,8 @@ def test_missing_world_file_and_every_function_raise_world_error(tmp_path):
     for call in (lambda: hush.load_world(missing),
                  lambda: hush.synthesize(str(missing), policy="baseline"),
                  lambda: hush.evaluate(str(missing), policy="baseline", episodes=10)):
-        with pytest.raises(hush.WorldError, match=str(missing) + ":1"):
+        # A problem of the whole file names no line: "FILE: cannot open ...".
+        with pytest.raises(hush.WorldError, match=re.escape(str(missing) + ": cannot open")):
             call()
 
 

@@ -174,7 +174,7 @@ TEST(WorldFileErrors, TextFieldsAreUtf8WithoutControlCharacters) {
     ParseWorld(World(""), "w\xff.yaml");
     ADD_FAILURE() << "a non-UTF-8 file name was accepted";
   } catch (const WorldError& e) {
-    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.line(), WorldError::kWholeFile);
     EXPECT_NE(std::string(e.what()).find("the file name is not UTF-8"), std::string::npos);
   }
 }
@@ -238,16 +238,17 @@ TEST(WorldFileErrors, FilesThatCannotBeRead) {
     }
     return std::string();
   };
-  EXPECT_EQ(error_of(dir.path()), ":1: cannot read the world file: it is a directory");
+  // Problems of the whole file name no line: "FILE: ...", not "FILE:1: ...".
+  EXPECT_EQ(error_of(dir.path()), ": cannot read the world file: it is a directory");
   EXPECT_EQ(error_of(dir.path() / "missing.yaml"),
-            ":1: cannot open the world file: No such file or directory");
+            ": cannot open the world file: No such file or directory");
   const auto big = dir.Write("big.yaml", "name: " + std::string(3 << 20, 'n') + "\n");
-  EXPECT_EQ(error_of(big), ":1: world file is larger than 1 MiB");
+  EXPECT_EQ(error_of(big), ": world file is larger than 1 MiB");
   const auto locked = dir.Write("locked.yaml", World(""));
-  EXPECT_EQ(error_of(locked / "inside.yaml"), ":1: cannot open the world file: Not a directory");
+  EXPECT_EQ(error_of(locked / "inside.yaml"), ": cannot open the world file: Not a directory");
   ::chmod(locked.c_str(), 0);
   if (::access(locked.c_str(), R_OK) != 0) {  // root reads it anyway
-    EXPECT_EQ(error_of(locked), ":1: cannot open the world file: Permission denied");
+    EXPECT_EQ(error_of(locked), ": cannot open the world file: Permission denied");
   }
 }
 

@@ -428,7 +428,7 @@ TEST(HushOutput, AnEarlierOutputIsReplacedWhole) {
   ASSERT_TRUE(fs::exists(out / "policy_min_dependency.csv"));
   EXPECT_EQ(ManifestFiles(out), FilesIn(out));
   ASSERT_EQ(RunShell(Hush("tradeoff", out, "2>/dev/null")), 0);
-  EXPECT_EQ(FilesIn(out), (std::set<std::string>{"tradeoff.csv", "tradeoff.dat"}));
+  EXPECT_EQ(FilesIn(out), (std::set<std::string>{"tradeoff.csv", "tradeoff.dat", "tradeoff.png"}));
   EXPECT_EQ(ManifestFiles(out), FilesIn(out));
   EXPECT_TRUE(StagingDirectories(temp.path(), "out").empty());
 }
@@ -487,7 +487,7 @@ TEST(HushOutput, ATrailingSlashNamesTheSameDirectory) {
   const fs::path out = temp.path() / "out";
   const std::string slashed = out.string() + "/";
   ASSERT_EQ(RunShell(Hush("tradeoff", slashed, "2>/dev/null")), 0);
-  EXPECT_EQ(FilesIn(out), (std::set<std::string>{"tradeoff.csv", "tradeoff.dat"}));
+  EXPECT_EQ(FilesIn(out), (std::set<std::string>{"tradeoff.csv", "tradeoff.dat", "tradeoff.png"}));
   ASSERT_EQ(RunShell(Hush("synthesize", slashed, "2>/dev/null")), 0);
   EXPECT_TRUE(fs::exists(out / "report.json"));
   EXPECT_EQ(ManifestFiles(out), FilesIn(out));
