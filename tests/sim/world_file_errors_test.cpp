@@ -17,7 +17,8 @@ namespace {
 // A one-agent world; `extra` is appended from line 4 on.
 std::string World(const std::string& extra) { return "grid:\n  layout: |\n    S1 .  G1\n" + extra; }
 
-// "line: message" of the WorldError that parsing `text` throws, or "" when it
+// "line: message" of the WorldError that parsing `text` throws ("message"
+// for a problem of the whole file, which names no line), or "" when it
 // parses; fails the test when the error does not name world.yaml.
 std::string ErrorOf(const std::string& text) {
   try {
@@ -26,6 +27,7 @@ std::string ErrorOf(const std::string& text) {
     const std::string what = e.what();
     EXPECT_EQ(what.rfind("world.yaml:", 0), 0u) << what;
     EXPECT_EQ(e.file(), "world.yaml");
+    if (e.line() == WorldError::kWholeFile) return what.substr(std::string("world.yaml: ").size());
     EXPECT_EQ(what.find(":" + std::to_string(e.line()) + ": "), std::string("world.yaml").size())
         << what;
     return what.substr(std::string("world.yaml:").size());
@@ -215,7 +217,7 @@ TEST(WorldFileErrors, DeepNestingLongLinesAndGarbage) {
   const std::string long_name(500000, 'n');
   EXPECT_EQ(ParseWorld("name: " + long_name + "\n" + World(""), "world.yaml").name, long_name);
   EXPECT_EQ(ErrorOf("name: " + std::string(2 << 20, 'n') + "\n"),
-            "1: world file is larger than 1 MiB");
+            "world file is larger than 1 MiB");
   EXPECT_EQ(ErrorOf(std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16)),
             "1: world file is not UTF-8 text (byte 0x89)");
   EXPECT_EQ(ErrorOf(std::string("grid:\n  layout: |\n    S1 \0 G1\n", 29)),
