@@ -33,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
   } catch (const hush::WorldError& e) {
-    if (e.file() != "fuzz/sweep.yaml" || e.line() < WorldError::kWholeFile)
+    if (e.file() != "fuzz/sweep.yaml" || e.line() < hush::WorldError::kWholeFile)
       Report("error names no place", e.what());
   } catch (const std::exception& e) {
     Report("unexpected exception", e.what());

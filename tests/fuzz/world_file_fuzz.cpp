@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const hush::WorldError& e) {
     const long lines = 1 + static_cast<long>(std::count(text.begin(), text.end(), '\n'));
     if (std::string_view(e.what()).rfind("fuzz.yaml:", 0) != 0 ||
-        e.line() < WorldError::kWholeFile || e.line() > lines) {
+        e.line() < hush::WorldError::kWholeFile || e.line() > lines) {
       Report("WorldError without the file or a line of it", e.what());
     }
   } catch (const std::exception& e) {
