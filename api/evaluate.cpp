@@ -36,24 +36,6 @@ void CheckRequest(const EvaluationRequest& request) {
   if (request.threads < 0) throw std::invalid_argument("--threads must be >= 0");
 }
 
-// pi_base, pi_MD or a policy file on the planning game.
-Policy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
-                    const std::string& policy, int threads) {
-  if (policy != "baseline" && policy != "min_dependency") {
-    return ReadPolicyCsv(policy, problem.game);
-  }
-  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
-  const MaxReachAvoid optimum = SolveOptimum(problem, tables, threads);
-  BaselineSource baseline = ChooseBaseline(world, std::nullopt, problem, tables, optimum);
-  if (policy == "baseline") return std::move(baseline.synthesis.policy);
-  const MinDependencyRequest request = MinDependencyRequestFromWorld(world, threads);
-  const MinDependencySynthesis md =
-      SynthesizePiMd(problem, tables, request, baseline.synthesis.policy, optimum.initial_value);
-  for (const std::string& warning : md.warnings) spdlog::warn("{}", warning);
-  if (!md.result.ok) throw SolverError("no pi_MD was found: " + md.result.failure);
-  return PolicyFromDense(problem.game, problem.analysis, md.result.policy);
-}
-
 }  // namespace
 
 CommSetting ParseComm(std::string_view text, double default_range) {

@@ -48,4 +48,10 @@ MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const Tran
                                       const MinDependencyRequest& request, const Policy& baseline,
                                       double max_reach_avoid);
 
+// The policy `policy` names: a policy CSV of the game (ReadPolicyCsv), or
+// "baseline" / "min_dependency" synthesized by the world's settings (pi_MD's
+// warnings logged). Throws SolverError when the synthesis fails.
+Policy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
+                    const std::string& policy, int threads);
+
 }  // namespace hush

@@ -38,20 +38,6 @@ PolicyObject MakePolicyObject(std::string name, std::shared_ptr<const GridAbstra
 
 namespace {
 
-// pi_base or pi_MD of the world, as `hush synthesize` obtains them.
-Policy Synthesize(const WorldSpec& world, const GridAbstraction& problem, const std::string& kind,
-                  int threads) {
-  const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
-  const MaxReachAvoid optimum = SolveOptimum(problem, tables, threads);
-  BaselineSource baseline = ChooseBaseline(world, std::nullopt, problem, tables, optimum);
-  if (kind == "baseline") return std::move(baseline.synthesis.policy);
-  const MinDependencyRequest request = MinDependencyRequestFromWorld(world, threads);
-  const MinDependencySynthesis md =
-      SynthesizePiMd(problem, tables, request, baseline.synthesis.policy, optimum.initial_value);
-  if (!md.result.ok) throw SolverError("no pi_MD was found: " + md.result.failure);
-  return PolicyFromDense(problem.game, problem.analysis, md.result.policy);
-}
-
 PolicyObject SynthesizeFor(const py::object& world_argument, const std::string& policy,
                            std::optional<double> correlation_weight,
                            std::optional<unsigned long long> seed, int threads) {
@@ -70,7 +56,7 @@ PolicyObject SynthesizeFor(const py::object& world_argument, const std::string& 
   if (seed) spec.synthesis.seed = *seed;
   std::shared_ptr<const GridAbstraction> problem = world->grid();
   py::gil_scoped_release release;
-  Policy joint = Synthesize(spec, *problem, policy, threads);
+  Policy joint = ObtainPolicy(spec, *problem, policy, threads);
   return MakePolicyObject(policy, std::move(problem), std::move(joint));
 }
 
