@@ -64,6 +64,22 @@ struct Layout {
   int RowCount() const { return static_cast<int>((panel.bottom - panel.top - pad) / row_height); }
 };
 
+// The legend's entries, top to bottom: what each kind of mark means.
+enum class LegendEntry { kGoal, kGhost, kGhostRing, kGhostCentre, kLinkUp, kLinkDown, kEvent };
+
+std::vector<LegendEntry> LegendEntries(int robot_count, const FrameOptions& options) {
+  std::vector<LegendEntry> entries{LegendEntry::kGoal};
+  if (robot_count > 1 && options.ghosts) {
+    entries.insert(entries.end(),
+                   {LegendEntry::kGhost, LegendEntry::kGhostRing, LegendEntry::kGhostCentre});
+  }
+  if (robot_count > 1 && options.links) {
+    entries.insert(entries.end(), {LegendEntry::kLinkUp, LegendEntry::kLinkDown});
+  }
+  entries.push_back(LegendEntry::kEvent);
+  return entries;
+}
+
 // Panel rows: time, epoch, a blank, robots, a blank, links (with more than
 // two robots first the team's link, then the pairs), a blank, legend.
 struct PanelRows {
@@ -73,13 +89,13 @@ struct PanelRows {
   int first_pair = 0;
   int shown_links = 0;
   int legend = 0;
-  PanelRows(int robot_count, int row_count) {
+  PanelRows(int robot_count, int row_count, int legend_rows) {
     links = robots + robot_count + 1;
     if (robot_count > 2) team = links + 1;
     first_pair = robot_count > 2 ? links + 2 : links + 1;
     const int pairs = PairCount(robot_count);
-    // Legend: 4 rows at the bottom, the links in between as they fit.
-    legend = std::max(first_pair, row_count - 4);
+    // The legend at the bottom, the links in between as they fit.
+    legend = std::max(first_pair, row_count - legend_rows);
     shown_links = std::clamp(legend - first_pair, 0, pairs);
   }
 };
@@ -109,6 +125,27 @@ const EpochEntry* EpochAt(const EpisodeRecord& record, std::int64_t step) {
       std::upper_bound(record.epochs.begin(), record.epochs.end(), step,
                        [](std::int64_t s, const EpochEntry& entry) { return s < entry.step; });
   return after == record.epochs.begin() ? nullptr : &*(after - 1);
+}
+
+// Robot `imaginer`'s picture of a teammate of `radius` px at `at`: a
+// translucent dashed ring in the imaginer's colour around a diamond in the
+// colour of the robot imagined (so a ghost is never a robot's solid disc,
+// nor a goal's flag).
+void DrawGhost(Pixel at, double radius, double line_width, Rgb imaginer, Rgb imagined) {
+  internal::FillDisc(at, radius, imaginer, 0.28);
+  internal::StrokeCircle(at, radius, line_width, imaginer, 0.95, Stroke::kDashed);
+  const double half = std::max(3.0, radius * 0.38);
+  const std::vector<Pixel> diamond{
+      {at.x, at.y - half}, {at.x + half, at.y}, {at.x, at.y + half}, {at.x - half, at.y}};
+  internal::FillConvex(diamond, imagined, 0.9);
+  internal::StrokePath(diamond, true, 1.0, kInk, 0.8);
+}
+
+// The area two boxes share, px^2.
+double Overlap(const PixelRect& a, const PixelRect& b) {
+  const double w = std::min(a.right, b.right) - std::max(a.left, b.left);
+  const double h = std::min(a.bottom, b.bottom) - std::max(a.top, b.top);
+  return w > 0 && h > 0 ? w * h : 0.0;
 }
 
 void DrawCross(Pixel centre, double size, double width) {
@@ -162,6 +199,7 @@ struct SceneRenderer::Impl {
   FrameOptions options;
   Layout layout;
   MapTransform map;
+  std::vector<LegendEntry> legend;
   PanelRows rows;
   OffscreenContext context;
   TextPainter regular{FontWeight::kRegular};
@@ -179,7 +217,9 @@ struct SceneRenderer::Impl {
         options(frame),
         layout(frame),
         map(scene.physics.bounds, layout.map_area),
-        rows(static_cast<int>(scene.physics.robots.size()), layout.RowCount()),
+        legend(LegendEntries(static_cast<int>(scene.physics.robots.size()), frame)),
+        rows(static_cast<int>(scene.physics.robots.size()), layout.RowCount(),
+             static_cast<int>(legend.size())),
         context(frame.width, frame.height, frame.samples) {
     for (const RobotSpec& robot : scene.physics.robots) {
       name_sizes.push_back(regular.Measure(robot.name, layout.name_font, &name_descent));
@@ -242,13 +282,53 @@ struct SceneRenderer::Impl {
       internal::FillDisc(centre, swatch, RobotColour(i));
       internal::StrokeCircle(centre, swatch, 1.5, kInk);
     }
-    const Pixel ghost{layout.SwatchCentreX(), layout.RowTop(rows.legend) + 0.5 * layout.row_height};
-    internal::FillDisc(ghost, swatch, RobotColour(0), 0.35);
-    internal::StrokeCircle(ghost, swatch, 1.5, RobotColour(0), 0.9, Stroke::kDashed);
-    LinkSwatch(rows.legend + 1, true);
-    LinkSwatch(rows.legend + 2, false);
-    DrawCross({layout.SwatchCentreX(), layout.RowTop(rows.legend + 3) + 0.5 * layout.row_height},
-              swatch * 0.8, 2.0);
+    for (std::size_t k = 0; k < legend.size(); ++k)
+      LegendSwatch(rows.legend + static_cast<int>(k), legend[k]);
+  }
+
+  void LegendSwatch(int row, LegendEntry entry) {
+    const double swatch = layout.row_height * 0.32;
+    const Pixel centre{layout.SwatchCentreX(), layout.RowTop(row) + 0.5 * layout.row_height};
+    switch (entry) {
+      case LegendEntry::kGoal:
+        internal::DrawFlag({centre.x - swatch * 0.7, centre.y + swatch * 1.1}, swatch * 2.3,
+                           RobotColour(0));
+        return;
+      case LegendEntry::kGhost:
+        DrawGhost(centre, swatch * 1.2, 1.5, RobotColour(0), RobotColour(1));
+        return;
+      case LegendEntry::kGhostRing:
+      case LegendEntry::kGhostCentre:
+        return;
+      case LegendEntry::kLinkUp:
+      case LegendEntry::kLinkDown:
+        LinkSwatch(row, entry == LegendEntry::kLinkUp);
+        return;
+      case LegendEntry::kEvent:
+        DrawCross(centre, swatch * 0.8, 2.0);
+        return;
+    }
+  }
+
+  // The words of a legend entry.
+  std::string LegendText(LegendEntry entry) const {
+    switch (entry) {
+      case LegendEntry::kGoal:
+        return "goal, in its robot's colour";
+      case LegendEntry::kGhost:
+        return scene.physics.robots[0].name + " imagines " + scene.physics.robots[1].name;
+      case LegendEntry::kGhostRing:
+        return "ring: who imagines";
+      case LegendEntry::kGhostCentre:
+        return "diamond: whom";
+      case LegendEntry::kLinkUp:
+        return "link up at epoch start";
+      case LegendEntry::kLinkDown:
+        return "link down";
+      case LegendEntry::kEvent:
+        return "contact / water";
+    }
+    return {};
   }
 
   void LinkSwatch(int row, bool up) {
@@ -285,62 +365,110 @@ struct SceneRenderer::Impl {
     }
   }
 
-  // Robot i's belief about robot j: a translucent disc of j's size in i's
-  // colour, with a dot of j's colour at its centre.
+  // Robot i's belief about robot j, of j's size (DrawGhost).
   void DrawGhosts(const EpochEntry& epoch) {
     const int n = robot_count();
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
         if (i == j) continue;
         const Pixel at = map.ToPixel(epoch.believed[static_cast<std::size_t>(i * n + j)]);
-        internal::FillDisc(at, Radius(j), RobotColour(i), 0.3);
-        internal::StrokeCircle(at, Radius(j), LineWidth(0.02, 1.5), RobotColour(i), 0.9,
-                               Stroke::kDashed);
-        internal::FillDisc(at, Radius(j) * 0.28, RobotColour(j), 0.8);
+        DrawGhost(at, Radius(j), LineWidth(0.02, 1.5), RobotColour(i), RobotColour(j));
       }
     }
   }
 
-  void DrawEvents(const EpisodeRecord& record, int frame) {
+  // Where the events up to `frame` are marked: a water entry where it
+  // happened, a contact between the two centres.
+  std::vector<Pixel> EventMarks(const EpisodeRecord& record, int frame) const {
     const std::int64_t step = record.FrameStep(frame);
+    std::vector<Pixel> marks;
     for (const PhysicsEvent& event : record.events) {
       if (event.step > step || event.kind == EventKind::kSeparation) continue;
       const Vec2 at = event.kind == EventKind::kWaterEntry
                           ? event.position
                           : 0.5 * (event.position + event.other_position);
-      DrawCross(map.ToPixel(at), 0.18 * map.scale(), LineWidth(0.04, 2.0));
+      marks.push_back(map.ToPixel(at));
     }
+    return marks;
   }
+  double CrossSize() const { return 0.18 * map.scale(); }
 
-  void DrawRobots(const EpisodeRecord& record, int frame) {
+  void DrawRobots(const EpisodeRecord& record, int frame, const std::vector<PixelRect>& labels) {
     for (int i = 0; i < robot_count(); ++i) {
       const Pixel at = PoseAt(record, frame, i);
       internal::FillDisc(at, Radius(i), RobotColour(i));
       internal::StrokeCircle(at, Radius(i), LineWidth(0.025, 1.5), kInk);
-      internal::FillRect(LabelBox(i, at), kLabelBackground, 0.78);
     }
+    for (const PixelRect& box : labels) internal::FillRect(box, kLabelBackground, 0.78);
   }
 
-  // The box of robot i's name, centred above its disc, kept inside the frame.
-  PixelRect LabelBox(int robot, Pixel at) const {
+  // The label boxes of the robots' names, placed robot by robot: above the
+  // disc, else below, right or left of it, whichever first covers no other
+  // label, robot or event mark (else the one that covers least), inside the
+  // frame below the title.
+  std::vector<PixelRect> PlaceLabels(const EpisodeRecord& record, int frame) const {
+    std::vector<PixelRect> robots, marks, labels;
+    for (int i = 0; i < robot_count(); ++i) {
+      const Pixel at = PoseAt(record, frame, i);
+      const double r = Radius(i);
+      robots.push_back({at.x - r, at.y - r, at.x + r, at.y + r});
+    }
+    const double cross = CrossSize();
+    for (const Pixel& mark : EventMarks(record, frame)) {
+      marks.push_back({mark.x - cross, mark.y - cross, mark.x + cross, mark.y + cross});
+    }
+    for (int i = 0; i < robot_count(); ++i) {
+      double best_cost = -1.0;
+      PixelRect best;
+      for (const PixelRect& candidate : LabelCandidates(i, PoseAt(record, frame, i))) {
+        double cost = 0.0;
+        for (const PixelRect& other : labels) cost += 4.0 * Overlap(candidate, other);
+        for (const PixelRect& mark : marks) cost += 4.0 * Overlap(candidate, mark);
+        for (int j = 0; j < robot_count(); ++j) {
+          if (j != i) cost += Overlap(candidate, robots[j]);
+        }
+        if (best_cost < 0.0 || cost < best_cost) best_cost = cost, best = candidate;
+        if (cost == 0.0) break;
+      }
+      labels.push_back(best);
+    }
+    return labels;
+  }
+
+  // Robot i's label box above, below, right and left of its disc, each kept
+  // inside the frame below the title.
+  std::vector<PixelRect> LabelCandidates(int robot, Pixel at) const {
     const cv::Size size = name_sizes[robot];
     const double pad = layout.name_font * 0.25;
     const double width = size.width + 2 * pad, height = layout.name_font * 1.2 + pad;
-    const double left = std::clamp(at.x - 0.5 * width, 0.0, layout.width - width);
-    double bottom = at.y - Radius(robot) - 3.0;
-    if (bottom - height < layout.title_height) bottom = at.y + Radius(robot) + 3.0 + height;
-    return {left, bottom - height, left + width, bottom};
+    const double gap = Radius(robot) + 3.0;
+    const Pixel corners[] = {{at.x - 0.5 * width, at.y - gap - height},
+                             {at.x - 0.5 * width, at.y + gap},
+                             {at.x + gap, at.y - 0.5 * height},
+                             {at.x - gap - width, at.y - 0.5 * height}};
+    std::vector<PixelRect> boxes;
+    for (const Pixel& corner : corners) {
+      const double left = std::clamp(corner.x, 0.0, layout.width - width);
+      const double top =
+          std::clamp(corner.y, static_cast<double>(layout.title_height), layout.height - height);
+      boxes.push_back({left, top, left + width, top + height});
+    }
+    return boxes;
   }
 
-  void DrawFrame(const EpisodeRecord& record, int frame, const EpochEntry* epoch) {
+  void DrawFrame(const EpisodeRecord& record, int frame, const EpochEntry* epoch,
+                 const std::vector<PixelRect>& labels) {
     context.Begin(Sampling::kSingle);
     context.DrawBackground();
     internal::BeginCanvas(layout.width, layout.height, nullptr);
     if (options.trails) DrawTrails(record, frame);
     if (epoch != nullptr && options.links && robot_count() > 1) DrawLinks(record, frame, *epoch);
     if (epoch != nullptr && options.ghosts) DrawGhosts(*epoch);
-    DrawEvents(record, frame);
-    DrawRobots(record, frame);
+    DrawRobots(record, frame, labels);
+    // Event marks last: on top of robots and labels.
+    for (const Pixel& mark : EventMarks(record, frame)) {
+      DrawCross(mark, CrossSize(), LineWidth(0.04, 2.0));
+    }
     if (epoch != nullptr) {
       for (int k = 0; k < rows.shown_links; ++k) {
         LinkSwatch(rows.first_pair + k, epoch->links[static_cast<std::size_t>(k)] != 0);
@@ -366,18 +494,20 @@ struct SceneRenderer::Impl {
       bold.Draw(image, "links at epoch start", {left, layout.RowBaseline(rows.links)},
                 layout.panel_font, kText);
     }
-    const char* legend[] = {"imagined teammate", "link up at epoch start", "link down",
-                            "contact / water"};
-    for (int r = 0; r < 4; ++r) {
-      regular.Draw(image, legend[r], {text_left, layout.RowBaseline(rows.legend + r)},
-                   layout.panel_font, kDimText);
+    const int room = static_cast<int>(layout.panel.right - layout.pad) - text_left;
+    for (std::size_t k = 0; k < legend.size(); ++k) {
+      const std::string text = LegendText(legend[k]);
+      const int font = regular.FitHeight(text, layout.panel_font, room);
+      const int row = rows.legend + static_cast<int>(k);
+      regular.Draw(image, text, {text_left, layout.RowBaseline(row)}, font, kDimText);
     }
   }
 
   // The words that change: robot labels on the map, time, epoch, link states.
-  void MovingText(cv::Mat& image, const EpisodeRecord& record, int frame, const EpochEntry* epoch) {
+  void MovingText(cv::Mat& image, const EpisodeRecord& record, int frame, const EpochEntry* epoch,
+                  const std::vector<PixelRect>& labels) {
     for (int i = 0; i < robot_count(); ++i) {
-      const PixelRect box = LabelBox(i, PoseAt(record, frame, i));
+      const PixelRect& box = labels[static_cast<std::size_t>(i)];
       const cv::Point baseline(
           static_cast<int>(box.left + layout.name_font * 0.25),
           static_cast<int>(box.bottom - layout.name_font * 0.25 - name_descent));
@@ -447,9 +577,19 @@ void SceneRenderer::Render(const EpisodeRecord& record, int frame, const Caption
   if (!impl_->background_caption || *impl_->background_caption != caption) {
     impl_->MakeBackground(caption);
   }
-  impl_->DrawFrame(record, frame, epoch);
+  const std::vector<internal::PixelRect> labels = impl_->PlaceLabels(record, frame);
+  impl_->DrawFrame(record, frame, epoch, labels);
   impl_->context.ReadBgr(image);
-  impl_->MovingText(image, record, frame, epoch);
+  impl_->MovingText(image, record, frame, epoch, labels);
+}
+
+std::vector<cv::Rect2d> SceneRenderer::LabelBoxes(const EpisodeRecord& record, int frame) const {
+  CheckRecord(record, impl_->robot_count());
+  std::vector<cv::Rect2d> boxes;
+  for (const internal::PixelRect& box : impl_->PlaceLabels(record, frame)) {
+    boxes.emplace_back(box.left, box.top, box.right - box.left, box.bottom - box.top);
+  }
+  return boxes;
 }
 
 cv::Mat SceneRenderer::Render(const EpisodeRecord& record, int frame, const Caption& caption) {

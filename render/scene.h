@@ -1,14 +1,18 @@
 // SceneRenderer: frames of a continuous episode, drawn offscreen (OSMesa):
 // the terrain's real shapes in the paper's colours (grass, mountain, water),
-// the abstraction's grid lines, the goals, each robot as a disc of its radius
-// with its name, its trail, its imagined teammates as translucent ghosts in
-// its own colour (EpochEntry::believed), the link of every pair as the
-// epoch's decision step saw it at the epoch's start (a solid line when up,
-// dashed when down; with more than two robots also the team's link, up when
-// every pair's is, which is what Algorithms 1 and 2 see), the physics events (a cross where a robot
-// hit water or another robot), and a title naming world, policy, communication and outcome. Layout:
-// the title across the top, the map on the left, a legend panel on the right with the time, the
-// robots and the links.
+// the abstraction's grid lines, the goals (a flag in the robot's colour),
+// each robot as a solid disc of its radius with its name and its trail, its
+// imagined teammates as ghosts (EpochEntry::believed: a dashed ring in the
+// imagining robot's colour around a diamond in the imagined one's), the link
+// of every pair as the epoch's decision step saw it at the epoch's start (a
+// solid line when up, dashed when down; with more than two robots also the
+// team's link, up when every pair's is, which is what Algorithms 1 and 2
+// see), the physics events (a cross where a robot hit water or another
+// robot, drawn over everything else), and a title naming world, policy,
+// communication and outcome. Name labels are placed so that they cover
+// neither each other nor an event mark where there is room. Layout: the
+// title across the top, the map on the left, a panel on the right with the
+// time, the robots, the links and a legend of every kind of mark.
 #pragma once
 
 #include <memory>
@@ -76,6 +80,12 @@ class SceneRenderer {
   // count, pose or epoch sizes) or `frame` is outside [0, frame_count).
   void Render(const EpisodeRecord& record, int frame, const Caption& caption, cv::Mat& image);
   cv::Mat Render(const EpisodeRecord& record, int frame, const Caption& caption);
+
+  // The boxes (px) of the robots' name labels in frame `frame`, robot by
+  // robot: each beside its disc, covering no other label and no event mark
+  // where the frame has room. Throws as Render does on a record that does
+  // not fit.
+  std::vector<cv::Rect2d> LabelBoxes(const EpisodeRecord& record, int frame) const;
 
   // Where a world point (m) lands in the frames (px, x right, y down), and
   // the map scale (px per m).

@@ -25,9 +25,14 @@ void DrawTerrain(const Box& bounds, const std::vector<TerrainSpec>& terrain,
 // The lines between cells, thin and translucent dark.
 void DrawGridLines(const CellGrid& grid, const MapTransform& map);
 
-// goals[i], robot i's goal region: a translucent fill and a dashed edge in
-// RobotColour(i).
+// goals[i], robot i's goal region: a translucent fill and a solid edge in
+// RobotColour(i), and a flag of that colour at its centre (the mean of a
+// polygon's vertices), which nothing else on a map is drawn as.
 void DrawGoals(const std::vector<Shape>& goals, const MapTransform& map);
+
+// A flag `height` px tall standing on `foot`: a dark pole and a pennant of
+// `colour` to its right (the goal marker, and its legend swatch).
+void DrawFlag(Pixel foot, double height, Rgb colour);
 
 // The colour of a terrain kind.
 Rgb TerrainColour(TerrainKind kind);

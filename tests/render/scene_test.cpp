@@ -92,6 +92,81 @@ TEST(SceneRenderer, GhostsShowBeliefsInTheBelieversColour) {
   EXPECT_GT(tinted_by_b[0], kGrassColour.b + 10);  // b is purple
 }
 
+// Pixels inside `box` within 6 of `colour`.
+int CountNear(const cv::Mat& image, Rgb colour, const cv::Rect& box) {
+  int count = 0;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    for (int x = box.x; x < box.x + box.width; ++x)
+      count += Near(At(image, {x + 0.5, y + 0.5}), colour, 6);
+  }
+  return count;
+}
+
+cv::Rect Inside(const SceneRenderer& renderer, Vec2 low, Vec2 high) {
+  const cv::Point2d a = renderer.PixelOf(low), b = renderer.PixelOf(high);
+  return cv::Rect(
+      cv::Point(static_cast<int>(std::min(a.x, b.x)), static_cast<int>(std::min(a.y, b.y))),
+      cv::Point(static_cast<int>(std::max(a.x, b.x)), static_cast<int>(std::max(a.y, b.y))));
+}
+
+TEST(SceneRenderer, GoalsCarryAFlagOfTheirRobotsColour) {
+  // Robots far from the goals, no trails: in a goal's interior only its
+  // flag's pennant is the robot's colour itself (the fill is translucent).
+  const EpisodeRecord record = RecordOf({kStarts});
+  SceneSpec scene = KnownScene();
+  SceneRenderer with(scene, {.width = 640, .height = 480, .trails = false});
+  scene.goals.clear();
+  SceneRenderer without(scene, {.width = 640, .height = 480, .trails = false});
+  const cv::Rect goal_a = Inside(with, {3.05, 3.05}, {3.95, 3.95});
+  const cv::Rect goal_b = Inside(with, {0.3, 0.3}, {0.7, 0.7});
+  const cv::Mat shown = with.Render(record, 0, {});
+  const cv::Mat plain = without.Render(record, 0, {});
+  EXPECT_GT(CountNear(shown, RobotColour(0), goal_a), 40);
+  EXPECT_GT(CountNear(shown, RobotColour(1), goal_b), 40);
+  EXPECT_EQ(CountNear(plain, RobotColour(0), goal_a), 0);
+  EXPECT_EQ(CountNear(plain, RobotColour(1), goal_b), 0);
+}
+
+TEST(SceneRenderer, GhostsAreARingAroundTheImaginedRobotsColour) {
+  // a imagines b at (0.5, 2.5): a's (red) tint on the ring's inside, b's
+  // colour at the centre, which a solid disc of a's colour would not have.
+  const std::vector<Vec2> believed{{1.5, 1.5}, {0.5, 2.5}, {3.5, 1.5}, {2.5, 2.5}};
+  const EpisodeRecord record = RecordOf({kStarts}, believed, {0});
+  SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480});
+  const cv::Mat image = renderer.Render(record, 0, {});
+  EXPECT_TRUE(HasColour(image, renderer.PixelOf({0.5, 2.5}), RobotColour(1), 40));
+  EXPECT_TRUE(HasColour(image, renderer.PixelOf({3.5, 1.5}), RobotColour(0), 40));
+}
+
+TEST(SceneRenderer, LabelsOfTouchingRobotsAvoidEachOtherAndTheContactMark) {
+  // a (0.4 m) and b (0.3 m) touch side by side, and then one above the other.
+  for (const std::vector<Vec2>& poses :
+       {std::vector<Vec2>{{1.6, 2.0}, {2.3, 2.0}}, std::vector<Vec2>{{2.0, 1.6}, {2.0, 2.3}}}) {
+    EpisodeRecord record = RecordOf({poses});
+    PhysicsEvent contact;
+    contact.kind = EventKind::kRobotContact;
+    contact.position = poses[0];
+    contact.other_position = poses[1];
+    record.events = {contact};
+    SceneSpec scene = KnownScene();
+    scene.physics.robots[0].name = "first robot";  // wider than the gap between the centres
+    scene.physics.robots[1].name = "second robot";
+    SceneRenderer renderer(scene, {.width = 640, .height = 480, .trails = false});
+    const std::vector<cv::Rect2d> labels = renderer.LabelBoxes(record, 0);
+    ASSERT_EQ(labels.size(), 2u);
+    EXPECT_EQ((labels[0] & labels[1]).area(), 0.0) << labels[0] << " " << labels[1];
+    const cv::Point2d mark = renderer.PixelOf(0.5 * (poses[0] + poses[1]));
+    const double near = 0.1 * renderer.pixels_per_metre();
+    const cv::Rect2d around(mark.x - near, mark.y - near, 2 * near, 2 * near);
+    for (const cv::Rect2d& label : labels) {
+      EXPECT_EQ((label & around).area(), 0.0) << label;
+      EXPECT_GT(label.width, 50.0);
+    }
+    // The mark is drawn over the robots' discs.
+    EXPECT_TRUE(HasColour(renderer.Render(record, 0, {}), mark, Rgb{225, 45, 45}, 30));
+  }
+}
+
 // Pixels on the segment between the robots (outside both discs) that are
 // near `colour`, out of those sampled.
 int OnLink(const SceneRenderer& renderer, const cv::Mat& image, Rgb colour, int* sampled) {
