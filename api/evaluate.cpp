@@ -125,7 +125,9 @@ void RunEpisodes(const WorldSpec& world, const EvaluationRequest& request, World
 
 WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request) {
   WorldStatistics stats = Prepare(world, request);
-  stats.joint_policy = ObtainPolicy(world, *stats.planning, request.policy, request.threads);
+  ObtainedPolicy obtained = ObtainPolicy(world, *stats.planning, request.policy, request.threads);
+  stats.joint_policy = std::move(obtained.policy);
+  stats.synthesis_warnings = std::move(obtained.warnings);
   RunEpisodes(world, request, stats);
   return stats;
 }
@@ -148,7 +150,7 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
 }
 
 std::vector<std::string> EvaluationWarnings(const WorldStatistics& s) {
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings = s.synthesis_warnings;
   if (s.planning) {
     if (auto noise_free = NoiseFreePhysicsWarning(*s.planning)) warnings.push_back(*noise_free);
   }

@@ -93,6 +93,9 @@ struct WorldStatistics {
   std::shared_ptr<const GridAbstraction> planning;
   std::shared_ptr<const GridAbstraction> dynamics;
   Policy joint_policy;
+  // The warnings of the policy's synthesis here (pi_MD's; none for a policy
+  // given or read from a file).
+  std::vector<std::string> synthesis_warnings;
 };
 
 // Loads the world, obtains the policy, and runs request.episodes episodes in
@@ -109,7 +112,8 @@ WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& r
 WorldStatistics EvaluateWorld(const WorldSpec& world, const EvaluationRequest& request,
                               const Policy& policy);
 
-// The warnings of an evaluation, each with the fix it suggests
+// The warnings of an evaluation, each with the fix it suggests: the
+// synthesis' (WorldStatistics::synthesis_warnings), then the physics'
 // (abstraction/physics_warnings.h): physics without disturbances beside a
 // grid that plans with slip, contact during swaps in more than 1% of the
 // physics episodes, and physics success below the grid's beyond both Wilson

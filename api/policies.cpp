@@ -75,21 +75,20 @@ MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const Tran
   return md;
 }
 
-Policy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
-                    const std::string& policy, int threads) {
+ObtainedPolicy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
+                            const std::string& policy, int threads) {
   if (policy != "baseline" && policy != "min_dependency") {
-    return ReadPolicyCsv(policy, problem.game);
+    return {ReadPolicyCsv(policy, problem.game), {}};
   }
   const TransientTables tables = BuildTransientTables(problem.game, problem.analysis);
   const MaxReachAvoid optimum = SolveOptimum(problem, tables, threads);
   BaselineSource baseline = ChooseBaseline(world, std::nullopt, problem, tables, optimum);
-  if (policy == "baseline") return std::move(baseline.synthesis.policy);
+  if (policy == "baseline") return {std::move(baseline.synthesis.policy), {}};
   const MinDependencyRequest request = MinDependencyRequestFromWorld(world, threads);
   const MinDependencySynthesis md =
       SynthesizePiMd(problem, tables, request, baseline.synthesis.policy, optimum.initial_value);
-  for (const std::string& warning : md.warnings) spdlog::warn("{}", warning);
   if (!md.result.ok) throw SolverError("no pi_MD was found: " + md.result.failure);
-  return PolicyFromDense(problem.game, problem.analysis, md.result.policy);
+  return {PolicyFromDense(problem.game, problem.analysis, md.result.policy), md.warnings};
 }
 
 }  // namespace hush

@@ -48,10 +48,18 @@ MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const Tran
                                       const MinDependencyRequest& request, const Policy& baseline,
                                       double max_reach_avoid);
 
+// A policy and the warnings of its synthesis (pi_MD's: a fail-fast optimum,
+// a low reach-avoid value; none for pi_base or a policy file).
+struct ObtainedPolicy {
+  Policy policy;
+  std::vector<std::string> warnings;
+};
+
 // The policy `policy` names: a policy CSV of the game (ReadPolicyCsv), or
-// "baseline" / "min_dependency" synthesized by the world's settings (pi_MD's
-// warnings logged). Throws SolverError when the synthesis fails.
-Policy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
-                    const std::string& policy, int threads);
+// "baseline" / "min_dependency" synthesized by the world's settings. The
+// warnings are returned, not logged: the caller says whose they are. Throws
+// SolverError when the synthesis fails.
+ObtainedPolicy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
+                            const std::string& policy, int threads);
 
 }  // namespace hush

@@ -82,14 +82,14 @@ MinDependencyResult RunStart(const MarkovGame& game, const ReachAvoidAnalysis& a
 }  // namespace
 
 std::vector<std::string> SynthesisWarnings(const MinDependencyResult& result,
-                                           double max_reach_avoid) {
+                                           double max_reach_avoid, int starts) {
   std::vector<std::string> warnings;
   if (!result.ok) {
     warnings.push_back("the convex-concave procedure failed: " + result.failure);
     return warnings;
   }
   const double v = result.metrics.reach_avoid;
-  if (v < 0.5 * max_reach_avoid) {
+  if (v < 0.5 * max_reach_avoid && starts <= 1) {
     char text[512];
     std::snprintf(text, sizeof text,
                   "pi_MD reaches the goals with probability %.3f only, less than half of the "
@@ -98,6 +98,17 @@ std::vector<std::string> SynthesisWarnings(const MinDependencyResult& result,
                   "a reach level with --min-reach (or --min-reach-fraction), or lower the "
                   "correlation weight.",
                   v, max_reach_avoid);
+    warnings.push_back(text);
+  } else if (v < 0.5 * max_reach_avoid) {
+    char text[640];
+    std::snprintf(text, sizeof text,
+                  "pi_MD reaches the goals with probability %.3f only, less than half of the "
+                  "best possible %.3f: a 'fail fast' optimum, and the best objective of all %d "
+                  "CCP starts, so at this correlation weight the objective itself prefers "
+                  "failing to correlating. Lower the correlation weight (beta, "
+                  "synthesis.correlation_weight; `hush tradeoff` shows v_full against it), or "
+                  "ask for a reach level with --min-reach (or --min-reach-fraction).",
+                  v, max_reach_avoid, starts);
     warnings.push_back(text);
   }
   return warnings;
@@ -109,7 +120,8 @@ std::vector<std::string> MultiStartWarnings(const MultiStartResult& result,
     return {"every CCP start failed; no minimum-dependency policy was found"};
   }
   const StartOutcome& best = result.starts[result.best];
-  std::vector<std::string> warnings = SynthesisWarnings(best.result, max_reach_avoid);
+  std::vector<std::string> warnings =
+      SynthesisWarnings(best.result, max_reach_avoid, static_cast<int>(result.starts.size()));
   // The paper's single start would have answered much worse: local optima.
   for (const StartOutcome& s : result.starts) {
     if (s.name != "entropy" || &s == &best || !std::isfinite(best.objective)) continue;

@@ -53,9 +53,11 @@ MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAn
 
 // Plain-language warnings about one pi_MD result, whichever way it was
 // synthesized (single start, multi-start, constrained): the CCP failed, or
-// v_full is below half of max_reach_avoid (a 'fail fast' optimum).
+// v_full is below half of max_reach_avoid (a 'fail fast' optimum). The fix
+// it leads with: more starts after one start (`starts` 1), a lower
+// correlation weight when the fail-fast optimum is the best of several.
 std::vector<std::string> SynthesisWarnings(const MinDependencyResult& result,
-                                           double max_reach_avoid);
+                                           double max_reach_avoid, int starts = 1);
 
 // The warnings of a multi-start result (also filled in by SynthesizeMultiStart):
 // every start failed, SynthesisWarnings of the best start, or the paper's

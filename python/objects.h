@@ -39,8 +39,9 @@ struct PolicyObject {
   std::string name;  // baseline | min_dependency | a CSV path | table
   std::shared_ptr<const GridAbstraction> problem;
   Policy policy;
-  PolicyMetrics metrics;          // v_full, l_full, C-bar
-  double imaginary_play_bound{};  // Theorem 1: v - sqrt(1 - exp(-C-bar))
+  PolicyMetrics metrics;              // v_full, l_full, C-bar
+  double imaginary_play_bound{};      // Theorem 1: v - sqrt(1 - exp(-C-bar))
+  std::vector<std::string> warnings;  // of its synthesis (ObtainedPolicy)
 };
 
 // The figures of `policy` on `problem` (EvaluatePolicy, ImaginaryPlayBound).

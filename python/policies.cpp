@@ -8,6 +8,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <string>
@@ -29,7 +30,7 @@ namespace hush::python {
 
 PolicyObject MakePolicyObject(std::string name, std::shared_ptr<const GridAbstraction> problem,
                               Policy policy) {
-  PolicyObject object{std::move(name), std::move(problem), std::move(policy), {}, 0.0};
+  PolicyObject object{std::move(name), std::move(problem), std::move(policy), {}, 0.0, {}};
   object.metrics = EvaluatePolicy(object.problem->game, object.problem->analysis, object.policy);
   object.imaginary_play_bound =
       ImaginaryPlayBound(object.metrics.total_correlation_bound, object.metrics.reach_avoid);
@@ -37,6 +38,11 @@ PolicyObject MakePolicyObject(std::string name, std::shared_ptr<const GridAbstra
 }
 
 namespace {
+
+// The synthesis' warnings in the library's log too (hush.set_log_level).
+void LogWarnings(const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings) spdlog::warn("{}", warning);
+}
 
 PolicyObject SynthesizeFor(const py::object& world_argument, const std::string& policy,
                            std::optional<double> correlation_weight,
@@ -56,8 +62,11 @@ PolicyObject SynthesizeFor(const py::object& world_argument, const std::string& 
   if (seed) spec.synthesis.seed = *seed;
   std::shared_ptr<const GridAbstraction> problem = world->grid();
   py::gil_scoped_release release;
-  Policy joint = ObtainPolicy(spec, *problem, policy, threads);
-  return MakePolicyObject(policy, std::move(problem), std::move(joint));
+  ObtainedPolicy obtained = ObtainPolicy(spec, *problem, policy, threads);
+  LogWarnings(obtained.warnings);
+  PolicyObject made = MakePolicyObject(policy, std::move(problem), std::move(obtained.policy));
+  made.warnings = std::move(obtained.warnings);
+  return made;
 }
 
 // pi(a | s) as a dense (joint states, joint actions) array.
@@ -180,6 +189,7 @@ StatisticsObject Evaluate(const py::object& world_argument, const py::object& po
         Request(policy.cast<std::string>(), comm, episodes, seed, threads, max_epochs, calibrate);
     py::gil_scoped_release release;
     WorldStatistics stats = EvaluateWorld(world->spec(), request);
+    LogWarnings(stats.synthesis_warnings);
     return {std::make_shared<const WorldSpec>(world->spec()), std::move(request), std::move(stats)};
   }
   const PolicyObject given = PolicyArgument(*world, policy);
@@ -219,6 +229,9 @@ void BindPolicy(py::module_& m) {
 A joint policy of a world's grid game (hush.synthesize) with its exact
 figures under full communication.)doc")
       .def_readonly("name", &PolicyObject::name)
+      .def_readonly("warnings", &PolicyObject::warnings,
+                    "The synthesis' warnings, each with the fix it suggests (pi_MD: a fail-fast "
+                    "optimum, a low reach-avoid value); empty for pi_base and given tables.")
       .def_property_readonly("table", &Table,
                              "pi(a | s) as a (joint states, joint actions) float64 array; rows of "
                              "absorbing states are 0.")

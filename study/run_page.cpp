@@ -17,6 +17,7 @@
 #include "render/plot.h"
 #include "render/scene.h"
 #include "render/video.h"
+#include "study/html.h"
 #include "study/summary.h"
 
 namespace hush {
@@ -330,45 +331,6 @@ std::string SharedStreamsLine(const RunPhysics& physics) {
   return text;
 }
 
-std::string MarkdownTable(const std::vector<std::vector<std::string>>& rows) {
-  std::string text;
-  for (size_t r = 0; r < rows.size(); ++r) {
-    text += "|";
-    for (const std::string& cell : rows[r]) text += " " + cell + " |";
-    text += "\n";
-    if (r == 0) {
-      text += "|";
-      for (size_t c = 0; c < rows[r].size(); ++c) text += "---|";
-      text += "\n";
-    }
-  }
-  return text;
-}
-
-std::string Escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    out += c == '<'   ? "&lt;"
-           : c == '>' ? "&gt;"
-           : c == '&' ? "&amp;"
-           : c == '"' ? "&quot;"
-                      : std::string(1, c);
-  }
-  return out;
-}
-
-std::string HtmlTable(const std::vector<std::vector<std::string>>& rows) {
-  std::string html = "<table>\n";
-  for (size_t r = 0; r < rows.size(); ++r) {
-    html += "<tr>";
-    for (const std::string& cell : rows[r]) {
-      html += (r == 0 ? "<th>" : "<td>") + Escaped(cell) + (r == 0 ? "</th>" : "</td>");
-    }
-    html += "</tr>\n";
-  }
-  return html + "</table>\n";
-}
-
 // Videos are shown 640 px wide with their last frame (the still beside
 // each, same stem) as the poster, in a box 48 px taller than the frame: the
 // picture at its top, the browser's controls over the strip below, where
@@ -379,7 +341,7 @@ std::string VideoHtml(const RunFile& f, const VideoFormat& format) {
   std::filesystem::path poster = f.path;
   poster.replace_extension(".png");
   const int height = kVideoWidth * format.height / std::max(1, format.width) + kControlsHeight;
-  return "<video src=\"" + Escaped(f.path) + "\" poster=\"" + Escaped(poster.string()) +
+  return "<video src=\"" + HtmlEscaped(f.path) + "\" poster=\"" + HtmlEscaped(poster.string()) +
          "\" controls autoplay muted loop playsinline width=\"" + std::to_string(kVideoWidth) +
          "\" height=\"" + std::to_string(height) + "\"></video>";
 }
@@ -392,9 +354,9 @@ std::string Figures(const std::vector<RunFile>& files, const char* tag,
     if (std::string(tag) == "video") {
       html += VideoHtml(f, format);
     } else {
-      html += "<img src=\"" + Escaped(f.path) + "\" alt=\"" + Escaped(f.caption) + "\">";
+      html += "<img src=\"" + HtmlEscaped(f.path) + "\" alt=\"" + HtmlEscaped(f.caption) + "\">";
     }
-    html += "<figcaption>" + Escaped(f.caption) + "</figcaption></figure>\n";
+    html += "<figcaption>" + HtmlEscaped(f.caption) + "</figcaption></figure>\n";
   }
   return html;
 }
@@ -431,28 +393,6 @@ std::vector<std::string> AllWarnings(const SynthesisReport& report, const RunPhy
   return warnings;
 }
 
-// summary.md's warnings section ("" without warnings).
-std::string WarningsMarkdown(const std::vector<std::string>& warnings) {
-  if (warnings.empty()) return "";
-  std::string text = "## Warnings\n\n";
-  for (const std::string& warning : warnings) text += "- **Warning:** " + warning + "\n";
-  return text + "\n";
-}
-
-// index.html's warnings box at the top ("" without warnings): amber, bold
-// title, one item per warning, styled inline so it needs nothing else.
-std::string WarningsHtml(const std::vector<std::string>& warnings) {
-  if (warnings.empty()) return "";
-  std::string html =
-      "<div class=\"warnings\" role=\"alert\" style=\"background:#fff3cd;border:2px solid "
-      "#d39e00;border-left:10px solid #d39e00;border-radius:4px;padding:0.8em 1.2em;"
-      "margin:1em 0;color:#533f03\">\n<strong style=\"font-size:120%\">&#9888; " +
-      std::to_string(warnings.size()) + (warnings.size() == 1 ? " warning" : " warnings") +
-      ": read before the figures</strong>\n<ul>\n";
-  for (const std::string& warning : warnings) html += "<li>" + Escaped(warning) + "</li>\n";
-  return html + "</ul>\n</div>\n";
-}
-
 std::string SummaryText(const WorldSpec& world, const SynthesisReport& report,
                         const RunPhysics& physics) {
   std::string text = "# hush run: " + world.name + "\n\n";
@@ -472,31 +412,24 @@ std::string SummaryText(const WorldSpec& world, const SynthesisReport& report,
 
 std::string IndexHtml(const WorldSpec& world, const SynthesisReport& report,
                       const RunPhysics& physics) {
-  std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>hush run: " +
-      Escaped(world.name) +
-      "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
-      "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:4px 8px;"
-      "text-align:right}th{background:#eee}figure{display:inline-block;margin:8px;"
-      "vertical-align:top}img{max-width:640px}figcaption{font-size:90%;color:#333}"
-      "video{object-fit:contain;object-position:top;background:#1e2230}"
-      "</style></head><body>\n";
-  html += "<h1>hush run: " + Escaped(world.name) + "</h1>\n" +
-          WarningsHtml(AllWarnings(report, physics)) + "<p>" + Escaped(world.description) +
+  std::string html = HtmlHead("hush run: " + world.name);
+  html += "<h1>hush run: " + HtmlEscaped(world.name) + "</h1>\n" +
+          WarningsHtml(AllWarnings(report, physics)) + "<p>" + HtmlEscaped(world.description) +
           "</p>\n<h2>Success</h2>\n" + HtmlTable(SummaryRows(physics));
   if (const std::string shared = SharedStreamsLine(physics); !shared.empty()) {
-    html += "<p>" + Escaped(shared) + "</p>\n";
+    html += "<p>" + HtmlEscaped(shared) + "</p>\n";
   }
-  html += "<p>" + Escaped(FiguresLine(report)) + "</p>\n<p>" + Escaped(SwapsCountedNote(report)) +
-          "</p>\n<p>" + Escaped(TimingLine(physics)) + "</p>\n";
-  html += "<h2>Videos</h2>\n<p>" + Escaped(VideosNote(physics)) + "</p>\n" +
+  html += "<p>" + HtmlEscaped(FiguresLine(report)) + "</p>\n<p>" +
+          HtmlEscaped(SwapsCountedNote(report)) + "</p>\n<p>" + HtmlEscaped(TimingLine(physics)) +
+          "</p>\n";
+  html += "<h2>Videos</h2>\n<p>" + HtmlEscaped(VideosNote(physics)) + "</p>\n" +
           Figures(physics.videos, "video", physics.video_format);
   html += "<h2>Plots</h2>\n" + Figures(physics.plots, "img");
   html += "<h2>Occupancy heatmaps</h2>\n" + Figures(physics.heatmaps, "img");
   html +=
       "<p>Files: <a href=\"report.json\">report.json</a>, <a href=\"summary.md\">summary.md</a>, "
       "<a href=\"world.yaml\">world.yaml</a>.</p>\n<p>" +
-      Escaped(VersionText()) + "</p>\n</body></html>\n";
+      HtmlEscaped(VersionText()) + "</p>\n</body></html>\n";
   return html;
 }
 

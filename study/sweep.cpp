@@ -21,6 +21,7 @@
 #include "study/output_directory.h"
 #include "study/run_page.h"
 #include "study/sweep_job.h"
+#include "study/sweep_page.h"
 
 namespace hush {
 namespace {
@@ -415,37 +416,16 @@ std::vector<std::string> SwapWarnings(const std::vector<PlannedJob>& jobs) {
   return warnings;
 }
 
-std::string SummaryText(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
-                        const std::vector<std::string>& plots) {
-  std::size_t complete = 0;
-  std::string failures;
+// The pages' view of the sweep (rows point into `jobs`).
+SweepPage PageOf(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
+                 std::vector<std::string> plots) {
+  SweepPage page{sweep.name,       sweep.description, {},
+                 std::move(plots), sweep.warnings,    SwapWarnings(jobs)};
   for (std::size_t k = 0; k < jobs.size(); ++k) {
-    if (jobs[k].row) ++complete;
-    if (jobs[k].failure) {
-      failures += "- job " + std::to_string(k) + " (" + Describe(jobs[k].job) +
-                  "): " + *jobs[k].failure + "\n";
-    }
+    page.jobs.push_back({k, jobs[k].id, Describe(jobs[k].job),
+                         jobs[k].row ? &*jobs[k].row : nullptr, jobs[k].failure});
   }
-  std::string text = "# hush sweep " + sweep.name + "\n\n";
-  if (!sweep.description.empty()) text += sweep.description + "\n\n";
-  text += std::to_string(complete) + " of " + std::to_string(jobs.size()) +
-          " jobs complete; one row each in results.csv and results.dat.\n";
-  if (!failures.empty()) text += "\n## Failed jobs (run the sweep again to retry)\n\n" + failures;
-  const std::vector<std::string> swaps = SwapWarnings(jobs);
-  if (!swaps.empty()) {
-    text +=
-        "\n## Policies that pass robots through each other\n\n"
-        "These jobs' grid episodes often end with two robots swapping cells, through each "
-        "other: the world's collision rule (`same_cell`) lets the planner do so, and the "
-        "physics counts it as contact. A grid world's `collision: adjacent`, a continuous "
-        "world's `no_swap`, plans against it.\n\n";
-    for (const std::string& w : swaps) text += "- " + w + "\n";
-  }
-  if (!plots.empty()) {
-    text += "\n## Plots\n\n";
-    for (const std::string& p : plots) text += "- " + p + "\n";
-  }
-  return text;
+  return page;
 }
 
 Json TimingsJson(const std::vector<PlannedJob>& jobs, double total_seconds, int ranks,
@@ -470,8 +450,9 @@ void WriteResults(const std::filesystem::path& dir, const SweepSpec& sweep,
   OutputDirectory output(dir / "results", {"sweep", force});
   output.Write("results.csv", Table(jobs, true));
   output.Write("results.dat", Table(jobs, false));
-  const std::vector<std::string> plots = WritePlots(output, jobs);
-  output.Write("summary.md", SummaryText(sweep, jobs, plots));
+  const SweepPage page = PageOf(sweep, jobs, WritePlots(output, jobs));
+  output.Write("summary.md", SweepSummaryMarkdown(page));
+  output.Write("index.html", SweepIndexHtml(page));
   output.Write("timings.json", timings.dump(2) + "\n");
   output.Write("sweep.yaml", ReadFileText(sweep.source));
   output.Commit();
@@ -521,6 +502,10 @@ void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
       const Json payload = Json::parse(result.payload);
       j.row = payload["row"];
       j.seconds = payload["seconds"].get<double>();
+      const SweepPageJob named{result.task, j.id, Describe(j.job)};
+      for (const Json& warning : j.row->value("warnings", Json::array())) {
+        spdlog::warn("{}", JobWarning(named, warning.get<std::string>()));
+      }
     } else {
       j.failure = result.payload;
       spdlog::error("job {} ({}) failed on rank {}: {}", result.task, Describe(j.job), result.rank,

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <mutex>
@@ -123,6 +124,7 @@ std::string JobId(const SweepJob& job, const std::string& key) {
 
 Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
             const std::filesystem::path& dir, int threads) {
+  const auto start = std::chrono::steady_clock::now();
   OutputDirectory output(dir, {"sweep", false});
   const WorldSpec world = JobWorld(job);
   EvaluationRequest request;
@@ -137,10 +139,12 @@ Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
   const WorldStatistics stats = EvaluateWorld(world, request);
   Json row = RowJson(job, world, stats);
   row["key"] = key;
+  row["warnings"] = EvaluationWarnings(stats);
   output.Write("report.json", EvaluationReport(world, stats, request, {}).dump(2) + "\n");
   output.Write("summary.md", EvaluationSummary(stats, {}));
   WritePolicyCsv(stats.joint_policy, stats.planning->game, output.path() / "policy.csv");
   if (outputs == SweepOutputs::kFull) WriteMedia(output, world, stats);
+  row["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   output.Write("result.json", row.dump(2) + "\n");
   output.Commit();
   return row;

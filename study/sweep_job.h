@@ -20,7 +20,9 @@ std::string JobId(const SweepJob& job, const std::string& key);
 
 // Runs `job` with `threads` threads and writes its directory `dir`
 // (replacing an earlier, incomplete or outdated, one of hush's). Returns the
-// row (RowJson), with the key under "key".
+// row (RowJson), with the key under "key", the job's warnings
+// (EvaluationWarnings, not logged) under "warnings" and its time in seconds
+// under "seconds".
 Json RunJob(const SweepJob& job, SweepOutputs outputs, const std::string& key,
             const std::filesystem::path& dir, int threads);
 

@@ -262,6 +262,80 @@ TEST_F(SweepCommand, FullOutputsAddHeatmapsAndAVideo) {
   EXPECT_EQ(jobs, 1);
 }
 
+// Rows of results/index.html's table in `html`, by their job numbers.
+std::vector<int> JobOrder(const std::string& html) {
+  std::vector<int> order;
+  const std::string mark = "<tr><td data-sort=\"";
+  for (auto at = html.find(mark); at != std::string::npos; at = html.find(mark, at + 1)) {
+    order.push_back(std::atoi(html.c_str() + at + mark.size()));
+  }
+  return order;
+}
+
+TEST_F(SweepCommand, ThePageHasTheTableTheWarningsOfEachJobAndItsLinks) {
+  // beta 30 makes pi_MD fail fast: a warning of job 2 alone.
+  dir_.Write("page.yaml",
+             "name: page\nworlds: [world.yaml]\nepisodes: 40\ncomm: none\n"
+             "vary:\n  policy: [baseline, min_dependency]\n  correlation_weight: [0.4, 30]\n");
+  const Result r = Sweep(dir_, "page.yaml --out p --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // Printed as it happens, named by its job.
+  EXPECT_NE(r.out.find("warning: job 2 (world min_dependency beta=30 comm=none episodes=40): "
+                       "pi_MD reaches the goals with probability 0.000"),
+            std::string::npos)
+      << r.out;
+  const std::string html = ReadFile(Out("p") / "results" / "index.html");
+  const std::string summary = ReadFile(Out("p") / "results" / "summary.md");
+  EXPECT_EQ(JobOrder(html), (std::vector<int>{0, 1, 2}));
+  for (const auto& entry : fs::directory_iterator(Out("p") / "jobs")) {
+    const std::string link = "../jobs/" + entry.path().filename().string() + "/";
+    EXPECT_NE(html.find("<a href=\"" + link + "\">"), std::string::npos) << link;
+    EXPECT_NE(summary.find("](" + link + ")"), std::string::npos) << link;
+  }
+  for (const std::string* page : {&html, &summary}) {
+    EXPECT_NE(page->find("job 2 (world min_dependency beta=30 comm=none episodes=40): pi_MD "
+                         "reaches the goals with probability 0.000"),
+              std::string::npos);
+    EXPECT_NE(page->find("success_vs_beta_world.png"), std::string::npos);
+    EXPECT_NE(page->find("0.000 [0.000, 0.088]"), std::string::npos);  // 0 of 40, Wilson
+  }
+  EXPECT_EQ(html.find("http"), std::string::npos);  // nothing from a network
+  EXPECT_NE(html.find("<script>"), std::string::npos);
+}
+
+// The table's script, run by a browser: a click on a header sorts by that
+// column, a second click reverses. Skipped where Chromium is not installed.
+TEST_F(SweepCommand, ThePagesTableSortsByAClickedColumn) {
+  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "skipped: no /usr/bin/chromium";
+  dir_.Write("page.yaml",
+             "name: page\nworlds: [world.yaml]\nepisodes: 40\ncomm: none\n"
+             "vary:\n  policy: [baseline, min_dependency]\n  correlation_weight: [0.4, 30]\n");
+  ASSERT_EQ(Sweep(dir_, "page.yaml --out p --quiet").code, 0);
+  const std::string html = ReadFile(Out("p") / "results" / "index.html");
+  const std::size_t column = 5;  // job, id, world, policy, beta, success
+  auto order_after = [&](int clicks) {
+    std::string clicked = html;
+    std::string script = "<script>var h = document.querySelectorAll('th');";
+    for (int k = 0; k < clicks; ++k) script += "h[" + std::to_string(column) + "].click();";
+    clicked.insert(clicked.rfind("</body>"), script + "</script>");
+    const fs::path page = Out("p") / "results" / "clicked.html";
+    std::ofstream(page) << clicked;
+    const fs::path dom = dir_.path() / "dom.html";
+    const std::string command =
+        "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
+        "--user-data-dir=" +
+        (dir_.path() / "chrome").string() + " --dump-dom file://" + page.string() + " > " +
+        dom.string() + " 2>/dev/null";
+    EXPECT_EQ(std::system(command.c_str()), 0);
+    return JobOrder(ReadFile(dom));
+  };
+  // Success: job 2 fails fast (0.000), then pi_base, then pi_MD at beta 0.4.
+  const std::vector<int> up = order_after(1);
+  ASSERT_EQ(up.size(), 3u);
+  EXPECT_EQ(up.front(), 2);
+  EXPECT_EQ(order_after(2), (std::vector<int>(up.rbegin(), up.rend())));
+}
+
 // MPI comes in only under mpirun, from libhush_mpi.so: the binary itself
 // needs no MPI library, so it runs where none is installed.
 TEST(SweepBinary, LinksNoMpiLibrary) {

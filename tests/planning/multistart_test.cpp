@@ -60,6 +60,18 @@ TEST(MultiStart, WarnsWhenTheBestStillFailsFast) {
   const auto warnings = MultiStartWarnings(result, 0.99);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("less than half"), std::string::npos);
+  // One start: more starts come first in the advice.
+  EXPECT_NE(warnings[0].find("--starts"), std::string::npos);
+  // The best of several: the weight is what to change, not the starts.
+  StartOutcome other = only;
+  other.name = "reach";
+  other.objective = -0.5;
+  result.starts.push_back(other);
+  const auto of_several = MultiStartWarnings(result, 0.99);
+  ASSERT_EQ(of_several.size(), 1u);
+  EXPECT_NE(of_several[0].find("Lower the correlation weight"), std::string::npos) << of_several[0];
+  EXPECT_EQ(of_several[0].find("--starts"), std::string::npos) << of_several[0];
+  result.starts.pop_back();
   result.starts[0].result.metrics.reach_avoid = 0.9;
   EXPECT_TRUE(MultiStartWarnings(result, 0.99).empty());
 }

@@ -48,6 +48,19 @@ def test_synthesis_options_change_the_policy(world, min_dependency):
         hush.synthesize(world, correlation_weight=-1.0)
 
 
+def test_synthesis_warnings_are_the_command_lines(world, baseline, min_dependency):
+    assert baseline.warnings == []
+    # On this map the paper's single start is a worse local optimum than the best.
+    assert any("local optima" in w for w in min_dependency.warnings), min_dependency.warnings
+    failing = hush.synthesize(world, policy="min_dependency", correlation_weight=30.0)
+    assert failing.v < 0.1
+    assert any("'fail fast'" in w and "Lower the correlation weight" in w
+               for w in failing.warnings), failing.warnings
+    # hush.evaluate reports them with the physics' own.
+    stats = hush.evaluate(world, policy="min_dependency", episodes=20)
+    assert set(min_dependency.warnings) <= set(stats.warnings)
+
+
 def test_to_csv_is_what_hush_evaluate_reads(tmp_path, world, baseline, binary):
     csv = tmp_path / "policy.csv"
     baseline.to_csv(csv)
