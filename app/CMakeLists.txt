@@ -2,7 +2,7 @@
 # stderr; the work is hush_study's.
 add_library(hush_app errors.cpp progress.cpp overrides.cpp)
 target_include_directories(hush_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hush_app PUBLIC hush_study)
+target_link_libraries(hush_app PUBLIC hush_study PRIVATE spdlog::spdlog)
 
 add_executable(hush main.cpp)
 if(TARGET hush_mpi)

@@ -383,6 +383,10 @@ int main(int argc, char** argv) {
   // Before any thread exists: every thread inherits the blocked signals.
   hush::InstallInterruptCleanup();
   spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
+  // Progress lines go to the same stream at their own level (app/progress.h).
+  spdlog::register_logger(std::make_shared<spdlog::logger>(
+      hush::kProgressLogger, spdlog::default_logger()->sinks().begin(),
+      spdlog::default_logger()->sinks().end()));
   auto formatter = std::make_unique<spdlog::pattern_formatter>();
   formatter->add_flag<LevelPrefix>('*').set_pattern("[%H:%M:%S] %^%*%$%v");
   spdlog::set_formatter(std::move(formatter));

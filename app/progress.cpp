@@ -6,6 +6,15 @@
 #include <cstdio>
 
 namespace hush {
+namespace {
+
+template <typename... Args>
+void LogLine(spdlog::format_string_t<Args...> format, Args&&... args) {
+  const std::shared_ptr<spdlog::logger> progress = spdlog::get(kProgressLogger);
+  (progress ? progress : spdlog::default_logger())->info(format, std::forward<Args>(args)...);
+}
+
+}  // namespace
 
 Progress::Progress(std::string what, long long total, bool quiet)
     : what_(std::move(what)),
@@ -39,7 +48,9 @@ void Progress::Draw(long long done, double seconds) {
     const int quarter = static_cast<int>(fraction * 4.0);
     if (quarter <= quarter_ || quarter >= 4) return;
     quarter_ = quarter;
-    spdlog::info("{}: {}/{} ({:.0f}%), {:.1f} s", what_, done, total_, 100.0 * fraction, seconds);
+    const double left = fraction > 0.0 ? seconds * (1.0 - fraction) / fraction : 0.0;
+    LogLine("{}: {}/{} ({:.0f}%), {:.1f} s, about {:.0f} s left", what_, done, total_,
+            100.0 * fraction, seconds, left);
     return;
   }
   constexpr int kWidth = 30;
@@ -59,7 +70,7 @@ void Progress::Finish() {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (terminal_ && shown_ > 0) std::fputs("\r\033[K", stderr);
-  spdlog::info("{}: {} in {:.1f} s", what_, total_, seconds);
+  LogLine("{}: {} in {:.1f} s", what_, total_, seconds);
 }
 
 void StagedProgress::Update(const std::string& stage, long long done, long long total) {

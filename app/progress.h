@@ -1,6 +1,9 @@
 // Progress of long work on stderr: a bar redrawn in place when stderr is a
 // terminal, otherwise a log line at every quarter; nothing when quiet. A
-// stage shorter than a second shows nothing but its final line.
+// stage shorter than a second shows nothing but its final line. The lines go
+// through the logger kProgressLogger when registered (main() registers it on
+// the default logger's sinks), so that a study that quiets the library's log
+// (a sweep, whose jobs would drown it) keeps its progress in a log file.
 #pragma once
 
 #include <atomic>
@@ -10,6 +13,8 @@
 #include <string>
 
 namespace hush {
+
+inline constexpr char kProgressLogger[] = "hush.progress";
 
 class Progress {
  public:

@@ -298,7 +298,7 @@ std::vector<int> VideoFrames(const EpisodeRecord& record, const VideoOptions& op
 
 VideoResult WriteEpisodeVideo(const std::filesystem::path& path, SceneRenderer& renderer,
                               const std::vector<VideoEpisode>& episodes,
-                              const VideoOptions& options) {
+                              const VideoOptions& options, const std::function<void()>& on_frame) {
   if (episodes.empty()) throw std::invalid_argument("video " + path.string() + ": no episodes");
   std::vector<std::vector<int>> frames;
   for (const VideoEpisode& episode : episodes) {
@@ -315,6 +315,7 @@ VideoResult WriteEpisodeVideo(const std::filesystem::path& path, SceneRenderer& 
       if (frame != shown) renderer.Render(*episodes[e].record, frame, episodes[e].caption, image);
       shown = frame;
       encoder.Write(image);
+      if (on_frame) on_frame();
     }
   }
   encoder.Finish();

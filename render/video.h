@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -89,9 +90,12 @@ struct VideoResult {
 // rename), each frame by `renderer`. Throws std::invalid_argument on no
 // episodes, a null record, or what VideoFrames, VideoEncoder and
 // SceneRenderer::Render throw.
+// `on_frame`, when set, is called after each video frame is encoded (for
+// progress; VideoFrames gives their count beforehand).
 VideoResult WriteEpisodeVideo(const std::filesystem::path& path, SceneRenderer& renderer,
                               const std::vector<VideoEpisode>& episodes,
-                              const VideoOptions& options = {});
+                              const VideoOptions& options = {},
+                              const std::function<void()>& on_frame = {});
 
 // Frame `frame` of `record` as a PNG at `path` (temp + rename); throws what
 // SceneRenderer::Render and WritePng throw.

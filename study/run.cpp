@@ -237,7 +237,7 @@ MainJobResult RunMainJob(const WorldSpec& world, const MainJobOptions& options) 
 
   WritePolicyFiles(output, report, min_dependency);
   WriteRunMedia(output, world, problem, report, physics, options.video, options.videos,
-                options.threads);
+                options.threads, options.progress);
   physics.total_seconds = Since(started);
   WriteRunPages(output, world, problem, report, physics);
   output.Commit();

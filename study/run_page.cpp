@@ -189,11 +189,21 @@ std::vector<std::size_t> ChosenVideos(const RunPhysics& physics, VideoSelection 
 std::vector<VideoResult> DrawVideos(const OutputDirectory& output, const WorldSpec& world,
                                     const SceneSpec& scene, const RunPhysics& physics,
                                     const VideoFormat& format,
-                                    const std::vector<std::size_t>& chosen, int threads) {
+                                    const std::vector<std::size_t>& chosen, int threads,
+                                    const StageProgress& progress) {
   FrameOptions frame;
   frame.width = format.width;
   frame.height = format.height;
   const VideoOptions video{format.fps, format.speed, 1.0};
+  long long total = 0;
+  for (const std::size_t k : chosen) {
+    total += static_cast<long long>(VideoFrames(physics.episodes[k].record, video).size());
+  }
+  std::atomic<long long> encoded{0};
+  const std::function<void()> on_frame = [&] {
+    const long long done = ++encoded;
+    if (progress) progress("video frames", done, total);
+  };
   std::vector<VideoResult> results(chosen.size());
   std::vector<std::exception_ptr> errors(chosen.size());
   std::atomic<std::size_t> next{0};
@@ -206,7 +216,7 @@ std::vector<VideoResult> DrawVideos(const OutputDirectory& output, const WorldSp
         const Caption caption{world.name, e.policy, e.communication, e.outcome};
         const std::string& stem = physics.stems[chosen[i]];
         results[i] = WriteEpisodeVideo(output.path() / (stem + ".mp4"), *renderer,
-                                       {{&e.record, caption}}, video);
+                                       {{&e.record, caption}}, video, on_frame);
         WriteFramePng(output.path() / (stem + ".png"), *renderer, e.record,
                       e.record.frame_count - 1, caption);
       } catch (...) {
@@ -228,11 +238,11 @@ std::vector<VideoResult> DrawVideos(const OutputDirectory& output, const WorldSp
 
 void WriteVideos(const OutputDirectory& output, const WorldSpec& world, const SceneSpec& scene,
                  RunPhysics& physics, const VideoFormat& format, VideoSelection selection,
-                 int threads) {
+                 int threads, const StageProgress& progress) {
   physics.video_selection = selection;
   const std::vector<std::size_t> chosen = ChosenVideos(physics, selection);
   const std::vector<VideoResult> results =
-      DrawVideos(output, world, scene, physics, format, chosen, threads);
+      DrawVideos(output, world, scene, physics, format, chosen, threads, progress);
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     const SavedEpisode& e = physics.episodes[chosen[i]];
     const std::string& stem = physics.stems[chosen[i]];
@@ -493,13 +503,13 @@ std::vector<std::string> RunPhysicsWarnings(const GridAbstraction& problem,
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    RunPhysics& physics, const VideoFormat& format, VideoSelection selection,
-                   int threads) {
+                   int threads, const StageProgress& progress) {
   const SceneSpec scene = MakeScene(problem.physics);
   physics.video_format = format;
   spdlog::info("rendering heatmaps, plots and {} videos", ChosenVideos(physics, selection).size());
   WriteHeatmaps(output, problem, scene, physics);
   WritePlots(output, report, physics);
-  WriteVideos(output, world, scene, physics, format, selection, threads);
+  WriteVideos(output, world, scene, physics, format, selection, threads, progress);
   output.Write("world.yaml", ReadFileText(world.source));
 }
 

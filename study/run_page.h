@@ -15,6 +15,7 @@
 #include "study/output_directory.h"
 #include "study/record_file.h"
 #include "study/report.h"
+#include "study/settings.h"
 #include "study/video_format.h"
 
 namespace hush {
@@ -88,11 +89,12 @@ const char* VideoSelectionName(VideoSelection selection);
 // recorded episode's record, and world.yaml; fills the file lists. The
 // videos are rendered and encoded side by side on up to `threads` threads
 // (0: all cores), one renderer and one single-threaded encoder each, so
-// their bytes do not depend on `threads`.
+// their bytes do not depend on `threads`. Reports the video frames encoded
+// to `progress` (stage "video frames").
 void WriteRunMedia(const OutputDirectory& output, const WorldSpec& world,
                    const GridAbstraction& problem, const SynthesisReport& report,
                    RunPhysics& physics, const VideoFormat& format, VideoSelection selection,
-                   int threads);
+                   int threads, const StageProgress& progress = {});
 
 // The physics sweep's warnings (abstraction/physics_warnings.h): physics
 // without disturbances beside a grid that slips, and per policy (listing its

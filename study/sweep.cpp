@@ -610,10 +610,10 @@ Status RunSweep(const SweepOptions& options, Cluster& cluster) {
     }
   }
   // The jobs' own messages would drown the sweep's: warnings and errors only.
-  const spdlog::level::level_enum level = spdlog::get_level();
-  spdlog::set_level(std::max(level, spdlog::level::warn));
+  const spdlog::level::level_enum level = spdlog::default_logger()->level();
+  spdlog::default_logger()->set_level(std::max(level, spdlog::level::warn));
   RunPending(cluster, order, jobs, dir, sweep, workers, options.progress);
-  spdlog::set_level(level);
+  spdlog::default_logger()->set_level(level);
   if (!root) return Status::kDone;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -340,6 +340,29 @@ TEST_F(RunCommand, VideosOneWritesPiMdWithoutCommunication) {
             2);
 }
 
+// Without --quiet, stderr as a log file: every stage's line, the video
+// frames' with the count the videos have.
+TEST_F(RunCommand, ShowsTheProgressOfEveryStageInALogFile) {
+  ASSERT_EQ(code_, 0);
+  const fs::path log = dir_->path() / "progress.log";
+  ASSERT_EQ(Hush("run " + (dir_->path() / "tiny.yaml").string() + " --out " +
+                     (dir_->path() / "progress").string() +
+                     " --physics-episodes 20 --video-width 320 --video-height 180 --videos one",
+                 log),
+            0);
+  const std::string text = Text(log);
+  EXPECT_NE(text.find("] physics episodes: "), std::string::npos) << text;
+  const std::string video = "video 1/1: video_pi_MD_none.mp4, ";
+  const auto at = text.find(video);
+  ASSERT_NE(at, std::string::npos) << text;
+  const int frames = std::atoi(text.c_str() + at + video.size());
+  EXPECT_GT(frames, 10);
+  EXPECT_NE(text.find("] video frames: " + std::to_string(frames) + " in "), std::string::npos)
+      << text;
+  // One format for every line: the time, then the message.
+  EXPECT_EQ(text.find("[info]"), std::string::npos) << text;
+}
+
 // The table's row of `link` in summary.md: its cells after the name.
 std::vector<std::string> SummaryRow(const std::string& summary, const std::string& link) {
   const size_t at = summary.find("| " + link + " |");
