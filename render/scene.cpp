@@ -295,7 +295,7 @@ struct SceneRenderer::Impl {
                            RobotColour(0));
         return;
       case LegendEntry::kGhost:
-        DrawGhost(centre, swatch * 1.2, 1.5, RobotColour(0), RobotColour(1));
+        DrawGhost(centre, swatch * 1.45, 1.5, RobotColour(0), RobotColour(1));
         return;
       case LegendEntry::kGhostRing:
       case LegendEntry::kGhostCentre:

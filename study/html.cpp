@@ -35,7 +35,8 @@ std::string HtmlHead(const std::string& title) {
          "vertical-align:top}img{max-width:640px}figcaption{font-size:90%;color:#333}"
          "video{object-fit:contain;object-position:top;background:#1e2230}"
          "th.sortable{cursor:pointer;user-select:none}th.sortable:hover{background:#ddd}"
-         "td{white-space:nowrap}td.text{text-align:left}img.wide{max-width:100%}"
+         "td{white-space:nowrap}td.text{text-align:left}img.wide{max-width:900px}div.scroll{"
+         "overflow-x:auto}"
          "</style></head><body>\n";
 }
 

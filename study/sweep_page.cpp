@@ -1,5 +1,6 @@
 #include "study/sweep_page.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 
@@ -66,7 +67,14 @@ struct Table {
 Table ResultsTable(const SweepPage& page) {
   const auto parameters = VaryingParameters(page);
   Table table;
-  table.header = {"job", "id", "world", "policy"};
+  std::set<std::string> worlds;
+  for (const SweepPageJob& job : page.jobs) {
+    if (job.row) worlds.insert(job.row->value("world_file", std::string()));
+  }
+  const bool several_worlds = worlds.size() > 1;
+  table.header = {"job", "id"};
+  if (several_worlds) table.header.push_back("world");
+  table.header.push_back("policy");
   for (const auto& [field, name] : parameters) table.header.push_back(name);
   for (const char* name : {"success", "grid success", "collision", "grid collision",
                            "contacts / episode", "time to goal (s)", "job time (s)"}) {
@@ -77,10 +85,9 @@ Table ResultsTable(const SweepPage& page) {
     const Json& row = *job.row;
     char index[24];
     std::snprintf(index, sizeof index, "%zu", job.index);
-    std::vector<HtmlCell> cells = {{index, index},
-                                   {job.id, "", "../jobs/" + job.id + "/"},
-                                   TextCell(row.value("world", Json())),
-                                   {PolicyName(row.value("policy", std::string()))}};
+    std::vector<HtmlCell> cells = {{index, index}, {job.id, "", "../jobs/" + job.id + "/"}};
+    if (several_worlds) cells.push_back(TextCell(row.value("world", Json())));
+    cells.push_back({PolicyName(row.value("policy", std::string()))});
     for (const auto& [field, name] : parameters)
       cells.push_back(TextCell(row.value(field, Json())));
     for (const char* figure : {"success", "grid_success", "collision", "grid_collision"}) {
@@ -130,12 +137,29 @@ std::string JobWarning(const SweepPageJob& job, const std::string& text) {
 }
 
 std::vector<std::string> SweepWarnings(const SweepPage& page) {
-  std::vector<std::string> warnings = page.sweep_warnings;
+  // Each text once, with the jobs that gave it, in the order first given.
+  std::vector<std::pair<std::string, std::vector<const SweepPageJob*>>> texts;
   for (const SweepPageJob& job : page.jobs) {
     if (!job.row || !job.row->contains("warnings")) continue;
-    for (const Json& text : (*job.row)["warnings"]) {
-      warnings.push_back(JobWarning(job, text.get<std::string>()));
+    for (const Json& warning : (*job.row)["warnings"]) {
+      const std::string text = warning.get<std::string>();
+      auto it = std::find_if(texts.begin(), texts.end(),
+                             [&](const auto& entry) { return entry.first == text; });
+      if (it == texts.end()) it = texts.insert(texts.end(), {text, {}});
+      it->second.push_back(&job);
     }
+  }
+  std::vector<std::string> warnings = page.sweep_warnings;
+  for (const auto& [text, jobs] : texts) {
+    if (jobs.size() == 1) {
+      warnings.push_back(JobWarning(*jobs.front(), text));
+      continue;
+    }
+    std::string named = "jobs ";
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      named += (k == 0 ? "" : ", ") + std::to_string(jobs[k]->index);
+    }
+    warnings.push_back(named + ": " + text);
   }
   return warnings;
 }
@@ -176,8 +200,10 @@ std::string SweepIndexHtml(const SweepPage& page) {
           "(report.json, summary.md, policy.csv and, with <code>outputs: full</code>, its "
           "heatmaps and video).</p>\n";
   const Table table = ResultsTable(page);
-  if (!table.rows.empty())
-    html += "<h2>Results</h2>\n" + SortableHtmlTable(table.header, table.rows);
+  if (!table.rows.empty()) {
+    html += "<h2>Results</h2>\n<div class=\"scroll\">" +
+            SortableHtmlTable(table.header, table.rows) + "</div>\n";
+  }
   std::string failures;
   for (const SweepPageJob& job : page.jobs) {
     if (job.failure) failures += "<li>" + HtmlEscaped(JobWarning(job, *job.failure)) + "</li>\n";

@@ -35,7 +35,8 @@ struct SweepPage {
 std::string JobWarning(const SweepPageJob& job, const std::string& text);
 
 // Every warning of the sweep: the sweep file's, then each job's (its row's
-// "warnings", named by JobWarning), in job order.
+// "warnings") once per text, named by its jobs ("job K (parameters): ..."
+// for one, "jobs 6, 7, 8: ..." for several), in job order.
 std::vector<std::string> SweepWarnings(const SweepPage& page);
 
 std::string SweepSummaryMarkdown(const SweepPage& page);

@@ -312,7 +312,7 @@ TEST_F(SweepCommand, ThePagesTableSortsByAClickedColumn) {
              "vary:\n  policy: [baseline, min_dependency]\n  correlation_weight: [0.4, 30]\n");
   ASSERT_EQ(Sweep(dir_, "page.yaml --out p --quiet").code, 0);
   const std::string html = ReadFile(Out("p") / "results" / "index.html");
-  const std::size_t column = 5;  // job, id, world, policy, beta, success
+  const std::size_t column = 4;  // job, id, policy, beta, success (one world: no world column)
   auto order_after = [&](int clicks) {
     std::string clicked = html;
     std::string script = "<script>var h = document.querySelectorAll('th');";
