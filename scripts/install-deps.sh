@@ -16,6 +16,7 @@ packages=(
   libswscale-dev  # tests/render/video_test: decoded frames back to BGR
   openmpi-bin libopenmpi-dev  # hush sweep / evaluate over MPI ranks (libhush_mpi.so, mpirun tests)
   pybind11-dev python3-pybind11 python3-numpy python3-pytest  # python/: the module hush, its tests
+  chromium  # tests/app/sweep_test: the sweep page's sorting in a browser; scripts/screenshots.sh
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
 )
 
