@@ -109,8 +109,42 @@ std::string Describe(const SweepJob& job) {
   return text + " episodes=" + std::to_string(job.episodes);
 }
 
+// Scales the pending jobs' estimates by what the completed ones took against
+// their own estimates (result.json's "seconds"): per world file, else over
+// every completed job. Returns how, for the user; empty when no job has a
+// time yet (the estimates are then the model's alone).
+std::string FitEstimates(std::vector<PlannedJob>& jobs) {
+  struct Ratio {
+    double seconds = 0.0, estimate = 0.0;
+    int jobs = 0;
+  };
+  std::map<std::filesystem::path, Ratio> by_world;
+  Ratio all;
+  for (const PlannedJob& j : jobs) {
+    if (!j.row || !j.row->contains("seconds") || !(*j.row)["seconds"].is_number()) continue;
+    const double seconds = (*j.row)["seconds"].get<double>();
+    for (Ratio* r : {&by_world[j.job.world], &all}) {
+      r->seconds += seconds;
+      r->estimate += j.estimate;
+      ++r->jobs;
+    }
+  }
+  if (all.jobs == 0 || !(all.estimate > 0.0)) return "";
+  for (PlannedJob& j : jobs) {
+    if (j.row) continue;
+    const auto it = by_world.find(j.job.world);
+    const Ratio& r = it != by_world.end() && it->second.estimate > 0.0 ? it->second : all;
+    j.estimate *= r.seconds / r.estimate;
+  }
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "estimates scaled by the times of %d completed jobs (%.2f x the model overall)",
+                all.jobs, all.seconds / all.estimate);
+  return text;
+}
+
 void PrintDryRun(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
-                 const std::filesystem::path& out) {
+                 const std::filesystem::path& out, const std::string& fitted) {
   double pending = 0.0;
   std::size_t done = 0;
   int width = 2;
@@ -125,9 +159,12 @@ void PrintDryRun(const SweepSpec& sweep, const std::vector<PlannedJob>& jobs,
     else
       pending += j.estimate;
   }
-  std::printf("sweep %s: %zu jobs, %zu done in %s, %zu to run, about %s on one core\n",
+  std::printf("sweep %s: %zu jobs, %zu done in %s, %zu to run, about %s on one core (%s)\n",
               sweep.name.c_str(), jobs.size(), done, out.string().c_str(), jobs.size() - done,
-              Seconds(pending).c_str());
+              Seconds(pending).c_str(),
+              fitted.empty()
+                  ? "a first estimate, from the games' sizes: it may be several times off"
+                  : fitted.c_str());
 }
 
 // ---- the results table ----------------------------------------------------
@@ -580,7 +617,7 @@ Status RunSweep(const SweepOptions& options, Cluster& cluster) {
     const bool fresh = !options.out && !std::filesystem::exists(out.parent_path(), error);
     const std::filesystem::path dir = fresh ? out : CheckOut(options, sweep, false);
     for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
-    PrintDryRun(sweep, jobs, out);
+    PrintDryRun(sweep, jobs, out, FitEstimates(jobs));
     return Status::kDone;
   }
   const std::filesystem::path dir = std::filesystem::absolute(out).lexically_normal();
@@ -596,6 +633,7 @@ Status RunSweep(const SweepOptions& options, Cluster& cluster) {
   if (!prepared) return Status::kBadInput;  // rank 0 threw
   if (root) {
     for (PlannedJob& j : jobs) j.row = CompletedRow(dir / "jobs" / j.id, j.key);
+    if (const std::string fitted = FitEstimates(jobs); !fitted.empty()) spdlog::info("{}", fitted);
     order = Pending(jobs);
     spdlog::info(
         "sweep {}: {} jobs, {} complete from an earlier run, {} to run on {} ({} "

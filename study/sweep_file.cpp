@@ -9,6 +9,7 @@
 #include "api/hush.h"
 #include "sim/limits.h"
 #include "sim/yaml_document.h"
+#include "study/report.h"
 
 namespace hush {
 namespace {
@@ -296,7 +297,7 @@ std::string JobKey(const SweepJob& job, SweepOutputs outputs) {
   }
   return SweepParser::JobKeyWithoutWorldBytes(job) + files +
          ";outputs=" + std::string(SettingNameOf(kSweepOutputNames, outputs)) +
-         ";hush=" HUSH_VERSION;
+         ";hush=" + VersionText();
 }
 
 }  // namespace hush

@@ -82,8 +82,9 @@ void ApplyJob(const SweepJob& job, WorldSpec& world);
 
 // The job's parameters as one canonical line "key=value;..." (the world and
 // a policy file by their paths as written and the FNV-1a hashes of their
-// bytes, so an edited file makes another job): what a completed job
-// directory is matched by on resumption.
+// bytes, so an edited file makes another job), the outputs, and hush's
+// version and source commit (VersionText: another build's jobs run again):
+// what a completed job directory is matched by on resumption.
 std::string JobKey(const SweepJob& job, SweepOutputs outputs);
 
 }  // namespace hush

@@ -139,10 +139,21 @@ TEST_F(SweepCommand, ADryRunListsTheJobsAndWritesNothing) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("4 jobs, 0 done"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("to run"), std::string::npos);
+  EXPECT_NE(r.out.find("a first estimate, from the games' sizes"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(Out("a")));
   ASSERT_EQ(Sweep(dir_, "small.yaml --out a --quiet").code, 0);
   EXPECT_NE(Sweep(dir_, "small.yaml --out a --dry-run").out.find("4 jobs, 4 done"),
             std::string::npos);
+  // Two jobs lost: the estimate of the other two comes from what those took.
+  int lost = 0;
+  for (const auto& entry : fs::directory_iterator(Out("a") / "jobs")) {
+    if (lost++ < 2) fs::remove_all(entry.path());
+  }
+  const Result resumed = Sweep(dir_, "small.yaml --out a --dry-run");
+  EXPECT_NE(resumed.out.find("4 jobs, 2 done"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("estimates scaled by the times of 2 completed jobs"),
+            std::string::npos)
+      << resumed.out;
 }
 
 TEST_F(SweepCommand, ADryRunNeedsNoRunsDirectory) {

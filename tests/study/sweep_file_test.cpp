@@ -9,6 +9,7 @@
 #include <string>
 
 #include "abstraction/physics_slip.h"
+#include "study/report.h"
 #include "tests/fixture.h"
 
 namespace hush {
@@ -135,6 +136,9 @@ TEST_F(SweepFile, TheKeyChangesWithTheParametersAndTheWorldFilesBytes) {
   EXPECT_NE(a, JobKey(s.jobs[0], SweepOutputs::kFull));
   std::ofstream(dir_.path() / "world.yaml", std::ios::app) << "# edited\n";
   EXPECT_NE(a, JobKey(s.jobs[0], SweepOutputs::kReport));
+  // hush's version and source commit: another build's jobs run again.
+  EXPECT_TRUE(a.ends_with(";hush=" + VersionText())) << a;
+  EXPECT_NE(VersionText().find("(commit "), std::string::npos);
 }
 
 TEST_F(SweepFile, QIsTheBernoulliLink) {
