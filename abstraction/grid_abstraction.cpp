@@ -340,21 +340,51 @@ double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
   return SynthesisBytes(world, DimensionsOf(layout.map, physics.physics.robots.size()), threads);
 }
 
-GridAbstraction BuildGridAbstraction(const WorldSpec& world,
-                                     const GridAbstractionOptions& options) {
+namespace {
+
+// A world's cells and agents, checked: what BuildGridAbstraction starts from.
+struct CheckedLayout {
+  ContinuousSpec physics;
+  CellLayout layout;
+  std::vector<AgentPlaces> places;
+  std::vector<GridAgent> agents;
+  Place layout_place;
+};
+
+CheckedLayout CheckLayout(const WorldSpec& world, const GridAbstractionOptions& options) {
   const bool grid = world.grid.rows > 0;
-  ContinuousSpec physics = ContinuousForm(world);
+  CheckedLayout checked{ContinuousForm(world), {}, {}, {}, {}};
+  const ContinuousSpec& physics = checked.physics;
   const Place whole = grid ? Place{world.grid.line} : Place{physics.line};
-  const Place layout_place = grid ? Place{world.grid.layout_line} : whole;
+  checked.layout_place = grid ? Place{world.grid.layout_line} : whole;
   const int robots = static_cast<int>(physics.physics.robots.size());
   if (robots > limits::kAgents) {
     Fail(world, whole, "at most " + std::to_string(limits::kAgents) + " agents are supported");
   }
-  CellLayout layout = LayoutOf(world, physics);
-  const std::vector<AgentPlaces> places = PlacesOf(world, physics);
-  std::vector<GridAgent> agents = AgentsOf(world, physics, layout);
-  CheckAgents(world, layout.map, agents, places);
-  CheckGameSize(world, layout.map, robots, whole, options);
+  checked.layout = LayoutOf(world, physics);
+  checked.places = PlacesOf(world, physics);
+  checked.agents = AgentsOf(world, physics, checked.layout);
+  CheckAgents(world, checked.layout.map, checked.agents, checked.places);
+  CheckGameSize(world, checked.layout.map, robots, whole, options);
+  return checked;
+}
+
+}  // namespace
+
+GameDimensions CheckGridWorld(const WorldSpec& world, const GridAbstractionOptions& options) {
+  const CheckedLayout checked = CheckLayout(world, options);
+  return DimensionsOf(checked.layout.map, static_cast<int>(checked.agents.size()));
+}
+
+GridAbstraction BuildGridAbstraction(const WorldSpec& world,
+                                     const GridAbstractionOptions& options) {
+  CheckedLayout checked = CheckLayout(world, options);
+  ContinuousSpec& physics = checked.physics;
+  CellLayout& layout = checked.layout;
+  const std::vector<AgentPlaces>& places = checked.places;
+  std::vector<GridAgent>& agents = checked.agents;
+  const Place layout_place = checked.layout_place;
+  const int robots = static_cast<int>(agents.size());
 
   const std::optional<CalibrationOptions> calibrate = CalibrationOf(physics, layout.cells, options);
   std::vector<SlipCalibration> calibration;

@@ -23,6 +23,7 @@
 #include "abstraction/slip_calibration.h"
 #include "planning/gridworld.h"
 #include "planning/markov_game.h"
+#include "planning/memory_estimate.h"
 #include "planning/reach_avoid.h"
 #include "sim/world_file.h"
 
@@ -75,6 +76,13 @@ struct GridAbstractionOptions {
 // 0: all hardware threads, as the commands' default). For a continuous
 // world, the cells are classified first.
 double EstimateSynthesisBytes(const WorldSpec& world, int threads = 0);
+
+// BuildGridAbstraction's checks that need neither a slip calibration nor the
+// game: the agent count, the cells, each robot's start and goal (on free
+// cells, distinct, the goal reachable from the start) and the game's size.
+// Cheap, for planning many runs before any starts (a sweep). Throws as
+// BuildGridAbstraction does; returns the game's dimensions.
+GameDimensions CheckGridWorld(const WorldSpec& world, const GridAbstractionOptions& options = {});
 
 // Throws WorldError naming the world file and line (and column, in the
 // continuous sections) of what is inconsistent, and of a game too large for

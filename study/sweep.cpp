@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "abstraction/grid_abstraction.h"
 #include "cluster/work_queue.h"
 #include "planning/execution.h"
 #include "render/plot.h"
@@ -60,6 +61,9 @@ std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
     if (it == worlds.end()) {
       RequireFile(sweep, job, job.world, "the world file");
       it = worlds.emplace(job.world, LoadWorld(job.world)).first;
+      // What every job of the world would find first (a goal it cannot
+      // reach, a game too large): before any job runs.
+      CheckGridWorld(it->second);
     }
     if (job.policy != "baseline" && job.policy != "min_dependency") {
       RequireFile(sweep, job, job.policy,

@@ -258,6 +258,22 @@ TEST_F(SweepCommand, BadInputExitsWith2AndWritesNothing) {
   EXPECT_FALSE(fs::exists(Out("theirs") / "jobs"));
 }
 
+// What each job would find when it builds the world's game is found when
+// the sweep is planned: nothing runs, nothing is written.
+TEST_F(SweepCommand, AGoalNoJobCanReachStopsTheSweepBeforeAnyJob) {
+  dir_.Write("walled.yaml",
+             "name: walled\ngrid:\n  layout: |\n    S1 M  G1\n    S2 M  G2\n  slip: 0.05\n");
+  dir_.Write("walled_sweep.yaml",
+             "worlds: [world.yaml, walled.yaml]\nvary: {policy: [baseline, min_dependency]}\n");
+  for (const char* flags : {" --dry-run", ""}) {
+    const Result r = Sweep(dir_, std::string("walled_sweep.yaml --out w") + flags);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("walled.yaml:"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("goal is unreachable from its start"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(Out("w"))) << flags;
+  }
+}
+
 TEST_F(SweepCommand, FullOutputsAddHeatmapsAndAVideo) {
   dir_.Write("full.yaml", "worlds: [world.yaml]\nepisodes: 20\noutputs: full\ncomm: none\n");
   ASSERT_EQ(Sweep(dir_, "full.yaml --out f --quiet").code, 0);
