@@ -280,8 +280,8 @@ void ClosedLoopEpisodeRun::MoveAtVelocities(std::span<const Vec2> velocities) {
   waypoints_ = false;
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(velocities[i].x) || !std::isfinite(velocities[i].y)) {
-      throw std::invalid_argument("closed loop: robot " + std::to_string(i) +
-                                  "'s velocity is not finite");
+      throw std::invalid_argument("closed loop: robot " + std::to_string(i) + " ('" +
+                                  loop_.physics_.robots[i].name + "')'s velocity is not finite");
     }
     controllers_[i].HoldVelocity(velocities[i]);
   }

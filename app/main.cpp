@@ -228,6 +228,8 @@ CLI::App* AddTradeoff(CLI::App& app, WorldFlags& flags, hush::TradeoffOptions& t
       ->check(RealIn(hush::limits::kMinWeight, hush::limits::kMaxWeight));
   AddMonteCarlo(tradeoff, flags.overrides.episodes, &flags.overrides.seed);
   AddOverrides(tradeoff, flags.overrides, false);
+  tradeoff->add_flag("--quiet", flags.quiet,
+                     "only warnings and errors on stderr (no line per beta)");
   tradeoff->add_option("--threads", trade.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   return tradeoff;
@@ -466,6 +468,7 @@ int main(int argc, char** argv) {
     } else if (*synthesize) {
       return hush::ExitCode(hush::RunSynthesize(synth_flags.Load(), synth));
     } else {
+      if (trade_flags.quiet) spdlog::set_level(spdlog::level::warn);
       hush::RunTradeoff(trade_flags.Load(), trade);
     }
     return hush::kExitDone;

@@ -83,6 +83,24 @@ TEST(CommandLine, EveryErrorCarriesTheSamePrefix) {
   }
 }
 
+// --quiet on every command that logs its progress: tradeoff keeps its
+// warnings (and writes its files) but not its line per beta.
+TEST(CommandLine, TradeoffQuietKeepsTheWarningsOnly) {
+  const std::string args = "tradeoff " + testing::WorldPath("paper_two_agent").string() +
+                           " --betas 0.4,50 --episodes 100 --iterations 20 --single-start";
+  testing::TempDir loud_dir, quiet_dir;
+  const Outcome loud = Hush(loud_dir, args);
+  const Outcome quiet = Hush(quiet_dir, args + " --quiet");
+  ASSERT_EQ(loud.status, 0) << loud.errors;
+  ASSERT_EQ(quiet.status, 0) << quiet.errors;
+  EXPECT_NE(loud.errors.find("] [1/2] beta 0.4: v_full"), std::string::npos) << loud.errors;
+  EXPECT_EQ(quiet.errors.find("v_full 0."), std::string::npos) << quiet.errors;
+  // beta 50 fails fast: warned either way.
+  EXPECT_NE(quiet.errors.find("warning: beta 50: pi_MD reaches the goals"), std::string::npos)
+      << quiet.errors;
+  EXPECT_TRUE(std::filesystem::exists(quiet_dir.path() / "out" / "tradeoff.csv"));
+}
+
 TEST(CommandLine, RunWithoutAWorldFindsTheDefaultOutsideTheRepository) {
   testing::TempDir dir;
   const std::string command = "cd " + dir.path().string() + " && " + HUSH_BINARY +
