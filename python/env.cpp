@@ -146,7 +146,7 @@ py::array_t<float> EnvCore::Observations() const {
     for (int j = 0; j < n_; ++j) {
       if (j == i) continue;
       const Heard& h = heard_[i * n_ + j];
-      const float up = !run_->done() && links[PairIndex(i, j, n_)] ? 1.0f : 0.0f;
+      const float up = links[PairIndex(i, j, n_)] ? 1.0f : 0.0f;  // the last epoch's when done
       obs.insert(obs.end(), {up, float(h.position.x), float(h.position.y), float(h.cell),
                              float(run_->epoch() - h.epoch)});
     }
@@ -196,7 +196,7 @@ py::list EnvCore::Infos(std::size_t first_event) const {
     const double r = problem_->physics.physics.robots[i].radius;
     for (int j = 0; j < n_; ++j) {
       if (j == i) continue;
-      links.append(!run_->done() && run_->links()[PairIndex(i, j, n_)] != 0);
+      links.append(run_->links()[PairIndex(i, j, n_)] != 0);
       gaps.append(Distance(x, run_->world().Position(RobotId{j})) - r -
                   problem_->physics.physics.robots[j].radius);
     }

@@ -135,6 +135,8 @@ def test_driving_into_water_terminates_with_a_penalty(world):
     assert terms["robot1"] and rewards["robot1"] == -1.0
     assert infos["robot1"]["outcome"] == "water" and infos["robot1"]["water"]
     assert not infos["robot2"]["water"]
+    # The step that ends the episode still shows the last epoch's link: up, under comm="full".
+    assert obs["robot1"][5] == 1.0 and infos["robot1"]["links"] == [True]
 
 
 def test_render_draws_rgb_frames(world):
