@@ -50,21 +50,56 @@ std::string SwapWarning(std::string_view policy, const std::string& links) {
          kRuleSetting + " set to `same_cell_or_swap`.";
 }
 
+// What most of the physics' failed episodes on `links` ended in, as the
+// sentence that says so and what it points to; empty when no single kind of
+// failure is most of them or contact is (the collision rule's sentence then).
+std::string DominantFailure(const std::vector<LinkFigures>& links) {
+  long long water = 0, stuck = 0, timeout = 0, failed = 0;
+  for (const LinkFigures& f : links) {
+    if (!PhysicsBelowGrid(f.physics, f.grid)) continue;
+    water += f.physics.water;
+    stuck += f.physics.stuck;
+    timeout += f.physics.timeout;
+    failed += f.physics.episodes - f.physics.successes;
+  }
+  char text[640];
+  if (failed > 0 && 2 * water > failed) {
+    std::snprintf(text, sizeof text,
+                  "Most failed physics episodes end in water (%lld of %lld): the robots drive "
+                  "into water the grid does not see. A cell counts as free while its terrain "
+                  "covers less of it than the abstraction's coverage_threshold, yet that "
+                  "terrain can lie on the path between cell centres: lower coverage_threshold "
+                  "(`hush abstract WORLD --coverage` shows each cell's fractions) or move the "
+                  "water off the paths. ",
+                  water, failed);
+    return text;
+  }
+  if (failed > 0 && 2 * (stuck + timeout) > failed) {
+    std::snprintf(text, sizeof text,
+                  "Most failed physics episodes end stuck or out of time (%lld of %lld): the "
+                  "robots cannot follow the grid's moves in time (narrow passages for their "
+                  "size, speed limits, blocking each other). ",
+                  stuck + timeout, failed);
+    return text;
+  }
+  return "";
+}
+
 std::string BelowGridWarning(std::string_view policy, const std::string& links,
-                             bool planned_with_swaps) {
+                             const std::string& dominant, bool planned_with_swaps) {
   const std::string head =
       std::string(policy) +
       ": the physics succeeds less than the grid beyond both 95% intervals with link " + links +
-      ": the grid game does not describe the physics. ";
+      ": the grid game does not describe the physics. " + dominant;
   if (planned_with_swaps) {
-    return head +
-           "Likely causes: near misses between robots in neighbouring cells, slip that differs "
+    return head + (dominant.empty() ? "Likely causes" : "Other causes") +
+           ": near misses between robots in neighbouring cells, slip that differs "
            "from the physics' disturbances, or a calibration that does not match. Measure the "
            "grid's transitions in the physics with `hush evaluate WORLD --calibrate K`, or set " +
            kRuleSetting + " to `no_swap` for a margin between the robots.";
   }
-  return head +
-         "Likely causes: the collision rule (swaps, near misses), slip that differs from the "
+  return head + (dominant.empty() ? "Likely causes" : "Other causes") +
+         ": the collision rule (swaps, near misses), slip that differs from the "
          "physics' disturbances, or a calibration that does not match. Measure the grid's "
          "transitions in the physics with `hush evaluate WORLD --calibrate K`, or set " +
          kRuleSetting + " to `same_cell_or_swap`.";
@@ -92,7 +127,9 @@ std::vector<std::string> PolicyWarnings(std::string_view policy,
   const std::string below = Concerned(
       links, [](const LinkFigures& f) { return PhysicsBelowGrid(f.physics, f.grid); },
       SuccessFigures);
-  if (!below.empty()) warnings.push_back(BelowGridWarning(policy, below, planned_with_swaps));
+  if (!below.empty()) {
+    warnings.push_back(BelowGridWarning(policy, below, DominantFailure(links), planned_with_swaps));
+  }
   return warnings;
 }
 

@@ -197,6 +197,7 @@ StatisticsObject Evaluate(const py::object& world_argument, const py::object& po
       Request(given.name, comm, episodes, seed, threads, max_epochs, calibrate);
   py::gil_scoped_release release;
   WorldStatistics stats = EvaluateWorld(world->spec(), request, given.policy);
+  stats.synthesis_warnings = given.warnings;  // a hush.Policy keeps its synthesis' warnings
   return {std::make_shared<const WorldSpec>(world->spec()), std::move(request), std::move(stats)};
 }
 

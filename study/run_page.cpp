@@ -310,9 +310,13 @@ std::vector<std::vector<std::string>> SummaryRows(const RunPhysics& physics) {
 
 // Whether two physics figures count the same episodes by every outcome.
 bool SameOutcomes(const ClosedLoopStatistics& a, const ClosedLoopStatistics& b) {
+  // Equal counts alone happen with different episodes (all successes, say):
+  // the times and gaps differ then.
   return a.episodes == b.episodes && a.successes == b.successes && a.contact == b.contact &&
          a.separation == b.separation && a.water == b.water && a.stuck == b.stuck &&
-         a.timeout == b.timeout;
+         a.timeout == b.timeout && a.mean_time_to_goal == b.mean_time_to_goal &&
+         a.contacts_per_episode == b.contacts_per_episode &&
+         a.closest_gap.median == b.closest_gap.median;
 }
 
 // Where a policy's physics figures are the same on several links, the
@@ -342,10 +346,11 @@ std::string SharedStreamsLine(const RunPhysics& physics) {
 }
 
 // Videos are shown 640 px wide with their last frame (the still beside
-// each, same stem) as the poster, in a box 48 px taller than the frame: the
-// picture at its top, the browser's controls over the strip below, where
-// they hide nothing of the world.
-constexpr int kVideoWidth = 640, kControlsHeight = 48;
+// each, same stem) as the poster, in a box 96 px taller than the frame: the
+// picture at its top, the browser's controls (Chromium's: buttons above the
+// timeline, under a gradient) over the strip below, where they hide nothing
+// of the frame.
+constexpr int kVideoWidth = 640, kControlsHeight = 96;
 
 std::string VideoHtml(const RunFile& f, const VideoFormat& format) {
   std::filesystem::path poster = f.path;

@@ -445,7 +445,7 @@ std::vector<std::string> WritePlots(const OutputDirectory& output,
 std::vector<std::string> SwapWarnings(const std::vector<PlannedJob>& jobs) {
   std::vector<std::string> warnings;
   for (std::size_t k = 0; k < jobs.size(); ++k) {
-    if (!jobs[k].row) continue;
+    if (!jobs[k].row || jobs[k].row->value("swaps_collide", false)) continue;
     const Json& rate = At(*jobs[k].row, {"grid_swap", "rate"});
     const double swaps = rate.is_number() ? rate.get<double>() : 0.0;
     if (swaps < 0.05) continue;

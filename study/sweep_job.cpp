@@ -73,6 +73,9 @@ Json RowJson(const SweepJob& job, const WorldSpec& world, const WorldStatistics&
   row["time_to_goal_s"] =
       s.physics.successes > 0 ? Json(s.physics.mean_time_to_goal) : Json(nullptr);
   row["grid_steps"] = s.grid.mean_steps;
+  // Whether the grid game already counts a swap as a collision (then its
+  // swaps are collisions planned around, not passes the planner allows).
+  row["swaps_collide"] = s.planning && s.planning->game.swaps_collide();
   return row;
 }
 

@@ -90,6 +90,32 @@ TEST(PolicyWarnings, OnePerKindListingTheLinksItConcerns) {
   EXPECT_FALSE(Contains(planned[0], "same_cell_or_swap")) << planned[0];
 }
 
+// Where most failed episodes end in water, the warning says so first and
+// points at the terrain the grid does not see; contact failures keep the
+// collision rule's sentence alone.
+TEST(PolicyWarnings, BelowTheGridNamesTheFailureMostEpisodesEndIn) {
+  ClosedLoopStatistics wet = Physics(300, 100);
+  wet.water = 190;
+  wet.timeout = 10;
+  const std::vector<std::string> warnings =
+      PolicyWarnings("pi_MD", {{"none", wet, Grid(10000, 9200)}}, true);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_TRUE(Contains(warnings[0], "Most failed physics episodes end in water (190 of 200)"))
+      << warnings[0];
+  EXPECT_TRUE(Contains(warnings[0], "coverage_threshold")) << warnings[0];
+  EXPECT_TRUE(Contains(warnings[0], "Other causes")) << warnings[0];
+  ClosedLoopStatistics stuck = Physics(300, 100);
+  stuck.stuck = 150;
+  stuck.water = 50;
+  EXPECT_TRUE(Contains(PolicyWarnings("pi_MD", {{"none", stuck, Grid(10000, 9200)}}, true)[0],
+                       "end stuck or out of time (150 of 200)"));
+  const ClosedLoopStatistics bumped = Physics(300, 240, 60);  // every failure a contact
+  const std::string contact =
+      PolicyWarnings("pi_MD", {{"none", bumped, Grid(10000, 9200)}}, true)[0];
+  EXPECT_FALSE(Contains(contact, "Most failed")) << contact;
+  EXPECT_TRUE(Contains(contact, "Likely causes")) << contact;
+}
+
 TEST(NoiseFreePhysicsWarning, ContinuousWorldWithoutDisturbancesBesideSlip) {
   // paper_two_agent_continuous with a physics slip of its own, 0, and no
   // other disturbance, beside the abstraction's slip 0.05.

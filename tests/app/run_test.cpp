@@ -175,7 +175,7 @@ TEST_F(RunCommand, IndexRefersOnlyToFilesThatExist) {
   EXPECT_GE(references, 2 * 4 + 2 + 8);  // videos and their posters, plots, heatmaps
   // Each video has a poster, and a box taller than its frame (320 x 180 shown
   // 640 wide: 360 px) so that the controls sit below the world.
-  const std::regex video("<video src=\"[^\"]+\" poster=\"[^\"]+\\.png\"[^>]* height=\"408\"");
+  const std::regex video("<video src=\"[^\"]+\" poster=\"[^\"]+\\.png\"[^>]* height=\"456\"");
   EXPECT_EQ(
       std::distance(std::sregex_iterator(html.begin(), html.end(), video), std::sregex_iterator()),
       4);

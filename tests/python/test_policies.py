@@ -59,6 +59,8 @@ def test_synthesis_warnings_are_the_command_lines(world, baseline, min_dependenc
     # hush.evaluate reports them with the physics' own.
     stats = hush.evaluate(world, policy="min_dependency", episodes=20)
     assert set(min_dependency.warnings) <= set(stats.warnings)
+    # A hush.Policy evaluated keeps its own synthesis' warnings.
+    assert set(failing.warnings) <= set(hush.evaluate(world, failing, episodes=20).warnings)
 
 
 def test_to_csv_is_what_hush_evaluate_reads(tmp_path, world, baseline, binary):
