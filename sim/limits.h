@@ -29,9 +29,13 @@ static_assert(kMaxLineOfSightRange == 2.0 * kCoordinate);  // communication.rang
 inline constexpr int kTerrainItems = 1024;                 // items of terrain:
 inline constexpr int kPolygonVertices = 256;               // vertices of one terrain polygon
 inline constexpr int kCells = 10'000;                      // abstraction rows and columns, each
-inline constexpr double kRate = 10'000.0;                  // Hz, physics.rate
-inline constexpr double kEpoch = 3600.0;                   // s, physics.epoch
-inline constexpr int kCalibrationSamples = 10'000'000;     // abstraction.calibrate.samples
+// Cells of an abstraction grid, rows x cols: checked when the world file is
+// read, before any grid is built (a 10,000 x 10,000 grid takes seconds to
+// classify and more memory than its game could ever be given).
+inline constexpr long long kGridCells = 1'000'000;
+inline constexpr double kRate = 10'000.0;               // Hz, physics.rate
+inline constexpr double kEpoch = 3600.0;                // s, physics.epoch
+inline constexpr int kCalibrationSamples = 10'000'000;  // abstraction.calibrate.samples
 }  // namespace limits
 
 }  // namespace hush

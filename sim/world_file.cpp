@@ -475,6 +475,7 @@ class Parser : public YamlReader {
       out.cols =
           Integer(Required(node, "cols", "abstraction"), "abstraction.cols", 1, limits::kCells);
       out.cell = {extent.x / out.cols, extent.y / out.rows};
+      CheckGridCells(*node.FindKey("rows"), "abstraction.rows and cols", out);
       return;
     }
     const double cell = size ? Positive(*size, "abstraction.cell_size", limits::kCoordinate) : 1.0;
@@ -482,6 +483,19 @@ class Parser : public YamlReader {
     out.cols = CellCount(at, extent.x, cell, "width", size != nullptr);
     out.rows = CellCount(at, extent.y, cell, "height", size != nullptr);
     out.cell = {cell, cell};
+    CheckGridCells(
+        at,
+        std::string(size ? "" : "the default ") + "abstraction.cell_size " + Metres(cell) + " m",
+        out);
+  }
+  // Refuses a grid of more than limits::kGridCells cells, before any is built.
+  void CheckGridCells(const YamlNode& node, const std::string& what,
+                      const AbstractionSpec& grid) const {
+    const long long cells = static_cast<long long>(grid.rows) * grid.cols;
+    if (cells <= limits::kGridCells) return;
+    Fail(node, what + " makes a grid of " + std::to_string(grid.rows) + " x " +
+                   std::to_string(grid.cols) + " = " + std::to_string(cells) + " cells; at most " +
+                   std::to_string(limits::kGridCells) + " are supported (use larger cells)");
   }
 
   // Without the section, the default 1 m cells must still tile the bounds;

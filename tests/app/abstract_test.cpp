@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "study/output_directory.h"
 #include "tests/fixture.h"
 
 namespace hush {
@@ -62,6 +63,28 @@ TEST(Abstract, CommandPrintsTheGridAndRefusesABadWorld) {
   const std::string refused = std::string(HUSH_BINARY) + " abstract " + bad.string() +
                               " > /dev/null 2> " + (dir.path() / "err").string();
   EXPECT_EQ(WEXITSTATUS(std::system(refused.c_str())), 2);
+}
+
+// The world of issue 19: 10,000 x 10,000 cells of 0.5 mm on a 5 m map, refused
+// at its cell_size (exit 2) before any grid is built, not with bad_alloc.
+TEST(Abstract, AHugeGridIsRefusedAtItsCellSize) {
+  testing::TempDir dir;
+  std::string text = ReadFileText(testing::WorldPath("paper_two_agent_continuous"));
+  const std::string from = "cell_size: 1.0";
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "cell_size: 0.0005");
+  const auto world = dir.Write("huge.yaml", text);
+  const auto err = dir.path() / "err";
+  const std::string command =
+      std::string(HUSH_BINARY) + " abstract " + world.string() + " > /dev/null 2> " + err.string();
+  EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 2);
+  const std::string message = ReadFileText(err);
+  EXPECT_NE(message.find("huge.yaml:"), std::string::npos) << message;
+  EXPECT_NE(message.find("abstraction.cell_size 0.0005 m makes a grid of 10000 x 10000"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(message.find("bad_alloc"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -313,6 +313,21 @@ TEST(WorldFileContinuous, NonPositiveSizes) {
                 " (min is the lower-left corner, max the upper-right)");
 }
 
+// A grid too large to classify is refused at its setting, before any grid is
+// built: cell_size, or rows and cols.
+TEST(WorldFileContinuous, HugeGridsAreRefusedWhereTheFileSetsTheirSize) {
+  EXPECT_EQ(ErrorOf(WithLine(8, "abstraction: {cell_size: 0.001}")),
+            "8:26: abstraction.cell_size 0.001 m makes a grid of 3000 x 4000 = 12000000 cells; "
+            "at most 1000000 are supported (use larger cells)");
+  EXPECT_EQ(ErrorOf(WithLine(8, "abstraction: {rows: 1001, cols: 1000}")),
+            "8:15: abstraction.rows and cols makes a grid of 1001 x 1000 = 1001000 cells; at "
+            "most 1000000 are supported (use larger cells)");
+  // At the limit the grid passes (and the robots are then larger than a cell).
+  EXPECT_NE(
+      ErrorOf(WithLine(8, "abstraction: {rows: 1000, cols: 1000}")).find("larger than a cell"),
+      std::string::npos);
+}
+
 TEST(WorldFileContinuous, NaNAndInfinity) {
   for (const std::string bad : {".nan", ".inf", "-.inf", "nan", "1e400"}) {
     const std::string line =
