@@ -73,7 +73,7 @@ std::string PolicyCsvHeader(const MarkovGame& game) {
 void WritePolicyCsv(const Policy& policy, const MarkovGame& game,
                     const std::filesystem::path& path) {
   std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file) throw std::runtime_error("cannot write " + path.string());
+  if (!file) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
   std::fputs((PolicyCsvHeader(game) + "\n").c_str(), file);
   std::fputs("state,action,probability\n", file);
   for (int s = 0; s < policy.num_states(); ++s) {
@@ -82,10 +82,13 @@ void WritePolicyCsv(const Policy& policy, const MarkovGame& game,
     }
   }
   // A failed earlier write (a full disk) sets the error flag even when the
-  // final flush works.
+  // final flush works; errno then still holds its reason.
   const bool write_failed = std::ferror(file) != 0;
+  const int write_error = errno;
   if (std::fclose(file) != 0 || write_failed) {
-    throw std::runtime_error("cannot write " + path.string());
+    const int error = write_failed ? write_error : errno;
+    throw std::runtime_error("cannot write " + path.string() + ": " +
+                             (error ? std::strerror(error) : "an I/O error"));
   }
 }
 

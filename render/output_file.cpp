@@ -1,14 +1,45 @@
 #include "render/output_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
+#include <vector>
 
 namespace hush {
+namespace {
+
+// Writes `bytes` to `path` (created or truncated), then syncs and closes it;
+// on failure removes it and throws naming the path and the system's reason
+// (a full disk: "No space left on device").
+void WriteBytes(const std::filesystem::path& path, std::string_view bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+  }
+  int error = 0;
+  while (!bytes.empty() && error == 0) {
+    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) error = errno;
+    if (n > 0) bytes.remove_prefix(static_cast<size_t>(n));
+  }
+  // EINVAL: a special file (a pipe, a device), nothing to sync.
+  if (error == 0 && ::fsync(fd) != 0 && errno != EINVAL) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0) return;
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+  throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(error));
+}
+
+}  // namespace
 
 std::filesystem::path PartialPath(const std::filesystem::path& target) {
   std::string name(1, '.');
@@ -24,40 +55,36 @@ void CommitPartial(const std::filesystem::path& partial, const std::filesystem::
   std::error_code error;
   std::filesystem::rename(partial, target, error);
   if (!error) return;
-  std::filesystem::remove(partial, error);
-  throw std::runtime_error("cannot rename " + partial.string() + " to " + target.string());
+  std::error_code ignored;
+  std::filesystem::remove(partial, ignored);
+  throw std::runtime_error("cannot rename " + partial.string() + " to " + target.string() + ": " +
+                           error.message());
 }
 
+// Encoded in memory and written by WriteBytes, so that a failed write says why
+// (cv::imwrite only says that it failed).
 void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument("WritePng: empty image for " + path.string());
   if (path.extension() != ".png") {
     throw std::invalid_argument("WritePng: " + path.string() + " does not end in .png");
   }
-  const std::filesystem::path partial = PartialPath(path);
-  bool written = false;
+  std::vector<unsigned char> png;
+  bool encoded = false;
   try {
-    written = cv::imwrite(partial.string(), image);
-  } catch (const cv::Exception&) {
-    written = false;
+    encoded = cv::imencode(".png", image, png);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("cannot write " + path.string() + ": PNG encoding failed (" +
+                             e.what() + ")");
   }
-  if (!written) {
-    std::error_code error;
-    std::filesystem::remove(partial, error);
-    throw std::runtime_error("cannot write " + path.string());
-  }
+  if (!encoded) throw std::runtime_error("cannot write " + path.string() + ": PNG encoding failed");
+  const std::filesystem::path partial = PartialPath(path);
+  WriteBytes(partial, {reinterpret_cast<const char*>(png.data()), png.size()});
   CommitPartial(partial, path);
 }
 
 void WriteText(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path partial = PartialPath(path);
-  std::ofstream out(partial, std::ios::binary);
-  out << text;
-  out.close();
-  if (out.fail()) {
-    std::error_code error;
-    std::filesystem::remove(partial, error);
-    throw std::runtime_error("cannot write " + path.string());
-  }
+  WriteBytes(partial, text);
   CommitPartial(partial, path);
 }
 

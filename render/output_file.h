@@ -14,16 +14,17 @@ namespace hush {
 std::filesystem::path PartialPath(const std::filesystem::path& target);
 
 // Renames `partial` to `target` (replacing it). Throws std::runtime_error
-// naming both when the rename fails; `partial` is removed then.
+// naming both and the reason when the rename fails; `partial` is removed then.
 void CommitPartial(const std::filesystem::path& partial, const std::filesystem::path& target);
 
 // Writes an 8-bit BGR (or BGRA) image as a PNG to `path` (temp + rename).
 // Throws std::invalid_argument when the image is empty or `path` does not end
-// in .png, std::runtime_error naming the path when the write fails.
+// in .png, std::runtime_error naming the path and the reason (the system's
+// error text, e.g. "No space left on device") when the write fails.
 void WritePng(const std::filesystem::path& path, const cv::Mat& image);
 
 // Writes `text` to `path` (temp + rename); std::runtime_error naming the
-// path when the write fails.
+// path and the reason when the write fails.
 void WriteText(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace hush

@@ -1,6 +1,8 @@
 #include "study/prism_export.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 #include <vector>
@@ -15,9 +17,18 @@ namespace {
 // the error flag even when the final flush works).
 void CloseChecked(std::FILE* file, const std::filesystem::path& path) {
   const bool write_failed = std::ferror(file) != 0;
+  const int write_error = errno;  // the reason of the failed write, if one failed
   if (std::fclose(file) != 0 || write_failed) {
-    throw std::runtime_error("cannot write " + path.string());
+    const int error = write_failed ? write_error : errno;
+    throw std::runtime_error("cannot write " + path.string() + ": " +
+                             (error ? std::strerror(error) : "an I/O error"));
   }
+}
+
+std::FILE* OpenChecked(const std::filesystem::path& path) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  if (!file) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  return file;
 }
 
 }  // namespace
@@ -57,16 +68,14 @@ void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
     }
     transitions += static_cast<long long>(chain[s].size());
   }
-  std::FILE* out = std::fopen(tra.c_str(), "w");
-  if (!out) throw std::runtime_error("cannot write " + tra.string());
+  std::FILE* out = OpenChecked(tra);
   std::fprintf(out, "%d %lld\n", states, transitions);
   for (int s = 0; s < states; ++s) {
     for (const auto& [t, p] : chain[s]) std::fprintf(out, "%d %d %.17g\n", s, t, p);
   }
   CloseChecked(out, tra);
 
-  out = std::fopen(lab.c_str(), "w");
-  if (!out) throw std::runtime_error("cannot write " + lab.string());
+  out = OpenChecked(lab);
   std::fprintf(out, "0=\"init\" 1=\"deadlock\" 2=\"target\" 3=\"avoid\"\n");
   for (int s = 0; s < states; ++s) {
     std::string labels;

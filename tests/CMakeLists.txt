@@ -96,6 +96,7 @@ pkg_check_modules(FFMPEG_DECODE REQUIRED IMPORTED_TARGET libavformat libavcodec 
 hush_test(video_test SOURCES render/video_test.cpp LIBS hush_render PkgConfig::FFMPEG_DECODE)
 hush_test(heatmap_test SOURCES render/heatmap_test.cpp LIBS hush_render)
 hush_test(plot_test SOURCES render/plot_test.cpp LIBS hush_render)
+hush_test(output_file_test SOURCES render/output_file_test.cpp LIBS hush_render)
 
 hush_test(synthesize_test SOURCES study/synthesize_test.cpp LIBS hush_study CLI
           GROUP ipopt "Synthesize.Ipopt*")

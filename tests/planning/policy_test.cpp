@@ -53,6 +53,17 @@ TEST_F(PolicyCsvFile, NamesTheGameOnACommentLine) {
   for (int s : paper_.analysis.transient) EXPECT_EQ(back.Row(s).size(), 25u);
 }
 
+// A full disk (/dev/full: every write fails with ENOSPC) is an error that
+// says why.
+TEST_F(PolicyCsvFile, AFailedWriteNamesTheFileAndTheReason) {
+  try {
+    WritePolicyCsv(policy_, paper_.game, "/dev/full");
+    FAIL() << "a write to /dev/full succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write /dev/full: No space left on device");
+  }
+}
+
 TEST_F(PolicyCsvFile, AnotherGameIsRefusedWithWhatDiffers) {
   const auto path = dir_.path() / "p.csv";
   WritePolicyCsv(policy_, paper_.game, path);
