@@ -73,8 +73,9 @@ std::string PolicyCsvHeader(const MarkovGame& game) {
 void WritePolicyCsv(const Policy& policy, const MarkovGame& game,
                     const std::filesystem::path& path) {
   std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file)
+  if (!file) {
     throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  }
   std::fputs((PolicyCsvHeader(game) + "\n").c_str(), file);
   std::fputs("state,action,probability\n", file);
   for (int s = 0; s < policy.num_states(); ++s) {

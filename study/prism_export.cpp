@@ -27,8 +27,9 @@ void CloseChecked(std::FILE* file, const std::filesystem::path& path) {
 
 std::FILE* OpenChecked(const std::filesystem::path& path) {
   std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file)
+  if (!file) {
     throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  }
   return file;
 }
 
