@@ -117,12 +117,16 @@ void AddOverrides(CLI::App* command, hush::SettingOverrides& overrides, bool all
 }
 
 constexpr char kOutHelp[] =
-    "output directory: created, or replaced as a whole if hush wrote it; a directory with "
-    "files hush did not write is refused (see --force)";
+    "output directory: created, or replaced as a whole if hush wrote it (complete or absent, "
+    "even if hush is killed); a directory with files hush did not write is refused (see "
+    "--force); another hush writing it at the time is refused (see --wait)";
 constexpr char kForceHelp[] =
     "write into an --out directory holding files hush did not write: they are kept as they "
     "are and hush's files are added beside them; never deletes or overwrites a file hush did "
     "not write";
+constexpr char kWaitHelp[] =
+    "if another hush process is writing the same --out, wait for it to finish instead of "
+    "refusing (exit 2)";
 
 CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_options) {
   CLI::App* run = app.add_subcommand(
@@ -139,6 +143,7 @@ CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_opt
   run->add_option("--out", run_options.out,
                   std::string(kOutHelp) + " (default runs/<world>-<timestamp>)");
   run->add_flag("--force", run_options.force, kForceHelp);
+  run->add_flag("--wait", run_options.wait, kWaitHelp);
   run->add_flag("--quiet", flags.quiet,
                 "no progress bars on stderr (slip calibration, physics episodes)");
   run->add_option("--physics-episodes", run_options.physics_episodes,
@@ -175,6 +180,7 @@ CLI::App* AddRender(CLI::App& app, hush::RenderOptions& render_options) {
   render->add_option("--out", render_options.out,
                      std::string(kOutHelp) + " (default RUN-rendered)");
   render->add_flag("--force", render_options.force, kForceHelp);
+  render->add_flag("--wait", render_options.wait, kWaitHelp);
   render
       ->add_option("--frame", render_options.frame,
                    "write a still PNG of this recorded frame (from 0) instead of the videos")
@@ -196,6 +202,7 @@ CLI::App* AddSynthesize(CLI::App& app, WorldFlags& flags, hush::SynthesizeOption
   synthesize->add_option("world", flags.world, "world file (YAML)")->required()->check(kUtf8Path);
   synthesize->add_option("--out", synth.out, kOutHelp)->required();
   synthesize->add_flag("--force", synth.force, kForceHelp);
+  synthesize->add_flag("--wait", synth.wait, kWaitHelp);
   AddMonteCarlo(synthesize, flags.overrides.episodes, &flags.overrides.seed);
   AddOverrides(synthesize, flags.overrides, true);
   synthesize
@@ -223,6 +230,7 @@ CLI::App* AddTradeoff(CLI::App& app, WorldFlags& flags, hush::TradeoffOptions& t
   tradeoff->add_option("world", flags.world, "world file (YAML)")->required()->check(kUtf8Path);
   tradeoff->add_option("--out", trade.out, kOutHelp)->required();
   tradeoff->add_flag("--force", trade.force, kForceHelp);
+  tradeoff->add_flag("--wait", trade.wait, kWaitHelp);
   tradeoff->add_option("--betas", trade.betas, "correlation weights to sweep")
       ->delimiter(',')
       ->check(RealIn(hush::limits::kMinWeight, hush::limits::kMaxWeight));
@@ -287,6 +295,7 @@ CLI::App* AddEvaluate(CLI::App& app, WorldFlags& flags, hush::EvaluateOptions& e
   evaluate->add_flag("--quiet", flags.quiet,
                      "no progress bars on stderr (slip calibration, physics episodes)");
   evaluate->add_flag("--force", eval.force, kForceHelp);
+  evaluate->add_flag("--wait", eval.wait, kWaitHelp);
   AddMonteCarlo(evaluate, eval.request.episodes, &eval.request.seed);
   AddOverrides(evaluate, flags.overrides, true);
   evaluate->add_option("--threads", eval.request.threads, "threads (0: all cores)")
@@ -312,6 +321,7 @@ CLI::App* AddSweep(CLI::App& app, hush::SweepOptions& sweep, bool& quiet) {
       ->transform(IntegerIn(0, hush::limits::kThreads));
   command->add_flag("--quiet", quiet, "no progress bar on stderr");
   command->add_flag("--force", sweep.force, kForceHelp);
+  command->add_flag("--wait", sweep.wait, kWaitHelp);
   return command;
 }
 

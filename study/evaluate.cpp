@@ -259,7 +259,8 @@ EvaluateResult RunEvaluation(const WorldSpec& world, const EvaluateOptions& opti
   const bool root = cluster == nullptr || cluster->rank() == 0;
   std::optional<OutputDirectory> output;
   const auto open = [&] {
-    if (options.out) output.emplace(*options.out, OutputOptions{"evaluate", options.force});
+    if (options.out)
+      output.emplace(*options.out, OutputOptions{"evaluate", options.force, options.wait});
   };
   if (!cluster) {
     open();

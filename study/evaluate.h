@@ -19,6 +19,7 @@ namespace hush {
 struct EvaluateOptions {
   std::optional<std::filesystem::path> out;  // report.json, summary.md, the policy
   bool force = false;
+  bool wait = false;  // wait for another process writing out instead of refusing
   // Everything about the evaluation: policy, comm, episodes, seed, threads,
   // calibration, max epochs, progress. Empty seed, max_epochs: the world's.
   EvaluationRequest request;

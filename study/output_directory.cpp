@@ -19,6 +19,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <system_error>
 #include <thread>
@@ -32,10 +33,13 @@ namespace fs = std::filesystem;
 using Names = std::vector<std::string>;
 
 constexpr char kManifestFormat[] = "hush output manifest 1";
-constexpr char kStagingInfix[] = ".partial-";
-// Names a staging directory uses while it takes its marker.
-constexpr char kProbeA[] = ".hush-probe-a";
-constexpr char kProbeB[] = ".hush-probe-b";
+constexpr char kJournalFormat[] = "hush merge journal 1";
+// Names beside DIR: .DIR.hush-staging-PID-HEX, .DIR.hush-old-PID-HEX,
+// .DIR.hush-lock; earlier versions staged in DIR.partial-PID.
+constexpr char kStagingInfix[] = ".hush-staging-";
+constexpr char kAsideInfix[] = ".hush-old-";
+constexpr char kLockSuffix[] = ".hush-lock";
+constexpr char kOldStagingInfix[] = ".partial-";
 // Renames that find DIR changed by a concurrent writer are retried this often.
 constexpr int kSwapAttempts = 16;
 
@@ -71,7 +75,7 @@ std::string Reason(int error) { return std::strerror(error); }
 bool IsPlainName(const std::string& name) {
   return !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos &&
          name.find('\0') == std::string::npos && name != kManifestName &&
-         name != kStagingMarkerName;
+         name != kStagingMarkerName && name != kMergeJournalName;
 }
 
 bool Contains(const Names& names, const std::string& name) {
@@ -206,10 +210,80 @@ Contents Inspect(const fs::path& dir) {
   return InspectAt(fd.get());
 }
 
+// fsync of `path`; EINVAL (nothing to sync) and, for directories, a
+// filesystem that cannot sync them (EOPNOTSUPP, ENOSYS) pass.
 void SyncPath(const fs::path& path, int flags) {
   Descriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | flags));
   if (fd.get() < 0) Fail("cannot open", path, errno);
-  if (::fsync(fd.get()) != 0 && errno != EINVAL) Fail("cannot sync", path, errno);
+  if (::fsync(fd.get()) != 0 && errno != EINVAL && errno != EOPNOTSUPP && errno != ENOSYS) {
+    Fail("cannot sync", path, errno);
+  }
+}
+
+// HUSH_TEST_KILL_AT=STEP: the process kills itself at that step (see the
+// header); for the tests of what a killed commit leaves. Read at every call,
+// so that a forked test child can set it.
+void KillPoint(const char* step) {
+  const char* chosen = std::getenv("HUSH_TEST_KILL_AT");
+  if (chosen && std::strcmp(chosen, step) == 0) ::kill(::getpid(), SIGKILL);
+}
+
+// The errors of a filesystem without a renameat2 flag (NFS, FUSE).
+bool IsUnsupported(int error) { return error == EINVAL || error == ENOSYS || error == EOPNOTSUPP; }
+
+bool RenameAt2(const fs::path& from, const fs::path& to, unsigned flags) {
+  return ::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), flags) == 0;
+}
+
+// Renames the directory `from` to `to`, which must not exist: renameat2
+// RENAME_NOREPLACE, or a plain rename where the filesystem lacks the flag
+// (which fails on a non-empty directory at `to`, and replaces an empty one).
+// Returns 0, or the errno (EEXIST when `to` is taken).
+int RenameNoReplace(const fs::path& from, const fs::path& to) {
+  if (RenameAt2(from, to, RENAME_NOREPLACE)) return 0;
+  if (!IsUnsupported(errno)) return errno;
+  if (::rename(from.c_str(), to.c_str()) == 0) return 0;
+  return errno == ENOTEMPTY ? EEXIST : errno;
+}
+
+// "PID-HEX", with a random HEX, for names hush makes unique beside DIR.
+std::string UniqueSuffix() {
+  std::random_device device;
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "%08x", static_cast<unsigned>(device()));
+  return std::to_string(::getpid()) + "-" + hex;
+}
+
+bool IsUniqueSuffix(const std::string& text) {
+  const size_t dash = text.find('-');
+  if (dash == std::string::npos || dash == 0 || text.size() != dash + 9) return false;
+  for (size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (k < dash ? !std::isdigit(static_cast<unsigned char>(c))
+                 : k > dash && !std::isxdigit(static_cast<unsigned char>(c))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool HasDigitsOnly(const std::string& text) {
+  return !text.empty() &&
+         std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// The name `.BASE<infix>PID-HEX` of a staging or aside directory of BASE.
+bool IsSiblingName(const std::string& base, const char* infix, const std::string& name) {
+  const std::string prefix = "." + base + infix;
+  return name.starts_with(prefix) && IsUniqueSuffix(name.substr(prefix.size()));
+}
+
+fs::path SiblingPath(const fs::path& dir, const char* infix) {
+  std::string name = ".";
+  name += dir.filename().string();
+  name += infix;
+  name += UniqueSuffix();
+  return dir.parent_path() / name;
 }
 
 // Deletes a directory hush owns entirely (staging): its regular files and
@@ -231,38 +305,68 @@ void RemoveStagingTree(const fs::path& dir) {
 }
 
 // Deletes an earlier output: the files its manifest lists, then the manifest,
-// then the directory if nothing else is left.
-void RemoveHushOutput(const fs::path& dir, const Contents& contents) {
-  for (const std::string& name : contents.hush_files) ::unlink((dir / name).c_str());
+// then the directory if nothing else is left. `kill_step`: a KillPoint after
+// the first file.
+void RemoveHushOutput(const fs::path& dir, const Contents& contents,
+                      const char* kill_step = nullptr) {
+  for (const std::string& name : contents.hush_files) {
+    ::unlink((dir / name).c_str());
+    if (kill_step) KillPoint(kill_step);
+  }
   if (contents.has_manifest) ::unlink((dir / kManifestName).c_str());
   if (::rmdir(dir.c_str()) != 0 && errno != ENOENT) {
     spdlog::warn("left {} in place: {}", dir.string(), Reason(errno));
   }
 }
 
-bool HasDigitsOnly(const std::string& text) {
-  return !text.empty() &&
-         std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+bool IsDirectoryNoFollow(const fs::path& path) {
+  struct stat info;
+  return ::lstat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
 }
 
-// Removes DIR.partial-N siblings whose marker nobody holds (a killed run).
+bool Exists(const fs::path& path) {
+  struct stat info;
+  return ::lstat(path.c_str(), &info) == 0 || errno != ENOENT;
+}
+
+// True if someone holds the flock of the file `marker` (a live writer).
+bool IsHeld(const fs::path& marker) {
+  Descriptor fd(::open(marker.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW));
+  return fd.get() >= 0 && ::flock(fd.get(), LOCK_EX | LOCK_NB) != 0;
+}
+
+// Removes the staging directories beside DIR that no live writer holds (left
+// by a killed run); see the header for what is deleted of each.
 void RemoveStaleStaging(const fs::path& dir) {
   const fs::path parent = dir.parent_path();
-  const std::string prefix = dir.filename().string() + kStagingInfix;
+  const std::string base = dir.filename().string();
+  const std::string old_prefix = base + kOldStagingInfix;
   Descriptor parent_fd(::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (parent_fd.get() < 0) return;
   for (const std::string& name : ListAt(parent_fd.get())) {
-    if (name.rfind(prefix, 0) != 0 || !HasDigitsOnly(name.substr(prefix.size()))) continue;
-    const fs::path marker = parent / name / kStagingMarkerName;
-    Descriptor fd(::open(marker.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW));
-    if (fd.get() < 0 || ::flock(fd.get(), LOCK_EX | LOCK_NB) != 0) continue;
-    RemoveStagingTree(parent / name);
-    spdlog::info("removed {}, the staging directory of a killed run", (parent / name).string());
+    const fs::path staging = parent / name;
+    const bool old = name.starts_with(old_prefix) && HasDigitsOnly(name.substr(old_prefix.size()));
+    if (!(old || IsSiblingName(base, kStagingInfix, name)) || !IsDirectoryNoFollow(staging)) {
+      continue;
+    }
+    const fs::path marker = staging / kStagingMarkerName;
+    if (IsRegularAt(parent_fd.get(), name + "/" + kStagingMarkerName)) {
+      if (IsHeld(marker)) continue;
+      RemoveStagingTree(staging);
+    } else if (old) {
+      continue;  // named like an earlier version's staging, not marked: foreign
+    } else {
+      // Killed as it was made, or during a commit: only what a manifest lists.
+      try {
+        RemoveHushOutput(staging, Inspect(staging));
+      } catch (const OutputError& e) {
+        spdlog::warn("left {} in place: {}", staging.string(), e.what());
+      }
+    }
+    if (!Exists(staging)) {
+      spdlog::info("removed {}, the staging directory of a killed run", staging.string());
+    }
   }
-}
-
-bool RenameAt2(const fs::path& from, const fs::path& to, unsigned flags) {
-  return ::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), flags) == 0;
 }
 
 bool IsMountPoint(const fs::path& dir) {
@@ -299,7 +403,8 @@ void RefuseBadParent(const fs::path& given, const fs::path& parent) {
   if (!fs::is_directory(status)) Refuse(given, parent.string() + " is not a directory");
 }
 
-void RefuseBadTarget(const fs::path& given, const fs::path& dir, bool force) {
+// An existing DIR that is no directory, or a mount point.
+void RefuseBadTarget(const fs::path& given, const fs::path& dir) {
   std::error_code error;
   const fs::file_status status = fs::symlink_status(dir, error);
   if (!fs::exists(status)) return;
@@ -311,6 +416,9 @@ void RefuseBadTarget(const fs::path& given, const fs::path& dir, bool force) {
                       " is a mount point, which hush cannot swap atomically; name a directory "
                       "inside it");
   }
+}
+
+void RefuseForeign(const fs::path& given, const fs::path& dir, bool force) {
   const Contents contents = Inspect(dir);
   if (contents.foreign.empty() || force) return;
   Refuse(given, dir.string() + " holds files hush did not write (" +
@@ -319,19 +427,291 @@ void RefuseBadTarget(const fs::path& given, const fs::path& dir, bool force) {
                     "add hush's files beside them");
 }
 
-// Live staging directories, for the interrupt thread; Commit() holds the mutex.
+// ---- previous outputs moved aside ------------------------------------------
+
+// What a killed fallback commit left: DIR moved aside. Put back when DIR is
+// absent, else deleted from its manifest (never a foreign entry).
+void RepairAsides(const fs::path& dir) {
+  const fs::path parent = dir.parent_path();
+  const std::string base = dir.filename().string();
+  Descriptor parent_fd(::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (parent_fd.get() < 0) return;
+  for (const std::string& name : ListAt(parent_fd.get())) {
+    const fs::path aside = parent / name;
+    if (!IsSiblingName(base, kAsideInfix, name) || !IsDirectoryNoFollow(aside)) continue;
+    if (!Exists(dir)) {
+      const int error = RenameNoReplace(aside, dir);
+      if (error == 0) {
+        spdlog::warn("put back {}, the previous output, which a killed run had moved to {}",
+                     dir.string(), aside.string());
+        continue;
+      }
+      if (error != EEXIST) Fail("cannot put back " + aside.string() + " at", dir, error);
+    }
+    const Contents previous = Inspect(aside);
+    if (!previous.foreign.empty()) {
+      spdlog::warn("left {} in place: it holds files hush did not write ({})", aside.string(),
+                   ListForMessage(previous.foreign));
+      continue;
+    }
+    RemoveHushOutput(aside, previous);
+    spdlog::info("removed {}, a previous output left by a killed run", aside.string());
+  }
+}
+
+// ---- the merge journal ---------------------------------------------------------
+
+// A file of a merge as the journal knows it: by name and inode (a rename
+// keeps the inode, so a file at its name with another inode is not it).
+struct JournalFile {
+  std::string name;
+  unsigned long long inode = 0;
+};
+
+struct MergeJournal {
+  std::string command;
+  std::string staging;                // the staging directory's name, beside DIR
+  std::vector<JournalFile> files;     // staged, to be moved into DIR
+  std::vector<JournalFile> previous;  // the earlier run's hush files in DIR
+};
+
+std::optional<unsigned long long> InodeAt(int dir_fd, const std::string& name) {
+  struct stat info;
+  if (::fstatat(dir_fd, name.c_str(), &info, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(info.st_mode)) {
+    return std::nullopt;
+  }
+  return static_cast<unsigned long long>(info.st_ino);
+}
+
+bool IsAt(int dir_fd, const JournalFile& file) { return InodeAt(dir_fd, file.name) == file.inode; }
+
+nlohmann::json JournalFilesJson(const std::vector<JournalFile>& files) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const JournalFile& file : files)
+    list.push_back({{"name", file.name}, {"inode", file.inode}});
+  return list;
+}
+
+std::string JournalText(const MergeJournal& journal) {
+  nlohmann::ordered_json text;
+  text["format"] = kJournalFormat;
+  text["command"] = journal.command;
+  text["staging"] = journal.staging;
+  text["files"] = JournalFilesJson(journal.files);
+  text["previous"] = JournalFilesJson(journal.previous);
+  return text.dump(2) + "\n";
+}
+
+std::optional<std::vector<JournalFile>> ParseJournalFiles(const nlohmann::json& list) {
+  if (!list.is_array()) return std::nullopt;
+  std::vector<JournalFile> files;
+  for (const nlohmann::json& item : list) {
+    if (!item.is_object() || !item.contains("name") || !item["name"].is_string() ||
+        !item.contains("inode") || !item["inode"].is_number_unsigned() ||
+        !IsPlainName(item["name"].get<std::string>())) {
+      return std::nullopt;
+    }
+    files.push_back({item["name"].get<std::string>(), item["inode"].get<unsigned long long>()});
+  }
+  return files;
+}
+
+std::optional<MergeJournal> ParseJournal(const std::string& text) {
+  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
+  if (!json.is_object() || json.value("format", "") != kJournalFormat ||
+      !json.contains("staging") || !json["staging"].is_string() || !json.contains("files") ||
+      !json.contains("previous")) {
+    return std::nullopt;
+  }
+  MergeJournal journal;
+  journal.command = json.value("command", "");
+  journal.staging = json["staging"].get<std::string>();
+  std::optional<std::vector<JournalFile>> files = ParseJournalFiles(json["files"]);
+  std::optional<std::vector<JournalFile>> previous = ParseJournalFiles(json["previous"]);
+  if (!files || !previous) return std::nullopt;
+  journal.files = std::move(*files);
+  journal.previous = std::move(*previous);
+  return journal;
+}
+
+bool Lists(const std::vector<JournalFile>& files, const std::string& name) {
+  return std::any_of(files.begin(), files.end(),
+                     [&](const JournalFile& file) { return file.name == name; });
+}
+
+// Writes `text` as `name` in `staging`, then renames it into the directory
+// `dir_fd` (replacing the entry of that name, which must be hush's).
+void InstallAt(const fs::path& staging, int dir_fd, const fs::path& dir, const char* name,
+               const std::string& text) {
+  const fs::path staged = staging / name;
+  WriteFileChecked(staged, text);
+  if (::renameat(AT_FDCWD, staged.c_str(), dir_fd, name) != 0) {
+    Fail(std::string("cannot move ") + name + " into", dir, errno);
+  }
+}
+
+// The rest of a merge from its journal (the commit's, or a killed run's):
+// moves the files not moved yet from `staging` into DIR, deletes the earlier
+// run's files this one did not write, installs the manifest of this run's
+// files and removes the journal, then the staging directory. The caller has
+// checked that every file is in staging or already moved, and that the names
+// still to be moved are free or the earlier run's files.
+void FinishMerge(int dir_fd, const fs::path& dir, const fs::path& staging,
+                 const MergeJournal& journal) {
+  Descriptor staging_fd(::open(staging.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (staging_fd.get() < 0) Fail("cannot open", staging, errno);
+  bool first = true;
+  for (const JournalFile& file : journal.files) {
+    if (!IsAt(staging_fd.get(), file)) continue;  // moved before a kill
+    if (::renameat(staging_fd.get(), file.name.c_str(), dir_fd, file.name.c_str()) != 0) {
+      Fail("cannot move " + file.name + " into", dir, errno);
+    }
+    if (std::exchange(first, false)) KillPoint("merge-moving");
+  }
+  KillPoint("merge-moved");
+  for (const JournalFile& file : journal.previous) {
+    if (!Lists(journal.files, file.name) && IsAt(dir_fd, file)) {
+      ::unlinkat(dir_fd, file.name.c_str(), 0);
+    }
+  }
+  Names files;
+  for (const JournalFile& file : journal.files) files.push_back(file.name);
+  InstallAt(staging, dir_fd, dir, kManifestName, ManifestText(journal.command, files));
+  if (::fsync(dir_fd) != 0 && errno != EINVAL && errno != EOPNOTSUPP && errno != ENOSYS) {
+    Fail("cannot sync", dir, errno);
+  }
+  KillPoint("merge-manifest");
+  if (::unlinkat(dir_fd, kMergeJournalName, 0) != 0)
+    Fail("cannot remove the journal of", dir, errno);
+  RemoveStagingTree(staging);
+}
+
+// What a killed merge left: its journal in DIR. Finished from the killed
+// run's staging when that holds every file not moved yet; else hush's files
+// (the journal's, checked by inode) are removed from DIR.
+void RepairMerge(const fs::path& given, const fs::path& dir) {
+  Descriptor dir_fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | O_NOFOLLOW));
+  if (dir_fd.get() < 0) return;
+  const std::optional<std::string> text = ReadAt(dir_fd.get(), kMergeJournalName);
+  if (!text) return;
+  const std::optional<MergeJournal> journal = ParseJournal(*text);
+  // Not hush's journal: a foreign entry like any other.
+  if (!journal || !IsSiblingName(dir.filename().string(), kStagingInfix, journal->staging)) return;
+  const fs::path staging = dir.parent_path() / journal->staging;
+  Descriptor staging_fd(::open(staging.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | O_NOFOLLOW));
+  bool complete = true;
+  Names blocked;
+  for (const JournalFile& file : journal->files) {
+    const bool staged = staging_fd.get() >= 0 && IsAt(staging_fd.get(), file);
+    if (!staged && !IsAt(dir_fd.get(), file)) complete = false;
+    const bool taken = Exists(dir / file.name);
+    if (staged && taken) {
+      const auto earlier = std::find_if(journal->previous.begin(), journal->previous.end(),
+                                        [&](const JournalFile& p) { return p.name == file.name; });
+      if (earlier == journal->previous.end() || !IsAt(dir_fd.get(), *earlier)) {
+        blocked.push_back(file.name);
+      }
+    }
+  }
+  if (!blocked.empty()) {
+    Refuse(given, "a killed run was merging its files into " + dir.string() +
+                      " and cannot finish: " + ListForMessage(blocked) +
+                      " is in the way and hush did not write it; move it away and run again");
+  }
+  if (complete) {
+    FinishMerge(dir_fd.get(), dir, staging, *journal);
+    spdlog::warn("finished the merge into {} that a killed run had begun", dir.string());
+    return;
+  }
+  // Its staged files are gone: hush's part of DIR goes as a whole.
+  for (const std::vector<JournalFile>* list : {&journal->files, &journal->previous}) {
+    for (const JournalFile& file : *list) {
+      if (IsAt(dir_fd.get(), file)) ::unlinkat(dir_fd.get(), file.name.c_str(), 0);
+    }
+  }
+  ::unlinkat(dir_fd.get(), kManifestName, 0);
+  if (::unlinkat(dir_fd.get(), kMergeJournalName, 0) != 0) {
+    Fail("cannot remove the journal of", dir, errno);
+  }
+  spdlog::warn(
+      "removed hush's files from {}: a killed run was merging into it and its staged files "
+      "are gone; the files hush did not write are untouched",
+      dir.string());
+}
+
+// ---- the lock --------------------------------------------------------------
+
+// How a lock call ended.
+enum class Locking { kLocked, kBusy, kUnsupported };
+
+// An exclusive lock on the open file `fd`: flock, else (a filesystem without
+// it) an fcntl write lock of the whole file.
+Locking LockFile(int fd, bool wait) {
+  int error = 0;
+  while ((error = ::flock(fd, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0 ? errno : 0) == EINTR) {
+  }
+  if (error == 0) return Locking::kLocked;
+  if (error == EWOULDBLOCK) return Locking::kBusy;
+  if (error != ENOLCK && error != EOPNOTSUPP && error != ENOSYS && error != EINVAL) {
+    return Locking::kUnsupported;
+  }
+  struct flock whole = {};
+  whole.l_type = F_WRLCK;
+  whole.l_whence = SEEK_SET;
+  while ((error = ::fcntl(fd, wait ? F_SETLKW : F_SETLK, &whole) != 0 ? errno : 0) == EINTR) {
+  }
+  if (error == 0) return Locking::kLocked;
+  if (error == EACCES || error == EAGAIN) return Locking::kBusy;
+  return Locking::kUnsupported;
+}
+
+// A lock file's text: the holder's PID and a newline, or empty (just made).
+bool IsLockText(const std::string& text) {
+  if (text.empty()) return true;
+  return text.size() < 24 && text.back() == '\n' && HasDigitsOnly(text.substr(0, text.size() - 1));
+}
+
+std::optional<std::string> ReadFd(int fd) {
+  std::string text;
+  char buffer[64];
+  for (off_t offset = 0;;) {
+    const ssize_t n = ::pread(fd, buffer, sizeof buffer, offset);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return std::nullopt;
+    if (n == 0) return text;
+    text.append(buffer, static_cast<size_t>(n));
+    offset += n;
+    if (text.size() > 64) return text;
+  }
+}
+
+bool SameFile(int fd, const fs::path& path) {
+  struct stat open_file, named;
+  return ::fstat(fd, &open_file) == 0 && ::lstat(path.c_str(), &named) == 0 &&
+         open_file.st_dev == named.st_dev && open_file.st_ino == named.st_ino;
+}
+
+// Live staging directories and held lock files, for the interrupt thread;
+// Commit() holds the mutex.
 std::mutex& ActiveMutex() {
   static std::mutex mutex;
   return mutex;
 }
-std::vector<fs::path>& ActiveStaging() {
-  static std::vector<fs::path> active;
+// Each staging directory with its writer's marker descriptor, closed before
+// the directory is removed: a FUSE filesystem keeps an open file that is
+// deleted as a hidden file until it is closed, and the directory with it.
+std::vector<std::pair<fs::path, int*>>& ActiveStaging() {
+  static std::vector<std::pair<fs::path, int*>> active;
+  return active;
+}
+std::vector<std::pair<fs::path, int>>& ActiveLocks() {
+  static std::vector<std::pair<fs::path, int>> active;
   return active;
 }
 
 void Unregister(const fs::path& staging) {
-  std::vector<fs::path>& active = ActiveStaging();
-  active.erase(std::remove(active.begin(), active.end(), staging), active.end());
+  std::vector<std::pair<fs::path, int*>>& active = ActiveStaging();
+  std::erase_if(active, [&](const auto& entry) { return entry.first == staging; });
 }
 
 // The regular files in staging besides the marker and the manifest.
@@ -340,7 +720,7 @@ Names StagedFiles(const fs::path& staging) {
   if (fd.get() < 0) Fail("cannot read", staging, errno);
   Names files;
   for (const std::string& name : ListAt(fd.get())) {
-    if (name == kStagingMarkerName || name == kManifestName) continue;
+    if (name == kStagingMarkerName || name == kManifestName || name == kMergeJournalName) continue;
     if (!IsRegularAt(fd.get(), name)) {
       throw std::logic_error("an output directory holds regular files only: " + name);
     }
@@ -350,6 +730,80 @@ Names StagedFiles(const fs::path& staging) {
 }
 
 }  // namespace
+
+OutputLock::OutputLock(const fs::path& given, const fs::path& dir, bool wait)
+    : path_(dir.parent_path() / ("." + dir.filename().string() + kLockSuffix)) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    Descriptor fd(::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666));
+    if (fd.get() < 0) {
+      if (errno == ELOOP || errno == EISDIR) {
+        Refuse(given, path_.string() + " is in the way and hush did not create it; remove it");
+      }
+      Refuse(given, "cannot write in " + dir.parent_path().string() + " (creating the lock file " +
+                        path_.string() + ": " + Reason(errno) + ")");
+    }
+    struct stat info;
+    const std::optional<std::string> text = ReadFd(fd.get());
+    if (::fstat(fd.get(), &info) != 0 || !S_ISREG(info.st_mode) || !text || !IsLockText(*text)) {
+      Refuse(given, path_.string() + " is in the way and hush did not write it; remove it");
+    }
+    Locking locking = LockFile(fd.get(), false);
+    if (locking == Locking::kBusy) {
+      const std::optional<std::string> holder = ReadFd(fd.get());
+      const std::string pid = holder && !holder->empty() && IsLockText(*holder)
+                                  ? "hush process " + holder->substr(0, holder->size() - 1)
+                                  : "another hush process";
+      if (!wait) {
+        Refuse(given, dir.string() + " is being written by " + pid + " (lock " + path_.string() +
+                          "); wait until it is done, or pass --wait");
+      }
+      spdlog::info("waiting for {}, which writes {}", pid, dir.string());
+      locking = LockFile(fd.get(), true);
+    }
+    if (locking == Locking::kUnsupported) {
+      spdlog::warn(
+          "cannot lock {} ({}); another hush writing {} at the same time would not be stopped",
+          path_.string(), Reason(errno), dir.string());
+    }
+    // The holder before us removed the file as it let go: lock the new one.
+    if (!SameFile(fd.get(), path_)) continue;
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd.get(), 0) != 0 || ::pwrite(fd.get(), pid.data(), pid.size(), 0) < 0) {
+      Fail("cannot write", path_, errno);
+    }
+    std::lock_guard lock(ActiveMutex());
+    fd_ = fd.release();
+    ActiveLocks().emplace_back(path_, fd_);
+    return;
+  }
+  Refuse(given, path_.string() + " kept changing while hush tried to lock it");
+}
+
+OutputLock::~OutputLock() { Release(); }
+
+OutputLock::OutputLock(OutputLock&& other) noexcept
+    : path_(std::move(other.path_)), fd_(std::exchange(other.fd_, -1)) {}
+
+OutputLock& OutputLock::operator=(OutputLock&& other) noexcept {
+  if (this != &other) {
+    Release();
+    path_ = std::move(other.path_);
+    fd_ = std::exchange(other.fd_, -1);
+  }
+  return *this;
+}
+
+// The file goes before the lock, so a waiter that gets the lock finds the
+// file gone and locks a new one.
+void OutputLock::Release() {
+  if (fd_ < 0) return;
+  std::lock_guard lock(ActiveMutex());
+  if (SameFile(fd_, path_)) ::unlink(path_.c_str());
+  ::close(fd_);
+  std::vector<std::pair<fs::path, int>>& active = ActiveLocks();
+  active.erase(std::remove(active.begin(), active.end(), std::make_pair(path_, fd_)), active.end());
+  fd_ = -1;
+}
 
 fs::path CheckOutputTree(const fs::path& out, const OutputOptions& options,
                          const std::string& marker_name) {
@@ -372,10 +826,13 @@ fs::path CheckOutputTree(const fs::path& out, const OutputOptions& options,
   return dir;
 }
 
-fs::path PrepareOutputTree(const fs::path& out, const OutputOptions& options,
-                           const std::string& marker_name, std::string_view marker_text,
-                           const std::vector<std::string>& subdirectories) {
-  const fs::path dir = CheckOutputTree(out, options, marker_name);
+OutputTree PrepareOutputTree(const fs::path& out, const OutputOptions& options,
+                             const std::string& marker_name, std::string_view marker_text,
+                             const std::vector<std::string>& subdirectories) {
+  OutputTree tree;
+  tree.dir = CheckOutputTree(out, options, marker_name);
+  tree.lock = OutputLock(out, tree.dir, options.wait);
+  const fs::path& dir = tree.dir;
   if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) Fail("cannot create", dir, errno);
   std::error_code error;
   for (const std::string& name : subdirectories) {
@@ -392,7 +849,24 @@ fs::path PrepareOutputTree(const fs::path& out, const OutputOptions& options,
     WriteFileChecked(temporary, marker_text);
     if (::rename(temporary.c_str(), marker.c_str()) != 0) Fail("cannot write", marker, errno);
   }
-  return dir;
+  return tree;
+}
+
+bool IsOutputScratchName(const std::string& name) {
+  const size_t old = name.rfind(kOldStagingInfix);
+  if (old != std::string::npos && old > 0 &&
+      HasDigitsOnly(name.substr(old + std::strlen(kOldStagingInfix)))) {
+    return true;
+  }
+  if (!name.starts_with(".")) return false;
+  if (name.size() > std::strlen(kLockSuffix) + 1 && name.ends_with(kLockSuffix)) return true;
+  for (const char* infix : {kStagingInfix, kAsideInfix}) {
+    const size_t at = name.rfind(infix);
+    if (at != std::string::npos && at > 1 && IsUniqueSuffix(name.substr(at + std::strlen(infix)))) {
+      return true;
+    }
+  }
+  return false;
 }
 
 std::string ReadFileText(const fs::path& path) {
@@ -416,55 +890,52 @@ void WriteFileChecked(const fs::path& path, std::string_view text) {
   if (::close(fd.release()) != 0) Fail("cannot write", path, errno);
 }
 
+// Validation, the lock, the repair of a killed run's commit, then staging (see
+// the header).
 OutputDirectory::OutputDirectory(const fs::path& out, const OutputOptions& options)
     : given_(out), options_(options) {
   if (out.empty()) Refuse(given_, "the path is empty");
   dir_ = Resolve(out);
   RefuseProtected(given_, dir_);
   RefuseBadParent(given_, dir_.parent_path());
-  RefuseBadTarget(given_, dir_, options_.force);
+  RefuseBadTarget(given_, dir_);
+  lock_ = OutputLock(given_, dir_, options_.wait);
+  RepairAsides(dir_);
+  RepairMerge(given_, dir_);
+  RefuseForeign(given_, dir_, options_.force);
   RemoveStaleStaging(dir_);
-  staging_ =
-      dir_.parent_path() / (dir_.filename().string() + kStagingInfix + std::to_string(::getpid()));
   CreateStaging();
 }
 
-// Created and registered for the interrupt thread under its mutex. The marker
-// is locked before it takes its name, so a live staging directory never looks
-// stale; taking the name by an exchange checks that the filesystem can
-// exchange atomically, which Commit() needs.
+// Made under a fresh name and registered for the interrupt thread under its
+// mutex; the marker is locked right after it is made (a staging directory
+// without one is dead only for the holder of DIR's lock, which is this run).
 void OutputDirectory::CreateStaging() {
   {
     std::lock_guard lock(ActiveMutex());
-    if (::mkdir(staging_.c_str(), 0777) != 0) {
-      if (errno == EEXIST) {
-        Refuse(given_, staging_.string() + " is in the way and hush did not create it; remove it");
-      }
+    int error = EEXIST;
+    for (int attempt = 0; attempt < 100 && error == EEXIST; ++attempt) {
+      staging_ = SiblingPath(dir_, kStagingInfix);
+      error = ::mkdir(staging_.c_str(), 0777) == 0 ? 0 : errno;
+    }
+    if (error != 0) {
       Refuse(given_, "cannot write in " + dir_.parent_path().string() +
                          " (creating the staging directory " + staging_.string() + ": " +
-                         Reason(errno) + ")");
+                         Reason(error) + ")");
     }
-    ActiveStaging().push_back(staging_);
+    ActiveStaging().emplace_back(staging_, &marker_fd_);
   }
   try {
-    const fs::path a = staging_ / kProbeA;
-    const fs::path b = staging_ / kProbeB;
-    Descriptor marker(::open(a.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666));
-    if (marker.get() < 0 || ::flock(marker.get(), LOCK_EX) != 0) {
+    const fs::path path = staging_ / kStagingMarkerName;
+    Descriptor marker(::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666));
+    if (marker.get() < 0) {
       Refuse(given_, "cannot write in " + staging_.string() + ": " + Reason(errno));
     }
+    if (::flock(marker.get(), LOCK_EX) != 0) {
+      spdlog::warn("cannot lock {} ({})", path.string(), Reason(errno));
+    }
     const std::string text = "hush staging directory of process " + std::to_string(::getpid());
-    if (::write(marker.get(), text.data(), text.size()) < 0) Fail("cannot write", a, errno);
-    WriteFileChecked(b, "");
-    if (!RenameAt2(a, b, RENAME_EXCHANGE)) {
-      Refuse(given_, "the filesystem of " + dir_.parent_path().string() +
-                         " cannot exchange directories atomically (renameat2: " + Reason(errno) +
-                         ")");
-    }
-    if (!RenameAt2(b, staging_ / kStagingMarkerName, RENAME_NOREPLACE)) {
-      Fail("cannot write", staging_ / kStagingMarkerName, errno);
-    }
-    ::unlink(a.c_str());
+    if (::write(marker.get(), text.data(), text.size()) < 0) Fail("cannot write", path, errno);
     marker_fd_ = marker.release();
   } catch (...) {
     std::lock_guard lock(ActiveMutex());
@@ -476,8 +947,8 @@ void OutputDirectory::CreateStaging() {
 
 OutputDirectory::~OutputDirectory() {
   std::lock_guard lock(ActiveMutex());
-  if (!committed_) RemoveStagingTree(staging_);
   ReleaseMarker();
+  if (!committed_) RemoveStagingTree(staging_);
   Unregister(staging_);
 }
 
@@ -512,16 +983,22 @@ void OutputDirectory::Commit() {
 }
 
 // Staging (with its manifest, without its marker) takes DIR's place in one
-// rename: with RENAME_NOREPLACE if DIR is absent, else by RENAME_EXCHANGE,
-// after which staging holds the previous DIR.
+// rename: a fresh name if DIR is absent, else by RENAME_EXCHANGE, after which
+// staging holds the previous DIR, or by the fallback where the filesystem
+// cannot exchange.
 void OutputDirectory::CommitBySwap() {
-  ::unlink((staging_ / kStagingMarkerName).c_str());
   ReleaseMarker();
+  ::unlink((staging_ / kStagingMarkerName).c_str());
   SyncPath(staging_, O_DIRECTORY);
   for (int attempt = 0; attempt < kSwapAttempts; ++attempt) {
-    if (RenameAt2(staging_, dir_, RENAME_NOREPLACE)) return;
-    if (errno != EEXIST) Fail("cannot rename " + staging_.string() + " to", dir_, errno);
-    if (RenameAt2(staging_, dir_, RENAME_EXCHANGE)) return DisposeOfPrevious();
+    const int error = RenameNoReplace(staging_, dir_);
+    if (error == 0) return;
+    if (error != EEXIST) Fail("cannot rename " + staging_.string() + " to", dir_, error);
+    if (RenameAt2(staging_, dir_, RENAME_EXCHANGE)) {
+      KillPoint("swap-exchanged");
+      return DisposeOfPrevious();
+    }
+    if (IsUnsupported(errno)) return ReplaceByMovingAside();
     if (errno != ENOENT) Fail("cannot exchange " + staging_.string() + " with", dir_, errno);
   }
   throw OutputError("--out " + given_.string() + ": " + dir_.string() +
@@ -534,7 +1011,7 @@ void OutputDirectory::DisposeOfPrevious() {
   std::error_code error;
   if (fs::is_directory(fs::symlink_status(staging_, error))) {
     const Contents previous = Inspect(staging_);
-    if (previous.foreign.empty()) return RemoveHushOutput(staging_, previous);
+    if (previous.foreign.empty()) return RemoveHushOutput(staging_, previous, "swap-old-removing");
   }
   if (!RenameAt2(staging_, dir_, RENAME_EXCHANGE)) {
     // The staging path now holds what was DIR: it must not be cleaned up.
@@ -548,49 +1025,75 @@ void OutputDirectory::DisposeOfPrevious() {
                      "left as it was and nothing was written");
 }
 
-// --force into a directory with foreign entries: hush's files move in one by
-// one under an flock on DIR; foreign entries are never touched.
+// A filesystem without RENAME_EXCHANGE: DIR is renamed aside, staging takes
+// its name, the aside directory is deleted from its manifest. A kill in
+// between leaves DIR absent or whole, and the aside directory for the next
+// run to repair (see the header).
+void OutputDirectory::ReplaceByMovingAside() {
+  const fs::path aside = SiblingPath(dir_, kAsideInfix);
+  int error = RenameNoReplace(dir_, aside);
+  if (error == ENOENT) error = RenameNoReplace(staging_, dir_);  // DIR went meanwhile
+  if (error != 0) Fail("cannot move " + dir_.string() + " aside to", aside, error);
+  if (!Exists(aside)) return;
+  KillPoint("swap-aside");
+  const Contents previous = Inspect(aside);
+  if (!previous.foreign.empty()) {
+    if (const int back = RenameNoReplace(aside, dir_)) {
+      Fail("the previous output is now " + aside.string() + "; cannot put it back at", dir_, back);
+    }
+    Refuse(given_, dir_.string() +
+                       " changed during the run and is no longer hush's alone; it was "
+                       "left as it was and nothing was written");
+  }
+  if (const int moved = RenameNoReplace(staging_, dir_)) {
+    const int back = RenameNoReplace(aside, dir_);
+    Fail(back == 0 ? "cannot rename " + staging_.string() + " to"
+                   : "the previous output is now " + aside.string() + "; cannot rename " +
+                         staging_.string() + " to",
+         dir_, moved);
+  }
+  KillPoint("swap-moved-in");
+  SyncPath(dir_.parent_path(), O_DIRECTORY);
+  RemoveHushOutput(aside, previous, "swap-old-removing");
+}
+
+// --force into a directory with foreign entries: the journal goes in first
+// (the commit point), then hush's files one by one; foreign entries are never
+// touched.
 void OutputDirectory::CommitInPlace(const Names& files) {
   Descriptor dir_fd(::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (dir_fd.get() < 0) Fail("cannot open", dir_, errno);
-  if (::flock(dir_fd.get(), LOCK_EX) != 0) Fail("cannot lock", dir_, errno);
   const Contents contents = InspectAt(dir_fd.get());
   Names collisions;
   for (const std::string& name : contents.foreign) {
-    if (Contains(files, name) || name == kManifestName) collisions.push_back(name);
+    if (Contains(files, name) || name == kManifestName || name == kMergeJournalName) {
+      collisions.push_back(name);
+    }
   }
   if (!collisions.empty()) {
     Refuse(given_, "hush did not write " + ListForMessage(collisions) + " in " + dir_.string() +
                        " and would replace it; nothing was written. Move it away and run again");
   }
-  // The manifest first claims the earlier run's files and this run's, so an
-  // interruption never leaves a file of hush's unlisted.
-  Names claimed = contents.hush_files;
+  Descriptor staging_fd(::open(staging_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (staging_fd.get() < 0) Fail("cannot open", staging_, errno);
+  MergeJournal journal;
+  journal.command = options_.command;
+  journal.staging = staging_.filename().string();
   for (const std::string& name : files) {
-    if (!Contains(claimed, name)) claimed.push_back(name);
-  }
-  InstallManifestAt(dir_fd.get(), claimed);
-  for (const std::string& name : files) {
-    if (::renameat(AT_FDCWD, (staging_ / name).c_str(), dir_fd.get(), name.c_str()) != 0) {
-      Fail("cannot move " + name + " into", dir_, errno);
-    }
+    journal.files.push_back({name, InodeAt(staging_fd.get(), name).value_or(0)});
   }
   for (const std::string& name : contents.hush_files) {
-    if (!Contains(files, name)) ::unlinkat(dir_fd.get(), name.c_str(), 0);
+    journal.previous.push_back({name, InodeAt(dir_fd.get(), name).value_or(0)});
   }
-  InstallManifestAt(dir_fd.get(), files);
-  if (::fsync(dir_fd.get()) != 0) Fail("cannot sync", dir_, errno);
-  spdlog::info("kept {} entries hush did not write in {}", contents.foreign.size(), dir_.string());
-  RemoveStagingTree(staging_);
+  InstallAt(staging_, dir_fd.get(), dir_, kMergeJournalName, JournalText(journal));
+  if (::fsync(dir_fd.get()) != 0 && errno != EINVAL && errno != EOPNOTSUPP && errno != ENOSYS) {
+    Fail("cannot sync", dir_, errno);
+  }
+  KillPoint("merge-journal");
+  // From here the journal makes the staging directory the merge's.
   ReleaseMarker();
-}
-
-void OutputDirectory::InstallManifestAt(int dir_fd, const Names& files) {
-  const fs::path staged = staging_ / kManifestName;
-  WriteFileChecked(staged, ManifestText(options_.command, files));
-  if (::renameat(AT_FDCWD, staged.c_str(), dir_fd, kManifestName) != 0) {
-    Fail("cannot move the manifest into", dir_, errno);
-  }
+  FinishMerge(dir_fd.get(), dir_, staging_, journal);
+  spdlog::info("kept {} entries hush did not write in {}", contents.foreign.size(), dir_.string());
 }
 
 void InstallInterruptCleanup() {
@@ -604,9 +1107,13 @@ void InstallInterruptCleanup() {
     }
     // A Commit() in progress holds the mutex and finishes first.
     std::lock_guard lock(ActiveMutex());
-    for (const fs::path& staging : ActiveStaging()) {
+    for (const auto& [staging, marker_fd] : ActiveStaging()) {
+      if (*marker_fd >= 0) ::close(std::exchange(*marker_fd, -1));
       RemoveStagingTree(staging);
       std::fprintf(stderr, "hush: removed the unfinished output %s\n", staging.c_str());
+    }
+    for (const auto& [path, fd] : ActiveLocks()) {
+      if (SameFile(fd, path)) ::unlink(path.c_str());
     }
     std::fprintf(stderr, "hush: interrupted by SIG%s\n", sigabbrev_np(signal_number));
     std::_Exit(128 + signal_number);

@@ -177,7 +177,7 @@ void RenderRun(const RenderOptions& options) {
   }
   const std::filesystem::path out =
       options.out ? *options.out : std::filesystem::path(options.run.string() + "-rendered");
-  OutputDirectory output(out, {"render", options.force});
+  OutputDirectory output(out, {"render", options.force, options.wait});
   const WorldSpec world = LoadWorld(options.run / "world.yaml");
   const GridAbstraction problem = BuildStudyAbstraction(world);
   FrameOptions frame;
@@ -212,7 +212,7 @@ void RenderRun(const RenderOptions& options) {
 MainJobResult RunMainJob(const WorldSpec& world, const MainJobOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const std::filesystem::path out = options.out ? *options.out : DefaultOut(world);
-  OutputDirectory output(out, {"run", options.force});
+  OutputDirectory output(out, {"run", options.force, options.wait});
   const GridAbstraction problem = BuildStudyAbstraction(world, options.progress);
   spdlog::info("world {}", world.name);
 

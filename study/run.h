@@ -20,8 +20,9 @@ namespace hush {
 struct MainJobOptions {
   std::optional<std::filesystem::path> out;  // default runs/<world>-<timestamp>
   bool force = false;                        // write beside files hush did not write
-  long long physics_episodes = 300;          // per policy and link
-  int threads = 0;  // 0: all cores; the figures and the files do not depend on it
+  bool wait = false;                 // wait for another process writing out instead of refusing
+  long long physics_episodes = 300;  // per policy and link
+  int threads = 0;                   // 0: all cores; the figures and the files do not depend on it
   VideoFormat video;
   VideoSelection videos = VideoSelection::kAll;
   StageProgress progress;  // "slip calibration of ...", "physics episodes"
@@ -44,6 +45,7 @@ struct RenderOptions {
   std::filesystem::path run;                 // a RunMainJob output directory
   std::optional<std::filesystem::path> out;  // default <run>-rendered
   bool force = false;
+  bool wait = false;           // wait for another process writing out instead of refusing
   std::optional<int> episode;  // records/ index; empty: all
   std::optional<int> frame;    // a still PNG of this recorded frame instead of videos
   VideoFormat video;

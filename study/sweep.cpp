@@ -566,7 +566,7 @@ std::size_t ForeignJobDirectories(const std::filesystem::path& dir,
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator(dir / "jobs", error)) {
     const std::string name = entry.path().filename().string();
-    if (name.find(".partial-") == std::string::npos && !ids.contains(name)) ++count;
+    if (!IsOutputScratchName(name) && !ids.contains(name)) ++count;
   }
   return count;
 }
@@ -600,10 +600,13 @@ Status RunSweep(const SweepOptions& options, Cluster& cluster) {
   }
   const std::filesystem::path dir = std::filesystem::absolute(out).lexically_normal();
   std::vector<std::size_t> order;
+  // Rank 0 holds DIR's lock until the sweep is done.
+  std::optional<OutputTree> tree;
   // The other ranks start only once --out is known to be good.
   const bool prepared = PrepareOnRoot(cluster, kStartTag, [&] {
     CheckOut(options, sweep, true);
-    PrepareOutputTree(out, {"sweep", options.force}, kMarkerName, MarkerText(sweep), {"jobs"});
+    tree = PrepareOutputTree(out, {"sweep", options.force, options.wait}, kMarkerName,
+                             MarkerText(sweep), {"jobs"});
     // results/ can be written (and the file system renames atomically),
     // before any job runs: its staging directory is made and removed.
     OutputDirectory probe(dir / "results", {"sweep", options.force});

@@ -31,6 +31,7 @@ struct SweepOptions {
   std::optional<std::filesystem::path> out;
   bool dry_run = false;  // list the jobs, their state and estimated cost; write nothing
   bool force = false;    // write into a DIR holding foreign files (kept untouched)
+  bool wait = false;     // wait for another process writing DIR instead of refusing
   // Worker threads of this process, each running one job at a time;
   // 0: the machine's cores shared by the ranks on it.
   int threads = 0;

@@ -86,7 +86,7 @@ SynthesisReport SynthesizeAndEvaluate(const WorldSpec& world, const GridAbstract
 Status RunSynthesize(const WorldSpec& world, const SynthesizeOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   // Everything that can be wrong with the input is checked before any work.
-  OutputDirectory output(options.out, {"synthesize", options.force});
+  OutputDirectory output(options.out, {"synthesize", options.force, options.wait});
   if ((options.min_reach || options.min_reach_fraction) && !world.synthesis.multistart) {
     throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
   }

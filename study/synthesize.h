@@ -16,6 +16,7 @@ namespace hush {
 struct SynthesizeOptions {
   std::filesystem::path out;
   bool force = false;  // write beside files hush did not write in out
+  bool wait = false;   // wait for another process writing out instead of refusing
   std::optional<std::filesystem::path> baseline_file;  // CSV policy instead of the baseline
   std::optional<double> min_reach;                     // constrained form: v_full >= this
   std::optional<double> min_reach_fraction;            // ... >= this times the maximum

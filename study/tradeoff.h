@@ -16,6 +16,7 @@ namespace hush {
 struct TradeoffOptions {
   std::filesystem::path out;
   bool force = false;  // write beside files hush did not write in out
+  bool wait = false;   // wait for another process writing out instead of refusing
   std::vector<double> betas = {0.05, 0.1, 0.2, 0.4, 0.8, 1.6};
   int threads = 0;  // 0: all cores
 };
