@@ -17,6 +17,7 @@ packages=(
   openmpi-bin libopenmpi-dev  # hush sweep / evaluate over MPI ranks (libhush_mpi.so, mpirun tests)
   pybind11-dev python3-pybind11 python3-numpy python3-pytest  # python/: the module hush, its tests
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
+  bindfs  # tests/study/output_directory_test: a FUSE mount without RENAME_EXCHANGE (skipped without)
 )
 
 missing=()

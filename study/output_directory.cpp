@@ -734,6 +734,9 @@ Names StagedFiles(const fs::path& staging) {
 OutputLock::OutputLock(const fs::path& given, const fs::path& dir, bool wait)
     : path_(dir.parent_path() / ("." + dir.filename().string() + kLockSuffix)) {
   for (int attempt = 0; attempt < 100; ++attempt) {
+    // Held from the file's creation to its registration (but not while
+    // waiting), so that an interrupt never leaves a lock file of ours behind.
+    std::unique_lock guard(ActiveMutex());
     Descriptor fd(::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666));
     if (fd.get() < 0) {
       if (errno == ELOOP || errno == EISDIR) {
@@ -758,7 +761,9 @@ OutputLock::OutputLock(const fs::path& given, const fs::path& dir, bool wait)
                           "); wait until it is done, or pass --wait");
       }
       spdlog::info("waiting for {}, which writes {}", pid, dir.string());
+      guard.unlock();
       locking = LockFile(fd.get(), true);
+      guard.lock();
     }
     if (locking == Locking::kUnsupported) {
       spdlog::warn(
@@ -771,7 +776,6 @@ OutputLock::OutputLock(const fs::path& given, const fs::path& dir, bool wait)
     if (::ftruncate(fd.get(), 0) != 0 || ::pwrite(fd.get(), pid.data(), pid.size(), 0) < 0) {
       Fail("cannot write", path_, errno);
     }
-    std::lock_guard lock(ActiveMutex());
     fd_ = fd.release();
     ActiveLocks().emplace_back(path_, fd_);
     return;

@@ -2,15 +2,20 @@
 // lost job, the same table whatever the threads and MPI ranks, dry runs,
 // failed jobs, and bad input that writes nothing.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 
+#include "study/output_directory.h"
 #include "tests/fixture.h"
 
 namespace hush {
@@ -207,6 +212,27 @@ TEST_F(SweepCommand, TheDefaultOutputDirectoryIsMadeAndAnotherSweepsIsRefused) {
   const Result r = Sweep(dir_, "other.yaml --out runs/sweep-small");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("holds the sweep `small`"), std::string::npos) << r.out;
+}
+
+// One writer per --out: a sweep into a directory another process is
+// writing is refused (exit 2, naming the holder), or waits with --wait.
+TEST_F(SweepCommand, ASecondWriterOfTheDirectoryIsRefusedOrWaits) {
+  auto held = std::make_unique<OutputLock>(Out("a"), Out("a"), false);
+  const Result refused = Sweep(dir_, "small.yaml --out a --quiet");
+  EXPECT_EQ(refused.code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("is being written by hush process " + std::to_string(::getpid())),
+            std::string::npos)
+      << refused.out;
+  EXPECT_FALSE(fs::exists(Out("a")));
+  std::thread release([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    held.reset();
+  });
+  const Result waited = Sweep(dir_, "small.yaml --out a --quiet --wait");
+  release.join();
+  EXPECT_EQ(waited.code, 0) << waited.out;
+  EXPECT_EQ(Lines(Table("a")), 5);
+  EXPECT_FALSE(fs::exists(Out(".a.hush-lock")));
 }
 
 TEST_F(SweepCommand, MissingFilesAreErrorsOfTheSweepFile) {

@@ -275,7 +275,8 @@ TEST(Synthesize, BadWorldExitsTwoAndLeavesNoOutput) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   EXPECT_FALSE(std::filesystem::exists(out));
   for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
-    EXPECT_EQ(entry.path().filename().string().find("out.partial"), std::string::npos);
+    const std::string name = entry.path().filename().string();
+    EXPECT_FALSE(name.starts_with("out.partial") || name.starts_with(".out.hush-")) << name;
   }
   std::ifstream err(dir.path() / "err");
   std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
