@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -384,7 +386,10 @@ auto WithProgress(bool quiet, hush::StageProgress& progress, Study study) {
 void PrintAbstraction(const AbstractFlags& flags) {
   const std::string text = hush::AbstractGridText(hush::LoadWorld(flags.world), flags.coverage);
   std::fwrite(text.data(), 1, text.size(), stdout);
-  if (std::fflush(stdout) != 0) throw std::runtime_error("cannot write to standard output");
+  if (std::fflush(stdout) != 0) {
+    throw std::runtime_error(std::string("cannot write to standard output: ") +
+                             std::strerror(errno));
+  }
 }
 
 }  // namespace

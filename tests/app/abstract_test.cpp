@@ -63,6 +63,13 @@ TEST(Abstract, CommandPrintsTheGridAndRefusesABadWorld) {
   const std::string refused = std::string(HUSH_BINARY) + " abstract " + bad.string() +
                               " > /dev/null 2> " + (dir.path() / "err").string();
   EXPECT_EQ(WEXITSTATUS(std::system(refused.c_str())), 2);
+  // A full disk (/dev/full) is a failed run that says why.
+  const std::string full = std::string(HUSH_BINARY) + " abstract " +
+                           testing::WorldPath("lake_bridge").string() + " > /dev/full 2> " +
+                           (dir.path() / "full").string();
+  EXPECT_EQ(WEXITSTATUS(std::system(full.c_str())), 1);
+  EXPECT_NE(ReadFileText(dir.path() / "full").find("No space left on device"), std::string::npos)
+      << ReadFileText(dir.path() / "full");
 }
 
 // The world of issue 19: 10,000 x 10,000 cells of 0.5 mm on a 5 m map, refused

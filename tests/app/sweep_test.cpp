@@ -132,7 +132,7 @@ TEST_F(SweepCommand, AKilledSweepResumesToTheSameTable) {
   // Either the signal ended it (143) or it had just finished (0).
   EXPECT_TRUE(killed == "143\n" || killed == "0\n") << killed;
   for (const auto& entry : fs::directory_iterator(Out("cut") / "jobs")) {
-    EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << entry.path();
+    EXPECT_FALSE(IsOutputScratchName(entry.path().filename().string())) << entry.path();
     EXPECT_TRUE(fs::exists(entry.path() / "result.json")) << entry.path();
   }
   ASSERT_EQ(Sweep(dir_, "small.yaml --out cut --threads 1 --quiet").code, 0);

@@ -337,6 +337,7 @@ TEST(OutputDirectory, AFailedWriteThrowsNamingTheFile) {
     FAIL() << "a write to /dev/full succeeded";
   } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
   }
   // A directory where the file should go: the create fails, even for root.
   testing::TempDir temp;
