@@ -607,8 +607,8 @@ Status RunSweep(const SweepOptions& options, Cluster& cluster) {
     CheckOut(options, sweep, true);
     tree = PrepareOutputTree(out, {"sweep", options.force, options.wait}, kMarkerName,
                              MarkerText(sweep), {"jobs"});
-    // results/ can be written (and the file system renames atomically),
-    // before any job runs: its staging directory is made and removed.
+    // results/ can be written, before any job runs: its staging directory
+    // is made and removed.
     OutputDirectory probe(dir / "results", {"sweep", options.force});
   });
   if (!prepared) return Status::kBadInput;  // rank 0 threw
