@@ -809,8 +809,11 @@ class FuseMount {
   }
   ~FuseMount() {
     if (!mounted_) return;
-    RunShell("fusermount -u '" + path_.string() + "' 2>/dev/null || fusermount3 -u '" +
-             path_.string() + "' 2>/dev/null");
+    // Lazily (-z) if a plain unmount fails, so that the temporary directory
+    // can go.
+    const std::string at = " '" + path_.string() + "' 2>/dev/null";
+    RunShell("fusermount -u" + at + " || fusermount -uz" + at + " || fusermount3 -u" + at +
+             " || fusermount3 -uz" + at);
   }
   FuseMount(const FuseMount&) = delete;
   FuseMount& operator=(const FuseMount&) = delete;
