@@ -378,7 +378,10 @@ TEST(OutputDirectory, RemovesStaleStagingOnlyWhenMarkedAndNotHeld) {
   // was made): no longer in the way.
   fs::create_directories(parent / ("out.partial-" + std::to_string(::getpid())));
   Snapshot kept = TakeSnapshot(parent);
-  std::erase_if(kept, [](const auto& entry) { return entry.first.starts_with("out.partial-11"); });
+  // (Exact names: this process's PID may begin with 11.)
+  std::erase_if(kept, [](const auto& entry) {
+    return entry.first == "out.partial-11" || entry.first.starts_with("out.partial-11/");
+  });
   {
     OutputDirectory output(parent / "out", {"test", false});
     output.Write("a.txt", "a");
