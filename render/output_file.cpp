@@ -1,6 +1,8 @@
 #include "render/output_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -80,6 +82,36 @@ void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
   const std::filesystem::path partial = PartialPath(path);
   WriteBytes(partial, {reinterpret_cast<const char*>(png.data()), png.size()});
   CommitPartial(partial, path);
+}
+
+void CheckWrittenPng(const std::filesystem::path& written, const std::filesystem::path& target) {
+  // The last 12 bytes of every PNG: IEND's length (0), type and CRC.
+  static constexpr unsigned char kEnd[12] = {0,   0,   0,    0,    'I',  'E',
+                                             'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  std::string why;
+  const int fd = ::open(written.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  struct stat info;
+  unsigned char end[sizeof kEnd] = {};
+  if (fd < 0) {
+    why = std::strerror(errno);
+  } else if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    why = "not a regular file";
+  } else if (info.st_size < static_cast<off_t>(sizeof kEnd) ||
+             ::pread(fd, end, sizeof end, info.st_size - static_cast<off_t>(sizeof end)) !=
+                 static_cast<ssize_t>(sizeof end) ||
+             std::memcmp(end, kEnd, sizeof end) != 0) {
+    // The writer's error is lost: a full filesystem is the likely one.
+    struct statvfs space;
+    const bool full = ::statvfs(written.parent_path().c_str(), &space) == 0 && space.f_bavail == 0;
+    why = full ? std::strerror(ENOSPC) : "the PNG is incomplete";
+  } else if (::fsync(fd) != 0 && errno != EINVAL) {
+    why = std::strerror(errno);
+  }
+  if (fd >= 0) ::close(fd);
+  if (why.empty()) return;
+  std::error_code ignored;
+  std::filesystem::remove(written, ignored);
+  throw std::runtime_error("cannot write " + target.string() + ": " + why);
 }
 
 void WriteText(const std::filesystem::path& path, const std::string& text) {

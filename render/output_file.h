@@ -23,6 +23,13 @@ void CommitPartial(const std::filesystem::path& partial, const std::filesystem::
 // error text, e.g. "No space left on device") when the write fails.
 void WritePng(const std::filesystem::path& path, const cv::Mat& image);
 
+// Checks a PNG that another library wrote at `written` (PLplot's cairo, which
+// reports no write error) before it is committed as `target`: a regular file
+// ending in PNG's IEND chunk, synced. Otherwise removes it and throws
+// std::runtime_error naming `target` and the reason ("No space left on
+// device" when the filesystem is full, else what is wrong with the file).
+void CheckWrittenPng(const std::filesystem::path& written, const std::filesystem::path& target);
+
 // Writes `text` to `path` (temp + rename); std::runtime_error naming the
 // path and the reason when the write fails.
 void WriteText(const std::filesystem::path& path, const std::string& text);

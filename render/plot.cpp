@@ -374,6 +374,7 @@ void WritePlotPng(const std::filesystem::path& path, const PlotFigure& figure) {
   if (!std::filesystem::exists(partial)) {
     throw std::runtime_error("PLplot did not write " + path.string());
   }
+  CheckWrittenPng(partial, path);
   CommitPartial(partial, path);
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 #include "tests/fixture.h"
 
@@ -61,6 +62,25 @@ TEST(OutputFile, AFullDiskFailsATableWithTheReasonAndLeavesNothing) {
   EXPECT_NE(error.find("cannot write"), std::string::npos) << error;
   EXPECT_NE(error.find("No space left on device"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(path));
+}
+
+// A PNG another library wrote (PLplot) is checked before it is committed: a
+// truncated one is an error that names the target, and is removed.
+TEST(OutputFile, AWrittenPngIsCheckedWholeBeforeItIsCommitted) {
+  testing::TempDir dir;
+  const fs::path path = dir.path() / "plot.png";
+  const fs::path written = PartialPath(path);
+  std::vector<unsigned char> png;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), png));
+  std::ofstream(written, std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  EXPECT_NO_THROW(CheckWrittenPng(written, path));
+  std::ofstream(written, std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()),
+             static_cast<std::streamsize>(png.size() / 2));
+  const std::string error = ErrorOf([&] { CheckWrittenPng(written, path); });
+  EXPECT_EQ(error, "cannot write " + path.string() + ": the PNG is incomplete");
+  EXPECT_FALSE(fs::exists(written));
 }
 
 TEST(OutputFile, AMissingDirectoryFailsWithTheReason) {
