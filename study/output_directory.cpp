@@ -335,22 +335,36 @@ bool IsHeld(const fs::path& marker) {
   return fd.get() >= 0 && ::flock(fd.get(), LOCK_EX | LOCK_NB) != 0;
 }
 
+// The entries beside DIR named after it (hush's names and lookalikes), from
+// one listing of its parent (a sweep's jobs/ may hold thousands of entries).
+Names SiblingsOf(const fs::path& dir) {
+  const std::string base = dir.filename().string();
+  Descriptor parent_fd(::open(dir.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  Names siblings;
+  if (parent_fd.get() < 0) return siblings;
+  for (const std::string& name : ListAt(parent_fd.get())) {
+    if (name.starts_with("." + base + ".hush-") || name.starts_with(base + kOldStagingInfix)) {
+      siblings.push_back(name);
+    }
+  }
+  return siblings;
+}
+
 // Removes the staging directories beside DIR that no live writer holds (left
 // by a killed run); see the header for what is deleted of each.
-void RemoveStaleStaging(const fs::path& dir) {
+void RemoveStaleStaging(const fs::path& dir, const Names& siblings) {
   const fs::path parent = dir.parent_path();
   const std::string base = dir.filename().string();
   const std::string old_prefix = base + kOldStagingInfix;
-  Descriptor parent_fd(::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (parent_fd.get() < 0) return;
-  for (const std::string& name : ListAt(parent_fd.get())) {
+  for (const std::string& name : siblings) {
     const fs::path staging = parent / name;
     const bool old = name.starts_with(old_prefix) && HasDigitsOnly(name.substr(old_prefix.size()));
     if (!(old || IsSiblingName(base, kStagingInfix, name)) || !IsDirectoryNoFollow(staging)) {
       continue;
     }
     const fs::path marker = staging / kStagingMarkerName;
-    if (IsRegularAt(parent_fd.get(), name + "/" + kStagingMarkerName)) {
+    struct stat info;
+    if (::lstat(marker.c_str(), &info) == 0 && S_ISREG(info.st_mode)) {
       if (IsHeld(marker)) continue;
       RemoveStagingTree(staging);
     } else if (old) {
@@ -431,12 +445,10 @@ void RefuseForeign(const fs::path& given, const fs::path& dir, bool force) {
 
 // What a killed fallback commit left: DIR moved aside. Put back when DIR is
 // absent, else deleted from its manifest (never a foreign entry).
-void RepairAsides(const fs::path& dir) {
+void RepairAsides(const fs::path& dir, const Names& siblings) {
   const fs::path parent = dir.parent_path();
   const std::string base = dir.filename().string();
-  Descriptor parent_fd(::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (parent_fd.get() < 0) return;
-  for (const std::string& name : ListAt(parent_fd.get())) {
+  for (const std::string& name : siblings) {
     const fs::path aside = parent / name;
     if (!IsSiblingName(base, kAsideInfix, name) || !IsDirectoryNoFollow(aside)) continue;
     if (!Exists(dir)) {
@@ -619,6 +631,10 @@ void RepairMerge(const fs::path& given, const fs::path& dir) {
                       " is in the way and hush did not write it; move it away and run again");
   }
   if (complete) {
+    // Every file is in: the staging directory is only needed for the manifest.
+    if (staging_fd.get() < 0 && ::mkdir(staging.c_str(), 0777) != 0) {
+      Fail("cannot create", staging, errno);
+    }
     FinishMerge(dir_fd.get(), dir, staging, *journal);
     spdlog::warn("finished the merge into {} that a killed run had begun", dir.string());
     return;
@@ -904,10 +920,11 @@ OutputDirectory::OutputDirectory(const fs::path& out, const OutputOptions& optio
   RefuseBadParent(given_, dir_.parent_path());
   RefuseBadTarget(given_, dir_);
   lock_ = OutputLock(given_, dir_, options_.wait);
-  RepairAsides(dir_);
+  const Names siblings = SiblingsOf(dir_);
+  RepairAsides(dir_, siblings);
   RepairMerge(given_, dir_);
   RefuseForeign(given_, dir_, options_.force);
-  RemoveStaleStaging(dir_);
+  RemoveStaleStaging(dir_, siblings);
   CreateStaging();
 }
 

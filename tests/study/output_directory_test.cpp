@@ -1007,6 +1007,25 @@ TEST(KilledCommit, AMergeWhoseStagedFilesAreGoneLeavesNoHushFileAndEveryForeignO
   EXPECT_EQ(TakeSnapshot(out), foreign);
 }
 
+TEST(KilledCommit, AMergeWithEveryFileInIsFinishedWithoutItsStagingDirectory) {
+  testing::TempDir temp;
+  const fs::path out = temp.path() / "thesis";
+  WriteForeignTree(out);
+  const Snapshot foreign = TakeSnapshot(out);
+  WriteOutput(out, {"a.txt", "b.txt"}, "old", true);
+  ASSERT_EQ(WriteOutputKilledAt("merge-moved", out, {"a.txt", "c.txt"}, "new", true),
+            1000 + SIGKILL);
+  for (const std::string& staging : StagingDirectories(temp.path(), "thesis")) {
+    fs::remove_all(temp.path() / staging);
+  }
+  { OutputDirectory repair(out, {"test", true}); }
+  ExpectOutput(out, {"a.txt", "c.txt"}, "new");
+  Snapshot after = TakeSnapshot(out);
+  for (const char* name : {"a.txt", "c.txt", kManifestName}) EXPECT_EQ(after.erase(name), 1u);
+  EXPECT_EQ(after, foreign);
+  EXPECT_TRUE(Beside(temp.path(), "thesis").empty());
+}
+
 TEST(KilledCommit, AForeignFileInTheWayOfAKilledMergeStopsTheRepair) {
   testing::TempDir temp;
   const fs::path out = temp.path() / "thesis";
