@@ -18,6 +18,7 @@ packages=(
   pybind11-dev python3-pybind11 python3-numpy python3-pytest  # python/: the module hush, its tests
   chromium  # tests/app/sweep_test: the sweep page's sorting in a browser; scripts/screenshots.sh
   clang libclang-rt-14-dev  # CI's fuzzer: clang++ -fsanitize=fuzzer (libFuzzer is in libclang-rt)
+  bindfs  # tests/study/output_directory_test: a FUSE mount without RENAME_EXCHANGE (skipped without)
 )
 
 missing=()
