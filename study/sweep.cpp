@@ -72,7 +72,7 @@ std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
     WorldSpec world = it->second;
     ApplyJob(job, world);
     const std::string key = JobKey(job, sweep.outputs);
-    planned.push_back({job, key, JobId(job, key), EstimatedSeconds(job, world), {}, {}, 0.0, -1});
+    planned.push_back({job, key, JobId(job, key), EstimatedSeconds(job, world, sweep.outputs), {}, {}, 0.0, -1});
   }
   return planned;
 }

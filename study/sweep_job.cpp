@@ -161,7 +161,7 @@ std::optional<Json> CompletedRow(const std::filesystem::path& dir, const std::st
   return row;
 }
 
-double EstimatedSeconds(const SweepJob& job, const WorldSpec& world) {
+double EstimatedSeconds(const SweepJob& job, const WorldSpec& world, SweepOutputs outputs) {
   const ContinuousSpec form = ContinuousForm(world);
   const double cells = world.continuous
                            ? static_cast<double>(form.abstraction.rows) * form.abstraction.cols
@@ -178,7 +178,10 @@ double EstimatedSeconds(const SweepJob& job, const WorldSpec& world) {
                          std::min(epochs, 40) * form.physics.rate;
   const double calibration =
       job.calibrate ? 2e-4 * static_cast<double>(*job.calibrate) * cells * 5.0 : 0.0;
-  return synthesis + physics + calibration;
+  // outputs: full: a grid heatmap per robot and a 960x540 video of episode 0
+  // (a few hundred frames rendered and encoded), a few seconds on one core.
+  const double media = outputs == SweepOutputs::kFull ? 4.0 + 0.5 * agents : 0.0;
+  return synthesis + physics + calibration + media;
 }
 
 }  // namespace hush

@@ -36,6 +36,7 @@ std::string PolicyName(const std::string& policy);
 
 // A rough cost of the job in seconds on one core, for the order in which
 // jobs are handed out (the costliest first) and for --dry-run.
-double EstimatedSeconds(const SweepJob& job, const WorldSpec& world);
+// With `outputs: full`, the heatmaps and the video of episode 0 too.
+double EstimatedSeconds(const SweepJob& job, const WorldSpec& world, SweepOutputs outputs);
 
 }  // namespace hush
