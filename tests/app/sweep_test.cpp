@@ -17,6 +17,7 @@
 
 #include "study/output_directory.h"
 #include "tests/fixture.h"
+#include "tests/fuse_mount.h"
 
 namespace hush {
 namespace {
@@ -424,6 +425,30 @@ TEST_F(SweepCommand, OneAndTwoMpiRanksGiveTheTableOfOneProcess) {
   EXPECT_EQ(timings["ranks"], 2);
   // Rank 0 alone prints the sweep's lines.
   EXPECT_EQ(two.out.find("jobs complete"), two.out.rfind("jobs complete")) << two.out;
+}
+
+// The shared filesystem of a cluster is often one without RENAME_EXCHANGE
+// (NFS, FUSE): two ranks write their jobs there, the table is a local run's.
+TEST_F(SweepCommand, TwoRanksOnAFuseMountGiveTheTableOfALocalRun) {
+  const testing::FuseMount mount;
+  if (!mount.mounted()) GTEST_SKIP() << "skipped: no FUSE";
+  ASSERT_EQ(Sweep(dir_, "small.yaml --out local --quiet").code, 0);
+  const fs::path shared = mount.path() / "sweep";
+  const Result two =
+      Sweep(dir_, "small.yaml --out " + shared.string() + " --quiet --threads 1", Mpirun(2));
+  ASSERT_EQ(two.code, 0) << two.out;
+  EXPECT_EQ(ReadFile(shared / "results" / "results.csv"), Table("local"));
+  int jobs = 0;
+  for (const auto& entry : fs::directory_iterator(shared / "jobs")) {
+    ++jobs;
+    EXPECT_TRUE(fs::exists(entry.path() / "result.json")) << entry.path();
+  }
+  EXPECT_EQ(jobs, 4);
+  // A rerun there finds every job complete.
+  const Result again = Sweep(dir_, "small.yaml --out " + shared.string(), Mpirun(2));
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("4 complete from an earlier run, 0 to run"), std::string::npos)
+      << again.out;
 }
 
 TEST_F(SweepCommand, OtherCommandsRefuseSeveralRanksOnce) {

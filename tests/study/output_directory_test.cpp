@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "tests/fixture.h"
+#include "tests/fuse_mount.h"
 
 extern char** environ;
 
@@ -28,6 +29,7 @@ namespace hush {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::FuseMount;
 using Snapshot = std::map<std::string, std::string>;
 
 std::string ReadText(const fs::path& path) {
@@ -795,43 +797,6 @@ TEST(HushOutput, ConcurrentWritersAreRefusedOrWaitAndLeaveOneCompleteOutput) {
 // ---------------------------------------------------------------------------
 // Kills at each step of a commit (HUSH_TEST_KILL_AT), on a local filesystem
 // and on a FUSE mount without RENAME_EXCHANGE, then the repair.
-
-// A FUSE mount (bindfs) of a temporary directory; not mounted when bindfs,
-// fusermount or /dev/fuse is missing or the mount fails.
-class FuseMount {
- public:
-  FuseMount() {
-    fs::create_directories(temp_.path() / "source");
-    fs::create_directories(path_);
-    if (!fs::exists("/dev/fuse") || !HasProgram("bindfs") ||
-        (!HasProgram("fusermount") && !HasProgram("fusermount3"))) {
-      return;
-    }
-    mounted_ = RunShell("bindfs '" + (temp_.path() / "source").string() + "' '" + path_.string() +
-                        "' 2>/dev/null") == 0;
-  }
-  ~FuseMount() {
-    if (!mounted_) return;
-    // Lazily (-z) if a plain unmount fails, so that the temporary directory
-    // can go.
-    const std::string at = " '" + path_.string() + "' 2>/dev/null";
-    RunShell("fusermount -u" + at + " || fusermount -uz" + at + " || fusermount3 -u" + at +
-             " || fusermount3 -uz" + at);
-  }
-  FuseMount(const FuseMount&) = delete;
-  FuseMount& operator=(const FuseMount&) = delete;
-  bool mounted() const { return mounted_; }
-  const fs::path& path() const { return path_; }
-
- private:
-  static bool HasProgram(const std::string& name) {
-    return RunShell("command -v " + name + " >/dev/null 2>&1") == 0;
-  }
-
-  testing::TempDir temp_;
-  fs::path path_ = temp_.path() / "mount";
-  bool mounted_ = false;
-};
 
 // Where the kill tests write: a local temporary directory, or the FUSE mount.
 class Place {
