@@ -127,12 +127,20 @@ const EpochEntry* EpochAt(const EpisodeRecord& record, std::int64_t step) {
   return after == record.epochs.begin() ? nullptr : &*(after - 1);
 }
 
+// A ghost's two layers: its translucent fill goes under the robots, its
+// ring and diamond over them, so a ghost where a robot is stays visible.
+enum class GhostLayer { kFill, kMarks };
+
 // Robot `imaginer`'s picture of a teammate of `radius` px at `at`: a
 // translucent dashed ring in the imaginer's colour around a diamond in the
 // colour of the robot imagined (so a ghost is never a robot's solid disc,
 // nor a goal's flag).
-void DrawGhost(Pixel at, double radius, double line_width, Rgb imaginer, Rgb imagined) {
-  internal::FillDisc(at, radius, imaginer, 0.28);
+void DrawGhost(Pixel at, double radius, double line_width, Rgb imaginer, Rgb imagined,
+               GhostLayer layer) {
+  if (layer == GhostLayer::kFill) {
+    internal::FillDisc(at, radius, imaginer, 0.28);
+    return;
+  }
   internal::StrokeCircle(at, radius, line_width, imaginer, 0.95, Stroke::kDashed);
   const double half = std::max(3.0, radius * 0.38);
   const std::vector<Pixel> diamond{
@@ -295,7 +303,9 @@ struct SceneRenderer::Impl {
                            RobotColour(0));
         return;
       case LegendEntry::kGhost:
-        DrawGhost(centre, swatch * 1.45, 1.5, RobotColour(0), RobotColour(1));
+        for (const GhostLayer layer : {GhostLayer::kFill, GhostLayer::kMarks}) {
+          DrawGhost(centre, swatch * 1.45, 1.5, RobotColour(0), RobotColour(1), layer);
+        }
         return;
       case LegendEntry::kGhostRing:
       case LegendEntry::kGhostCentre:
@@ -366,13 +376,13 @@ struct SceneRenderer::Impl {
   }
 
   // Robot i's belief about robot j, of j's size (DrawGhost).
-  void DrawGhosts(const EpochEntry& epoch) {
+  void DrawGhosts(const EpochEntry& epoch, GhostLayer layer) {
     const int n = robot_count();
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
         if (i == j) continue;
         const Pixel at = map.ToPixel(epoch.believed[static_cast<std::size_t>(i * n + j)]);
-        DrawGhost(at, Radius(j), LineWidth(0.02, 1.5), RobotColour(i), RobotColour(j));
+        DrawGhost(at, Radius(j), LineWidth(0.02, 1.5), RobotColour(i), RobotColour(j), layer);
       }
     }
   }
@@ -402,30 +412,49 @@ struct SceneRenderer::Impl {
     for (const PixelRect& box : labels) internal::FillRect(box, kLabelBackground, 0.78);
   }
 
-  // The label boxes of the robots' names, placed robot by robot: above the
-  // disc, else below, right or left of it, whichever first covers no other
-  // label, robot or event mark (else the one that covers least), inside the
-  // frame below the title.
-  std::vector<PixelRect> PlaceLabels(const EpisodeRecord& record, int frame) const {
-    std::vector<PixelRect> robots, marks, labels;
-    for (int i = 0; i < robot_count(); ++i) {
-      const Pixel at = PoseAt(record, frame, i);
-      const double r = Radius(i);
-      robots.push_back({at.x - r, at.y - r, at.x + r, at.y + r});
+  // What a label should not cover in `frame`: the robots' discs (first,
+  // robot by robot), the ghosts of the frame's epoch, and the event marks.
+  struct LabelObstacles {
+    std::vector<PixelRect> bodies;  // robots, then ghosts
+    std::vector<PixelRect> marks;
+  };
+  LabelObstacles ObstaclesOf(const EpisodeRecord& record, int frame) const {
+    LabelObstacles obstacles;
+    auto add = [&obstacles](Pixel at, double r) {
+      obstacles.bodies.push_back({at.x - r, at.y - r, at.x + r, at.y + r});
+    };
+    const int n = robot_count();
+    for (int i = 0; i < n; ++i) add(PoseAt(record, frame, i), Radius(i));
+    const EpochEntry* epoch = EpochAt(record, record.FrameStep(frame));
+    for (int i = 0; epoch != nullptr && options.ghosts && i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        if (i != j)
+          add(map.ToPixel(epoch->believed[static_cast<std::size_t>(i * n + j)]), Radius(j));
+      }
     }
     const double cross = CrossSize();
     for (const Pixel& mark : EventMarks(record, frame)) {
-      marks.push_back({mark.x - cross, mark.y - cross, mark.x + cross, mark.y + cross});
+      obstacles.marks.push_back({mark.x - cross, mark.y - cross, mark.x + cross, mark.y + cross});
     }
+    return obstacles;
+  }
+
+  // The label boxes of the robots' names, placed robot by robot: above the
+  // disc, else below, right or left of it, whichever first covers no other
+  // label, event mark, robot or ghost (else the one that covers least),
+  // inside the frame below the title.
+  std::vector<PixelRect> PlaceLabels(const EpisodeRecord& record, int frame) const {
+    const LabelObstacles obstacles = ObstaclesOf(record, frame);
+    std::vector<PixelRect> labels;
     for (int i = 0; i < robot_count(); ++i) {
       double best_cost = -1.0;
       PixelRect best;
       for (const PixelRect& candidate : LabelCandidates(i, PoseAt(record, frame, i))) {
         double cost = 0.0;
         for (const PixelRect& other : labels) cost += 4.0 * Overlap(candidate, other);
-        for (const PixelRect& mark : marks) cost += 4.0 * Overlap(candidate, mark);
-        for (int j = 0; j < robot_count(); ++j) {
-          if (j != i) cost += Overlap(candidate, robots[j]);
+        for (const PixelRect& mark : obstacles.marks) cost += 4.0 * Overlap(candidate, mark);
+        for (std::size_t k = 0; k < obstacles.bodies.size(); ++k) {
+          if (k != static_cast<std::size_t>(i)) cost += Overlap(candidate, obstacles.bodies[k]);
         }
         if (best_cost < 0.0 || cost < best_cost) best_cost = cost, best = candidate;
         if (cost == 0.0) break;
@@ -463,8 +492,9 @@ struct SceneRenderer::Impl {
     internal::BeginCanvas(layout.width, layout.height, nullptr);
     if (options.trails) DrawTrails(record, frame);
     if (epoch != nullptr && options.links && robot_count() > 1) DrawLinks(record, frame, *epoch);
-    if (epoch != nullptr && options.ghosts) DrawGhosts(*epoch);
+    if (epoch != nullptr && options.ghosts) DrawGhosts(*epoch, GhostLayer::kFill);
     DrawRobots(record, frame, labels);
+    if (epoch != nullptr && options.ghosts) DrawGhosts(*epoch, GhostLayer::kMarks);
     // Event marks last: on top of robots and labels.
     for (const Pixel& mark : EventMarks(record, frame)) {
       DrawCross(mark, CrossSize(), LineWidth(0.04, 2.0));

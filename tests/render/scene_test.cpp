@@ -138,6 +138,26 @@ TEST(SceneRenderer, GhostsAreARingAroundTheImaginedRobotsColour) {
   EXPECT_TRUE(HasColour(image, renderer.PixelOf({3.5, 1.5}), RobotColour(0), 40));
 }
 
+TEST(SceneRenderer, AGhostWhereItsRobotIsStaysVisible) {
+  // a imagines b exactly where b is: a's dashed ring is drawn over b's disc.
+  const std::vector<Vec2> believed{{1.5, 1.5}, {2.5, 2.5}, {1.5, 1.5}, {2.5, 2.5}};
+  const EpisodeRecord record = RecordOf({kStarts}, believed, {0});
+  auto ring_pixels = [&](bool ghosts) {
+    SceneRenderer renderer(KnownScene(), {.width = 640, .height = 480, .ghosts = ghosts});
+    const cv::Mat image = renderer.Render(record, 0, {});
+    int red = 0;
+    for (int k = 0; k < 360; ++k) {
+      const double angle = k * std::numbers::pi / 180.0;
+      const cv::Point2d p =
+          renderer.PixelOf({2.5 + 0.3 * std::cos(angle), 2.5 + 0.3 * std::sin(angle)});
+      red += Near(At(image, p), RobotColour(0), 60) ? 1 : 0;
+    }
+    return red;
+  };
+  EXPECT_EQ(ring_pixels(false), 0);
+  EXPECT_GT(ring_pixels(true), 60);  // the dashes, about half the circle
+}
+
 TEST(SceneRenderer, LabelsOfTouchingRobotsAvoidEachOtherAndTheContactMark) {
   // a (0.4 m) and b (0.3 m) touch side by side, and then one above the other.
   for (const std::vector<Vec2>& poses :
