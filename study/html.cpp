@@ -70,7 +70,8 @@ std::string MarkdownTable(const std::vector<std::vector<std::string>>& rows) {
 namespace {
 
 // Sorts the rows of the table whose header cell was clicked by that
-// column's data-sort values (else the text): numbers numerically, empty last;
+// column's data-sort values (else the text): numbers numerically, empty and
+// '-' (no figure) last;
 // a second click on the same column reverses.
 constexpr char kSortScript[] = R"js(<script>
 document.querySelectorAll('table.sortable').forEach(function (table) {
@@ -85,7 +86,8 @@ document.querySelectorAll('table.sortable').forEach(function (table) {
       function key(row) {
         var cell = row.cells[column];
         var v = cell.hasAttribute('data-sort') ? cell.getAttribute('data-sort') : cell.textContent;
-        return v.trim();
+        v = v.trim();
+        return v === '-' ? '' : v;  // no figure: last, as empty
       }
       rows.sort(function (a, b) {
         var x = key(a), y = key(b);
