@@ -38,9 +38,11 @@ struct HeatmapLayout {
     const double bar_room = std::max(110.0, w * 0.2);
     map_area = {margin, title_height + 0.0, w - bar_room - margin, h - margin};
     const double bar_width = std::max(14.0, w * 0.03);
-    // Below the bar: the legend of "never visited" and of blank values.
+    // Below the bar: the legend of "never visited" and of blank values, and
+    // with a robot's marks, of its start and goal.
+    const double legend = options.robot >= 0 ? 6.2 : 3.2;
     bar = {w - bar_room + margin, title_height + h * 0.06, w - bar_room + margin + bar_width,
-           h - margin - h * 0.06 - 3.2 * font};
+           h - margin - h * 0.06 - legend * font};
   }
 };
 
@@ -135,18 +137,44 @@ PixelRect NeverSwatch(const HeatmapLayout& layout) {
   return {bar.left, top, bar.right, top + layout.font * 1.1};
 }
 
+// The start, a solid ring of the robot's size, and the goal, a dashed
+// outline of its region, each in the robot's colour on a white underlay.
+void DrawStart(Pixel at, double radius, double width, Rgb colour) {
+  internal::StrokeCircle(at, radius, width * 2.0, kPaper);
+  internal::StrokeCircle(at, radius, width, colour);
+}
+void DrawGoal(const std::vector<Pixel>& outline, double width, Rgb colour) {
+  internal::StrokePath(outline, true, width * 2.0, kPaper);
+  internal::StrokePath(outline, true, width, colour, 1.0, internal::Stroke::kDashed);
+}
+
 void DrawRobotMarks(const SceneSpec& scene, int robot, const MapTransform& map) {
   if (robot < 0) return;
   const RobotSpec& spec = scene.physics.robots[robot];
-  const Pixel start = map.ToPixel(spec.start);
   const double width = std::max(2.0, map.scale() * 0.03);
-  internal::StrokeCircle(start, spec.radius * map.scale(), width * 2.0, kPaper);
-  internal::StrokeCircle(start, spec.radius * map.scale(), width, RobotColour(robot));
+  DrawStart(map.ToPixel(spec.start), spec.radius * map.scale(), width, RobotColour(robot));
   if (robot < static_cast<int>(scene.goals.size())) {
-    const std::vector<Pixel> outline = internal::ShapeOutline(scene.goals[robot], map);
-    internal::StrokePath(outline, true, width * 2.0, kPaper);
-    internal::StrokePath(outline, true, width, RobotColour(robot));
+    DrawGoal(internal::ShapeOutline(scene.goals[robot], map), width, RobotColour(robot));
   }
+}
+
+// The legend's swatches of the start and the goal, below "blank: below".
+PixelRect MarkSwatch(const HeatmapLayout& layout, int row) {
+  const PixelRect never = NeverSwatch(layout);
+  const double top = never.bottom + (2.2 + 1.5 * row) * layout.font;
+  return {never.left, top, never.right, top + layout.font * 1.1};
+}
+void DrawMarkSwatches(const HeatmapLayout& layout, int robot) {
+  if (robot < 0) return;
+  const PixelRect start = MarkSwatch(layout, 0), goal = MarkSwatch(layout, 1);
+  const double r = 0.45 * start.height();
+  DrawStart({0.5 * (start.left + start.right), 0.5 * (start.top + start.bottom)}, r, 1.5,
+            RobotColour(robot));
+  DrawGoal({{goal.left, goal.top},
+            {goal.right, goal.top},
+            {goal.right, goal.bottom},
+            {goal.left, goal.bottom}},
+           1.5, RobotColour(robot));
 }
 
 void DrawBar(const PixelRect& bar) {
@@ -192,8 +220,9 @@ void BarText(cv::Mat& image, const HeatmapLayout& layout, double top, const std:
   rotated(cv::Rect(0, 0, inside.width, inside.height)).copyTo(image(inside));
 }
 
-// "never visited" beside its swatch, and what a blank cell means.
-void LegendText(cv::Mat& image, const HeatmapLayout& layout, const TextPainter& text) {
+// "never visited" beside its swatch, what a blank cell means, and with a
+// robot's marks "start" and "goal" beside theirs.
+void LegendText(cv::Mat& image, const HeatmapLayout& layout, int robot, const TextPainter& text) {
   const PixelRect swatch = NeverSwatch(layout);
   const int font = layout.font * 9 / 10;
   const int x = static_cast<int>(swatch.right + 8);
@@ -201,6 +230,12 @@ void LegendText(cv::Mat& image, const HeatmapLayout& layout, const TextPainter& 
   text.Draw(image, "blank: below " + FormatValue(kBlankBelow),
             {static_cast<int>(swatch.left), static_cast<int>(swatch.bottom + 1.5 * font)}, font,
             kInk);
+  if (robot < 0) return;
+  for (int row = 0; row < 2; ++row) {
+    const PixelRect mark = MarkSwatch(layout, row);
+    text.Draw(image, row == 0 ? "start" : "goal", {x, static_cast<int>(mark.bottom - 0.15 * font)},
+              font, kInk);
+  }
 }
 
 void CellText(cv::Mat& image, const CellGrid& grid, const std::vector<double>& occupancy,
@@ -273,6 +308,7 @@ cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>
   DrawBar(layout.bar);
   DrawBarTicks(layout.bar, top);
   DrawNever(NeverSwatch(layout), hatch);
+  DrawMarkSwatches(layout, options.robot);
   cv::Mat image;
   context.ReadBgr(image);
   // The words: title, bar values and label, cell values.
@@ -281,7 +317,7 @@ cv::Mat RenderOccupancyHeatmap(const SceneSpec& scene, const std::vector<double>
   bold.Draw(image, options.title, {left, layout.font * 17 / 10},
             bold.FitHeight(options.title, layout.font * 6 / 5, options.width - 2 * left), kInk);
   BarText(image, layout, top, options.bar_label, regular);
-  LegendText(image, layout, regular);
+  LegendText(image, layout, options.robot, regular);
   if (options.cell_values) CellText(image, grid, occupancy, top, options, map, regular);
   return image;
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <numeric>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -113,6 +115,39 @@ TEST(OccupancyHeatmap, NeverVisitedFreeCellsAreGreyAndHatchedNotAColourOfTheScal
     }
   }
   EXPECT_GT(grey, 40) << "no 'never visited' swatch in the legend";
+}
+
+// The robot's start is a solid ring, its goal a dashed outline (a circle
+// goal does not look like the start), and the legend has both swatches.
+TEST(OccupancyHeatmap, StartIsASolidRingGoalADashedOutlineBothInTheLegend) {
+  const SceneSpec scene =
+      KnownScene();  // robot b: start (2.5, 2.5) r 0.3, goal circle (0.5, 0.5) r 0.3
+  HeatmapOptions options{.width = 640, .height = 480, .cell_values = false};
+  options.robot = 1;
+  const cv::Mat image = RenderOccupancyHeatmap(scene, std::vector<double>(16, 1.0), options);
+  auto coloured_share = [&](Vec2 centre, double radius) {
+    int coloured = 0;
+    for (int k = 0; k < 360; ++k) {
+      const double angle = k * std::numbers::pi / 180.0;
+      const cv::Point2d p = HeatmapPixelOf(
+          scene, options,
+          {centre.x + radius * std::cos(angle), centre.y + radius * std::sin(angle)});
+      coloured += testing::Near(testing::At(image, p), RobotColour(1), 50) ? 1 : 0;
+    }
+    return coloured / 360.0;
+  };
+  EXPECT_GT(coloured_share({2.5, 2.5}, 0.3), 0.9);  // solid
+  const double goal = coloured_share({0.5, 0.5}, 0.3);
+  EXPECT_GT(goal, 0.25);  // dashed: colour and gaps
+  EXPECT_LT(goal, 0.8);
+  // The legend's swatches, right of the map below the bar: the robot's colour there.
+  int swatch = 0;
+  for (int y = 480 * 3 / 4; y < 480; ++y) {
+    for (int x = 640 * 3 / 4; x < 640; ++x) {
+      swatch += testing::Near(image.at<cv::Vec3b>(y, x), RobotColour(1), 50) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(swatch, 20);
 }
 
 TEST(OccupancyHeatmap, TerrainCellsShowTheirTerrainWhateverTheirValue) {
