@@ -16,6 +16,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -211,8 +212,7 @@ class Parser : public YamlReader {
            "layout, or list grid.agents)");
     }
     if (const YamlNode* slip = grid.Find("slip")) {
-      world.grid.slip = Probability(*slip, "grid.slip");
-      if (world.grid.slip >= 1.0) Fail(*slip, "grid.slip must be below 1");
+      world.grid.slip = Slip(*slip, "grid.slip");
     }
     if (const YamlNode* collision = grid.Find("collision")) {
       world.grid.collision = OneOf(*collision, "grid.collision", kCollisionNames);
@@ -294,9 +294,25 @@ class Parser : public YamlReader {
 
   // A real in (0, max]: sizes, radii, speeds.
   double Positive(const YamlNode& node, const std::string& what, double max) const {
-    const double value = Real(node, what, -max, max);
-    if (!(value > 0.0)) Fail(node, what + " must be > 0, not " + Quoted(node.scalar));
-    return value;
+    std::string error;
+    const std::optional<double> value = ParseReal(Literal(node, what), -max, max, error);
+    if (value && !(*value > 0.0)) Fail(node, what + " must be > 0, not " + Quoted(node.scalar));
+    if (!value) {
+      char most[32];
+      std::snprintf(most, sizeof most, "%g", max);
+      Fail(node,
+           what + " must be a number > 0 and at most " + most + ", not " + Quoted(node.scalar));
+    }
+    return *value;
+  }
+  // A slip probability: in [0, 1) (a slip of 1 would never move).
+  double Slip(const YamlNode& node, const std::string& what) const {
+    std::string error;
+    const std::optional<double> value = ParseReal(Literal(node, what), 0.0, 1.0, error);
+    if (!value || *value >= 1.0) {
+      Fail(node, what + " must be a probability below 1, in [0, 1), not " + Quoted(node.scalar));
+    }
+    return *value;
   }
   // A node that must be there: `key` of mapping `map`.
   const YamlNode& Required(const YamlNode& map, const char* key, const std::string& what) const {
@@ -521,8 +537,7 @@ class Parser : public YamlReader {
       Fail(*a.FindKey("calibrate"), "abstraction: give slip or calibrate, not both");
     }
     if (auto* v = a.Find("slip")) {
-      out.slip = Probability(*v, "abstraction.slip");
-      if (out.slip >= 1.0) Fail(*v, "abstraction.slip must be below 1");
+      out.slip = Slip(*v, "abstraction.slip");
     }
     if (auto* c = a.Find("calibrate")) out.calibrate = ParseCalibration(*c);
   }
@@ -651,8 +666,9 @@ class Parser : public YamlReader {
     for (size_t t = 0; t < terrain.size(); ++t) {
       if (Contains(terrain[t].shape, robot.start) ||
           BoundaryDistance(terrain[t].shape, robot.start) < robot.radius) {
-        Fail(start, what + " starts on terrain[" + std::to_string(t) + "] (a " +
-                        std::string(SettingNameOf(kTerrainKindNames, terrain[t].kind)) +
+        const bool water = terrain[t].kind == TerrainKind::kWater;
+        Fail(start, what + " starts on terrain[" + std::to_string(t) + "] (" +
+                        (water ? "water" : "a mountain") +
                         "); its disc must start clear of mountains and water");
       }
     }

@@ -236,7 +236,7 @@ TEST(WorldFileContinuous, StartInsideTerrain) {
       "  - {name: a, start: [1.1, 2.5], goal: {box: {min: [3, 2], max: [4, 3]}}}";
   EXPECT_EQ(ErrorOf(WithLine(6, at_shore)),
             At(6, at_shore, "[",
-               "robots[0] starts on terrain[1] (a water); its disc must start clear of "
+               "robots[0] starts on terrain[1] (water); its disc must start clear of "
                "mountains and water"));
   const std::string outside =
       "  - {name: a, start: [0.1, 0.5], goal: {box: {min: [3, 2], max: [4, 3]}}}";
@@ -336,6 +336,15 @@ TEST(WorldFileContinuous, NaNAndInfinity) {
         ErrorOf(WithLine(6, line)),
         At(6, line, bad,
            "robots[0].start x must be a number between -100000 and 100000, not `" + bad + "`"))
+        << bad;
+    // A value that must be positive says so, not a symmetric range.
+    const std::string speed =
+        "  - {name: a, start: [0.5, 0.5], goal: {box: {min: [3, 2], max: "
+        "[4, 3]}}, max_speed: " +
+        bad + "}";
+    EXPECT_EQ(ErrorOf(WithLine(6, speed)),
+              At(6, speed, bad,
+                 "robots[0].max_speed must be a number > 0 and at most 1000, not `" + bad + "`"))
         << bad;
   }
 }

@@ -89,8 +89,12 @@ TEST(WorldFileErrors, IntegersAtTheLimitsAndExactFormsAreRead) {
 }
 
 TEST(WorldFileErrors, RealsOutOfRangeNanAndInfinity) {
-  EXPECT_EQ(ErrorOf(World("  slip: .nan\n")), "4: grid.slip must be a probability in [0, 1]");
-  EXPECT_EQ(ErrorOf(World("  slip: 1\n")), "4: grid.slip must be below 1");
+  EXPECT_EQ(ErrorOf(World("  slip: .nan\n")),
+            "4: grid.slip must be a probability below 1, in [0, 1), not `.nan`");
+  EXPECT_EQ(ErrorOf(World("  slip: 1\n")),
+            "4: grid.slip must be a probability below 1, in [0, 1), not `1`");
+  EXPECT_EQ(ErrorOf(World("  slip: 1.5\n")),
+            "4: grid.slip must be a probability below 1, in [0, 1), not `1.5`");
   EXPECT_EQ(ErrorOf(World("evaluation:\n  q: [0.5, .inf]\n")),
             "5: evaluation.q entry must be a probability in [0, 1]");
   EXPECT_EQ(ErrorOf(World("evaluation:\n  loss_probability: -0.1\n")),

@@ -60,7 +60,7 @@ TEST(WorldSpec, MissingGoal) {
 TEST(WorldSpec, BadProbability) {
   std::string text = kGood;
   text.replace(text.find("slip: 0.05"), 10, "slip: 1.5");
-  EXPECT_EQ(ErrorOf(text), ":7: grid.slip must be a probability in [0, 1]");
+  EXPECT_EQ(ErrorOf(text), ":7: grid.slip must be a probability below 1, in [0, 1), not `1.5`");
   std::string q = kGood;
   q += "evaluation:\n  q: [0.0, 0.5, 2]\n";
   EXPECT_EQ(ErrorOf(q), ":9: evaluation.q entry must be a probability in [0, 1]");
