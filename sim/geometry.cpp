@@ -85,7 +85,18 @@ std::optional<std::string> ValidatePolygon(const Polygon& polygon) {
   // Zero area relative to the polygon's extent (all vertices nearly collinear).
   double extent = 0.0;
   for (const Vec2& p : v) extent = std::max(extent, Distance(p, v[0]));
-  if (std::abs(SignedArea(polygon)) <= 1e-12 * extent * extent) return "zero area";
+  if (std::abs(SignedArea(polygon)) <= 1e-12 * extent * extent) {
+    // A symmetric bow-tie has zero area too, but its vertices are not on one
+    // line: what is wrong with it is that its edges cross.
+    bool collinear = true;
+    for (const Vec2& p : v) {
+      collinear = collinear && std::abs(Cross(v[1] - v[0], p - v[0])) <= 1e-12 * extent * extent;
+    }
+    if (!collinear) {
+      if (auto crossing = FindSelfIntersection(v)) return crossing;
+    }
+    return "zero area";
+  }
   return FindSelfIntersection(v);
 }
 

@@ -117,6 +117,9 @@ TEST(ValidatePolygon, NamesWhatIsWrong) {
             std::string::npos);
   EXPECT_NE(reason({{{0, 0}, {1, INFINITY}, {0, 1}}}).find("non-finite"), std::string::npos);
   EXPECT_NE(reason({{{0, 0}, {1, 1}, {2, 2}}}).find("zero area"), std::string::npos);
+  // A symmetric bow-tie: zero signed area, but what is wrong is the crossing.
+  EXPECT_NE(reason({{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}).find("self-intersecting"), std::string::npos)
+      << reason({{{0, 0}, {2, 2}, {2, 0}, {0, 2}}});
   EXPECT_NE(reason({{{0, 0}, {1, 0}, {1, 1}, {1, 0}}}).find("vertices 1 and 3 coincide"),
             std::string::npos);
   // Bow tie: edges 1-2 and 3-0 cross.
