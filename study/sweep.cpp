@@ -42,13 +42,14 @@ struct PlannedJob {
   int rank = -1;
 };
 
-// A file a job names that is missing, as an error of the sweep file.
-void RequireFile(const SweepSpec& sweep, const SweepJob& job, const std::filesystem::path& path,
+// A file a job names that is missing, as an error of the sweep file at
+// `line`:`column`.
+void RequireFile(const SweepSpec& sweep, int line, int column, const std::filesystem::path& path,
                  const std::string& what) {
   std::error_code error;
   if (std::filesystem::is_regular_file(path, error)) return;
   throw WorldError(
-      sweep.source, job.line, job.column,
+      sweep.source, line, column,
       what + " " + path.string() +
           (std::filesystem::exists(path, error) ? " is not a file" : " does not exist"));
 }
@@ -59,20 +60,23 @@ std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
   for (const SweepJob& job : sweep.jobs) {
     auto it = worlds.find(job.world);
     if (it == worlds.end()) {
-      RequireFile(sweep, job, job.world, "the world file");
+      RequireFile(sweep, job.line, job.column, job.world, "the world file");
       it = worlds.emplace(job.world, LoadWorld(job.world)).first;
       // What every job of the world would find first (a goal it cannot
       // reach, a game too large): before any job runs.
       CheckGridWorld(it->second);
     }
     if (job.policy != "baseline" && job.policy != "min_dependency") {
-      RequireFile(sweep, job, job.policy,
+      const bool placed = job.policy_line > 0;  // where the policy is named
+      RequireFile(sweep, placed ? job.policy_line : job.line,
+                  placed ? job.policy_column : job.column, job.policy,
                   "policy is baseline, min_dependency or a policy CSV, but the file");
     }
     WorldSpec world = it->second;
     ApplyJob(job, world);
     const std::string key = JobKey(job, sweep.outputs);
-    planned.push_back({job, key, JobId(job, key), EstimatedSeconds(job, world, sweep.outputs), {}, {}, 0.0, -1});
+    planned.push_back(
+        {job, key, JobId(job, key), EstimatedSeconds(job, world, sweep.outputs), {}, {}, 0.0, -1});
   }
   return planned;
 }

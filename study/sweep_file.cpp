@@ -95,6 +95,8 @@ class SweepParser : public YamlReader {
       const bool named = policy == "baseline" || policy == "min_dependency";
       job.policy = named ? policy : Resolve(policy, node, what).string();
       job.policy_text = named ? policy : std::filesystem::path(policy).lexically_normal().string();
+      job.policy_line = node.line;
+      job.policy_column = node.column;
     } else if (key == "correlation_weight") {
       job.correlation_weight = Weight(node, what);
     } else if (key == "comm") {

@@ -42,6 +42,7 @@ struct SweepJob {
   // sweep file: keys and the table do not depend on the working directory.
   std::string world_text;
   std::string policy_text;
+  int policy_line = 0, policy_column = 0;    // where the policy is named; 0: the job's place
   std::optional<double> correlation_weight;  // beta (min_dependency only; unset for the others)
   std::string comm;                          // a --comm text (api/hush.h); empty: the world's
   std::optional<BelievedEndSetting> believed_end;

@@ -251,9 +251,14 @@ TEST_F(SweepCommand, MissingFilesAreErrorsOfTheSweepFile) {
   dir_.Write("missing.yaml", "episodes: 20\njobs:\n  - {world: world.yaml, policy: basline}\n");
   Result r = Sweep(dir_, "missing.yaml --out a");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("missing.yaml:3:5: policy is baseline, min_dependency or a policy CSV"),
+  // Where the policy is named, in an explicit job and in a vary list.
+  EXPECT_NE(r.out.find("missing.yaml:3:33: policy is baseline, min_dependency or a policy CSV"),
             std::string::npos)
       << r.out;
+  dir_.Write("varied.yaml", "worlds: [world.yaml]\nvary:\n  policy: [baseline, gone.csv]\n");
+  r = Sweep(dir_, "varied.yaml --out a --dry-run");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("varied.yaml:3:22: policy is baseline"), std::string::npos) << r.out;
   dir_.Write("nowhere.yaml", "worlds:\n  - world.yaml\n  - elsewhere.yaml\n");
   r = Sweep(dir_, "nowhere.yaml --out a --dry-run");
   EXPECT_EQ(r.code, 2);
