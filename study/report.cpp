@@ -252,7 +252,6 @@ Json AbstractionJson(const GridAbstraction& problem) {
           {"local_transitions", LocalTransitionsJson(problem)}};
 }
 
-std::string VersionText() { return std::string("hush ") + HUSH_VERSION + " (" + HUSH_COMMIT + ")"; }
 
 Json EstimateJson(const SuccessEstimate& e) {
   return Json{{"rate", e.rate},

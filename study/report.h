@@ -15,6 +15,7 @@
 #include "planning/evaluation.h"
 #include "planning/synthesis.h"
 #include "sim/world_file.h"
+#include "study/version.h"
 
 namespace hush {
 
@@ -39,10 +40,6 @@ Json ReportJson(const SynthesisReport& report);
 
 // timings.json: total seconds, per start, per CCP iteration.
 Json TimingsJson(const SynthesisReport& report, double total_seconds);
-
-// The version of hush and the source commit it was built from, as every
-// report.json and `hush --version` give it: "hush 0.1.0 (commit 1a2b3c4d5e6f)".
-std::string VersionText();
 
 // The JSON of one Monte Carlo estimate (also used by other commands' reports).
 Json EstimateJson(const SuccessEstimate& estimate);

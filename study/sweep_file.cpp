@@ -9,7 +9,7 @@
 #include "api/hush.h"
 #include "sim/limits.h"
 #include "sim/yaml_document.h"
-#include "study/report.h"
+#include "study/version.h"
 
 namespace hush {
 namespace {

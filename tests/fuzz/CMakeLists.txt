@@ -7,8 +7,10 @@ target_link_options(world_file_fuzz PRIVATE -fsanitize=fuzzer)
 
 # Sweep files: cp sweeps/*.yaml CORPUS/ && sweep_file_fuzz -dict=tests/fuzz/sweep_file.dict CORPUS
 # The parser's source alone, not all of hush_study (render, ...).
-add_executable(sweep_file_fuzz sweep_file_fuzz.cpp ${PROJECT_SOURCE_DIR}/study/sweep_file.cpp)
+add_executable(sweep_file_fuzz sweep_file_fuzz.cpp ${PROJECT_SOURCE_DIR}/study/sweep_file.cpp
+  ${PROJECT_SOURCE_DIR}/study/version.cpp)
 target_include_directories(sweep_file_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(sweep_file_fuzz PRIVATE HUSH_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(sweep_file_fuzz PRIVATE HUSH_VERSION="${PROJECT_VERSION}"
+  HUSH_COMMIT="commit ${HUSH_COMMIT}")
 target_link_libraries(sweep_file_fuzz PRIVATE hush_api)
 target_link_options(sweep_file_fuzz PRIVATE -fsanitize=fuzzer)
