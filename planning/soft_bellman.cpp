@@ -93,6 +93,25 @@ void SoftBackup(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   });
 }
 
+// BiCGSTAB iterations a Newton evaluation of a large chain may take. The
+// evaluations of the shipped worlds take at most 200; a policy that (nearly)
+// never ends makes I - P (nearly) singular and BiCGSTAB stall: on the
+// four-robot crossing of 17 cells a trial of the initial guess's multiplier
+// search ran its 100,000 iterations and then an LU of 4 GB.
+constexpr int kNewtonIterations = 500;
+
+// Solves the Newton evaluation (I - P) V = gain from the warm start `value`:
+// a small chain as Solve does (an LU when BiCGSTAB stalls), a large one
+// (above kDirectSolveLimit) by at most kNewtonIterations of BiCGSTAB. False:
+// no solution (the policy nearly never ends).
+bool Evaluate(internal::TransientChainSolver& chain, const Eigen::VectorXd& gain,
+              Eigen::VectorXd& value, double tolerance) {
+  if (chain.size() <= internal::kDirectSolveLimit) {
+    return chain.Solve(/*transpose=*/false, gain, value, tolerance);
+  }
+  return chain.TrySolve(/*transpose=*/false, gain, value, tolerance, kNewtonIterations);
+}
+
 // How a Newton step's policy evaluation came out.
 enum class Evaluation {
   kBounded,    // finite values within the divergence bound
@@ -203,7 +222,7 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
     for (long long j = 0; j < n; ++j) evaluated[j] = value[j];
     // Inexact Newton: the evaluation only needs to be well below the current
     // Bellman residual; the stopping rule above is on the residual itself.
-    const bool solved = chain_->Solve(/*transpose=*/false, gain, evaluated, 1e-7 * residual);
+    const bool solved = Evaluate(*chain_, gain, evaluated, 1e-7 * residual);
     const Evaluation outcome = Classify(solved, evaluated, options.divergence_value);
     if (outcome != Evaluation::kBounded && !restarted) {
       // The softmax of values far above the optimum can (nearly) never end
@@ -234,12 +253,21 @@ ProgramSolution SoftBellmanSolver::Solve(std::span<const double> reward, double 
 
   solution.policy = std::move(policy);
   solution.value = value;
+  const bool large = chain_->size() > internal::kDirectSolveLimit;
   if (solution.status == SolveStatus::kConverged ||
-      solution.status == SolveStatus::kIterationLimit) {
-    solution.visits = chain_->Visits();  // the chain holds the returned policy
+      (solution.status == SolveStatus::kIterationLimit && !large)) {
+    // The chain holds the returned policy. On a large chain an iteration
+    // limit's visits are not computed (no caller uses them: they cost an
+    // evaluation of a policy that may nearly never end), and a converged
+    // policy whose visits BiCGSTAB cannot find nearly never ends.
+    solution.visits = large ? chain_->TryVisits(kNewtonIterations) : chain_->Visits();
+    if (solution.visits.empty()) {
+      solution.status = SolveStatus::kDiverged;
+      solution.message = "the softmax policy nearly never ends";
+    }
     // Primal objective of the returned policy: sum_j y_j sum_a pi (c - w log pi).
     double objective = 0.0;
-    for (long long j = 0; j < n; ++j) objective += solution.visits[j] * gain[j];
+    for (size_t j = 0; j < solution.visits.size(); ++j) objective += solution.visits[j] * gain[j];
     solution.objective = objective;
   }
   solution.seconds =

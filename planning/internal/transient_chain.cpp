@@ -360,4 +360,16 @@ std::vector<double> TransientChainSolver::Visits() {
   return visits;
 }
 
+std::vector<double> TransientChainSolver::TryVisits(int max_iterations) {
+  if (n_ == 0 || !analysis_.IsTransient(game_.initial_state())) return std::vector<double>(n_, 0.0);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_);
+  rhs[analysis_.transient_slot[game_.initial_state()]] = 1.0;
+  if (last_visits_.size() != n_) last_visits_ = rhs;
+  if (!TrySolve(/*transpose=*/true, rhs, last_visits_, 1e-12, max_iterations)) {
+    last_visits_ = rhs;  // unusable as the next warm start
+    return {};
+  }
+  return std::vector<double>(last_visits_.data(), last_visits_.data() + n_);
+}
+
 }  // namespace hush::internal

@@ -17,10 +17,18 @@
 
 namespace hush::internal {
 
+// The most transient slots whose system Solve factors directly (sparse LU)
+// when BiCGSTAB stalls. Above it the LU's fill-in costs gigabytes (four agents),
+// so callers that can do without a solution give up instead (TrySolve).
+inline constexpr long long kDirectSolveLimit = 20000;
+
 class TransientChainSolver {
  public:
   TransientChainSolver(const MarkovGame& game, const ReachAvoidAnalysis& analysis);
   ~TransientChainSolver();
+
+  // The number of transient slots (the order of I - P).
+  long long size() const { return n_; }
 
   // Fills P_pi for `policy` (called from `threads` threads).
   void SetPolicy(const PolicyRowFn& policy, int threads);
@@ -55,6 +63,10 @@ class TransientChainSolver {
   // Expected visits of the transient slots: (I - P)^T y = e_{s0}. Throws
   // ImproperPolicyError when P never ends from a slot it reaches.
   std::vector<double> Visits();
+  // Visits() for a chain whose policy may not be worth evaluating: at most
+  // `max_iterations` of BiCGSTAB, no direct solve; empty when they do not
+  // converge (the policy nearly never ends).
+  std::vector<double> TryVisits(int max_iterations);
 
  private:
   // Per slot: 1 for the slots P reaches from the initial state, else 0.
