@@ -8,6 +8,7 @@ add_library(hush_planning
   game_fingerprint.cpp
   occupancy.cpp
   transient_program.cpp
+  action_classes.cpp
   soft_bellman.cpp
   ipopt_program.cpp
   baseline.cpp

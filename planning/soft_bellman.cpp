@@ -155,7 +155,9 @@ SoftBellmanSolver::SoftBellmanSolver(const MarkovGame& game, const ReachAvoidAna
     : game_(game),
       analysis_(analysis),
       options_(options),
-      chain_(std::make_unique<internal::TransientChainSolver>(game, analysis)) {}
+      chain_(std::make_unique<internal::TransientChainSolver>(game, analysis)) {
+  chain_->set_threads(options.threads);
+}
 
 SoftBellmanSolver::~SoftBellmanSolver() = default;
 

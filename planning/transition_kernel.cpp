@@ -1,14 +1,118 @@
 #include "planning/transition_kernel.h"
 
 #include <algorithm>
+#include <cstring>
+
+#include "planning/action_classes.h"
+#include "planning/internal/fast_math.h"
 
 namespace hush {
 namespace {
 
-// The general axis of ContractAxis (inner > 1); kInner > 0 fixes its length.
+// One axis of a contraction: out[o][j][i] = sum_l w(j, l) * in[o][l][i] for
+// o < outer, j < to, i < inner, l < from, where w(j, l) is m[j * cols + l] or,
+// transposed, m[l * cols + j]. Every output is summed from 0.0 over l in
+// ascending order, whatever the blocking below, so the values do not depend
+// on how the loops are vectorized. The sizes are small (a grid agent has 5
+// actions and at most 5 neighbours, kMaxBlock here): the weights of an output
+// row are loaded once, the row is accumulated four lanes at a time in
+// registers, and the short lengths are compile-time constants (kFrom, kTo > 0)
+// where they are common.
+constexpr int kMaxBlock = 8;
+using internal::Double4;
+
+template <bool kTransposed, int kFrom>
+[[gnu::always_inline]] inline void ContractRows(const double* __restrict__ in,
+                                                double* __restrict__ out, int outer,
+                                                int from_length, int inner, int to,
+                                                const double* __restrict__ m, int cols) {
+  const int from = kFrom > 0 ? kFrom : from_length;
+  double w[kMaxBlock];
+  for (int o = 0; o < outer; ++o) {
+    const double* src = in + static_cast<size_t>(o) * from * inner;
+    double* dst = out + static_cast<size_t>(o) * to * inner;
+    for (int j = 0; j < to; ++j) {
+      for (int l = 0; l < from; ++l) w[l] = kTransposed ? m[l * cols + j] : m[j * cols + l];
+      double* row = dst + static_cast<size_t>(j) * inner;
+      int i = 0;
+      for (; i + 8 <= inner; i += 8) {
+        Double4 low{}, high{};
+        for (int l = 0; l < from; ++l) {
+          const double* x = src + static_cast<size_t>(l) * inner + i;
+          Double4 a, b;
+          std::memcpy(&a, x, sizeof a);
+          std::memcpy(&b, x + 4, sizeof b);
+          low += w[l] * a;
+          high += w[l] * b;
+        }
+        std::memcpy(row + i, &low, sizeof low);
+        std::memcpy(row + i + 4, &high, sizeof high);
+      }
+      for (; i + 4 <= inner; i += 4) {
+        Double4 sum{};
+        for (int l = 0; l < from; ++l) {
+          Double4 a;
+          std::memcpy(&a, src + static_cast<size_t>(l) * inner + i, sizeof a);
+          sum += w[l] * a;
+        }
+        std::memcpy(row + i, &sum, sizeof sum);
+      }
+      for (; i < inner; ++i) {
+        double sum = 0.0;
+        for (int l = 0; l < from; ++l) sum += w[l] * src[static_cast<size_t>(l) * inner + i];
+        row[i] = sum;
+      }
+    }
+  }
+}
+
+// The last axis (inner = 1): out[o][j] = sum_l w(j, l) * in[o][l], as an
+// update of the whole output row per input, four outputs a lane (the weights
+// transposed once, the lanes past `to` zero and not stored).
+template <bool kTransposed, int kTo>
+[[gnu::always_inline]] inline void ContractLast(const double* __restrict__ in,
+                                                double* __restrict__ out, int outer, int from,
+                                                int to_length, const double* __restrict__ m,
+                                                int cols) {
+  const int to = kTo > 0 ? kTo : to_length;
+  Double4 low[kMaxBlock], high[kMaxBlock];
+  for (int l = 0; l < from; ++l) {
+    low[l] = Double4{};
+    high[l] = Double4{};
+    for (int j = 0; j < to; ++j) {
+      const double w = kTransposed ? m[l * cols + j] : m[j * cols + l];
+      if (j < 4) {
+        low[l][j] = w;
+      } else {
+        high[l][j - 4] = w;
+      }
+    }
+  }
+  for (int o = 0; o < outer; ++o) {
+    const double* src = in + static_cast<size_t>(o) * from;
+    double* dst = out + static_cast<size_t>(o) * to;
+    Double4 sum_low{}, sum_high{};
+    for (int l = 0; l < from; ++l) {
+      sum_low += low[l] * src[l];
+      if (to > 4) sum_high += high[l] * src[l];
+    }
+    if (to == 4) {
+      std::memcpy(dst, &sum_low, sizeof sum_low);
+      continue;
+    }
+    for (int j = 0; j < std::min(to, 4); ++j) dst[j] = sum_low[j];
+    for (int j = 4; j < to; ++j) dst[j] = sum_high[j - 4];
+  }
+}
+
+// The general loops of an axis, for blocks larger than kMaxBlock (a
+// calibrated local MDP may have more neighbours than a grid's 5).
+// The general axis of ForwardAxis (inner > 1); kInner > 0 fixes its length.
 template <bool kTransposed, int kInner>
-void ContractInner(const double* __restrict__ in, double* __restrict__ out, int outer, int from,
-                   int inner_length, int to, const double* __restrict__ m, int cols) {
+[[gnu::always_inline]] inline void ForwardInner(const double* __restrict__ in,
+                                                double* __restrict__ out, int outer, int from,
+                                                int inner_length, int to,
+                                                const double* __restrict__ m, int cols) {
   const int inner = kInner > 0 ? kInner : inner_length;
   for (int o = 0; o < outer; ++o) {
     const double* src = in + static_cast<size_t>(o) * from * inner;
@@ -28,8 +132,10 @@ void ContractInner(const double* __restrict__ in, double* __restrict__ out, int 
 // dot product of length `from` per output. Transposed, matrix columns are:
 // an axpy of length `to` per input. kLength > 0 fixes that length.
 template <bool kTransposed, int kLength>
-void ContractLast(const double* __restrict__ in, double* __restrict__ out, int outer,
-                  int from_length, int to_length, const double* __restrict__ m, int cols) {
+[[gnu::always_inline]] inline void ForwardLast(const double* __restrict__ in,
+                                               double* __restrict__ out, int outer, int from_length,
+                                               int to_length, const double* __restrict__ m,
+                                               int cols) {
   const int from = !kTransposed && kLength > 0 ? kLength : from_length;
   const int to = kTransposed && kLength > 0 ? kLength : to_length;
   for (int o = 0; o < outer; ++o) {
@@ -59,14 +165,45 @@ void ContractLast(const double* __restrict__ in, double* __restrict__ out, int o
 // ordered for contiguous access, carry no zero tests, and short lengths are
 // compile-time constants.
 template <bool kTransposed>
-void ContractAxis(const double* __restrict__ in, double* __restrict__ out, int outer, int from,
-                  int inner, int to, const double* __restrict__ m, int cols) {
+[[gnu::always_inline]] inline void ForwardAxis(const double* __restrict__ in,
+                                               double* __restrict__ out, int outer, int from,
+                                               int inner, int to, const double* __restrict__ m,
+                                               int cols) {
   if (inner == 1) {
     switch (kTransposed ? to : from) {
       case 2:
-        return ContractLast<kTransposed, 2>(in, out, outer, from, to, m, cols);
+        return ForwardLast<kTransposed, 2>(in, out, outer, from, to, m, cols);
       case 3:
-        return ContractLast<kTransposed, 3>(in, out, outer, from, to, m, cols);
+        return ForwardLast<kTransposed, 3>(in, out, outer, from, to, m, cols);
+      case 4:
+        return ForwardLast<kTransposed, 4>(in, out, outer, from, to, m, cols);
+      case 5:
+        return ForwardLast<kTransposed, 5>(in, out, outer, from, to, m, cols);
+      default:
+        return ForwardLast<kTransposed, 0>(in, out, outer, from, to, m, cols);
+    }
+  }
+  std::fill(out, out + static_cast<size_t>(outer) * to * inner, 0.0);
+  // Short inner axes get a compile-time length, so the innermost loop unrolls.
+  switch (inner) {
+    case 2:
+      return ForwardInner<kTransposed, 2>(in, out, outer, from, inner, to, m, cols);
+    case 3:
+      return ForwardInner<kTransposed, 3>(in, out, outer, from, inner, to, m, cols);
+    case 4:
+      return ForwardInner<kTransposed, 4>(in, out, outer, from, inner, to, m, cols);
+    case 5:
+      return ForwardInner<kTransposed, 5>(in, out, outer, from, inner, to, m, cols);
+    default:
+      return ForwardInner<kTransposed, 0>(in, out, outer, from, inner, to, m, cols);
+  }
+}
+
+template <bool kTransposed>
+[[gnu::always_inline]] inline void ContractAxis(const double* in, double* out, int outer, int from,
+                                                int inner, int to, const double* m, int cols) {
+  if (inner == 1) {
+    switch (to) {
       case 4:
         return ContractLast<kTransposed, 4>(in, out, outer, from, to, m, cols);
       case 5:
@@ -75,27 +212,65 @@ void ContractAxis(const double* __restrict__ in, double* __restrict__ out, int o
         return ContractLast<kTransposed, 0>(in, out, outer, from, to, m, cols);
     }
   }
-  std::fill(out, out + static_cast<size_t>(outer) * to * inner, 0.0);
-  // Short inner axes get a compile-time length, so the innermost loop unrolls.
-  switch (inner) {
-    case 2:
-      return ContractInner<kTransposed, 2>(in, out, outer, from, inner, to, m, cols);
+  switch (from) {
     case 3:
-      return ContractInner<kTransposed, 3>(in, out, outer, from, inner, to, m, cols);
+      return ContractRows<kTransposed, 3>(in, out, outer, from, inner, to, m, cols);
     case 4:
-      return ContractInner<kTransposed, 4>(in, out, outer, from, inner, to, m, cols);
+      return ContractRows<kTransposed, 4>(in, out, outer, from, inner, to, m, cols);
     case 5:
-      return ContractInner<kTransposed, 5>(in, out, outer, from, inner, to, m, cols);
+      return ContractRows<kTransposed, 5>(in, out, outer, from, inner, to, m, cols);
     default:
-      return ContractInner<kTransposed, 0>(in, out, outer, from, inner, to, m, cols);
+      return ContractRows<kTransposed, 0>(in, out, outer, from, inner, to, m, cols);
   }
+}
+
+// Every axis of one contraction, agent 0 first: dims[i] is axis i's length
+// on entry (|A_i| forward, |L_i| back) and `to[i]` its length after; the
+// axes alternate between two buffers and the last writes `output`. Cloned
+// for AVX2 (chosen at load time): the contractions are half of a soft backup.
+template <bool kForward>
+[[gnu::always_inline]] inline void ContractAxes(int agents, const int* to,
+                                                const double* const* blocks, int* dims,
+                                                const double* input, double* output,
+                                                std::vector<double>& buffer_a,
+                                                std::vector<double>& buffer_b) {
+  const double* src = input;
+  for (int k = 0; k < agents; ++k) {
+    int outer = 1, inner = 1;
+    for (int i = 0; i < k; ++i) outer *= dims[i];
+    for (int i = k + 1; i < agents; ++i) inner *= dims[i];
+    const int from = dims[k];
+    std::vector<double>& buffer = (k % 2 == 0) ? buffer_a : buffer_b;
+    double* dst = output;
+    if (k + 1 < agents) {
+      buffer.resize(static_cast<size_t>(outer) * to[k] * inner);
+      dst = buffer.data();
+    }
+    ContractAxis<kForward>(src, dst, outer, from, inner, to[k], blocks[k], kForward ? to[k] : from);
+    dims[k] = to[k];
+    src = dst;
+  }
+}
+
+__attribute__((target_clones("avx2", "default"))) void PushForwardAxes(
+    int agents, const int* to, const double* const* blocks, int* dims, const double* input,
+    double* output, std::vector<double>& buffer_a, std::vector<double>& buffer_b) {
+  ContractAxes<true>(agents, to, blocks, dims, input, output, buffer_a, buffer_b);
+}
+
+__attribute__((target_clones("avx2", "default"))) void PullBackAxes(
+    int agents, const int* to, const double* const* blocks, int* dims, const double* input,
+    double* output, std::vector<double>& buffer_a, std::vector<double>& buffer_b) {
+  ContractAxes<false>(agents, to, blocks, dims, input, output, buffer_a, buffer_b);
 }
 
 }  // namespace
 
-TransitionKernel::TransitionKernel(const MarkovGame& game)
+TransitionKernel::TransitionKernel(const MarkovGame& game, const ActionClasses* classes)
     : game_(game),
+      classes_(classes),
       locals_(game.num_agents()),
+      action_count_(game.num_agents()),
       neighbour_count_(game.num_agents()),
       blocks_(game.num_agents()),
       dims_(game.num_agents()),
@@ -114,12 +289,21 @@ void TransitionKernel::BindLocal(std::span<const int> locals) {
 void TransitionKernel::BindDecoded(bool with_successors) {
   const int n = game_.num_agents();
   int total = 1;
+  int actions = 1;
   for (int i = 0; i < n; ++i) {
     neighbour_count_[i] = static_cast<int>(game_.agent(i).Neighbours(locals_[i]).size());
-    blocks_[i] = game_.agent(i).NeighbourBlock(locals_[i]);
+    if (classes_ != nullptr) {
+      blocks_[i] = classes_->Block(i, locals_[i]);
+      action_count_[i] = classes_->Count(i, locals_[i]);
+    } else {
+      blocks_[i] = game_.agent(i).NeighbourBlock(locals_[i]);
+      action_count_[i] = game_.agent(i).num_actions();
+    }
     total *= neighbour_count_[i];
+    actions *= action_count_[i];
   }
   total_ = total;
+  num_actions_ = actions;
   FindSwapSlots();
   if (!with_successors) return;
   // Successor joint indices in odometer order, agent 0 most significant.
@@ -188,29 +372,18 @@ void TransitionKernel::AddPairSwapSlots(int i, int digit_i, int j, int digit_j) 
 template <bool kForward>
 void TransitionKernel::Contract(const double* input, double* output) {
   const int n = game_.num_agents();
-  // Axis k moves from actions A_k to neighbour slots L_k (forward) or back,
-  // one agent at a time; the buffers alternate and the last axis writes out.
-  std::vector<int>& dims = dims_;
+  // Axis k moves from actions A_k to neighbour slots L_k (forward) or back.
+  int to[16];
+  const double* blocks[16];
   for (int i = 0; i < n; ++i) {
-    dims[i] = kForward ? game_.agent(i).num_actions() : neighbour_count_[i];
+    dims_[i] = kForward ? action_count_[i] : neighbour_count_[i];
+    to[i] = kForward ? neighbour_count_[i] : action_count_[i];
+    blocks[i] = blocks_[i].data();
   }
-  const double* src = input;
-  for (int k = 0; k < n; ++k) {
-    int outer = 1, inner = 1;
-    for (int i = 0; i < k; ++i) outer *= dims[i];
-    for (int i = k + 1; i < n; ++i) inner *= dims[i];
-    const int from = dims[k];
-    const int to = kForward ? neighbour_count_[k] : game_.agent(k).num_actions();
-    std::vector<double>& buffer = (k % 2 == 0) ? buffer_a_ : buffer_b_;
-    double* dst = output;
-    if (k + 1 < n) {
-      buffer.resize(static_cast<size_t>(outer) * to * inner);
-      dst = buffer.data();
-    }
-    ContractAxis<kForward>(src, dst, outer, from, inner, to, blocks_[k].data(),
-                           kForward ? to : from);
-    dims[k] = to;
-    src = dst;
+  if constexpr (kForward) {
+    PushForwardAxes(n, to, blocks, dims_.data(), input, output, buffer_a_, buffer_b_);
+  } else {
+    PullBackAxes(n, to, blocks, dims_.data(), input, output, buffer_a_, buffer_b_);
   }
 }
 

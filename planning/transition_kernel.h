@@ -1,6 +1,8 @@
 // TransitionKernel: the joint transition T(s, a, .) of one joint state, applied
 // agent by agent (contracting one local transition at a time) so that nothing
-// of size |A| x |S'| is ever formed. One instance per thread.
+// of size |A| x |S'| is ever formed. One instance per thread. Over action
+// classes (ActionClasses) it applies T(s, c, .) of the joint classes instead
+// of the joint actions: the same values for every member of a class.
 #pragma once
 
 #include <span>
@@ -10,9 +12,13 @@
 
 namespace hush {
 
+class ActionClasses;
+
 class TransitionKernel {
  public:
-  explicit TransitionKernel(const MarkovGame& game);
+  // Over joint actions, or over the joint classes of `classes` (which must
+  // outlive the kernel).
+  explicit TransitionKernel(const MarkovGame& game, const ActionClasses* classes = nullptr);
 
   // Prepares the kernel for `joint_state`; successors are the product of the
   // agents' neighbour sets, in mixed-radix order of the neighbour slots.
@@ -22,6 +28,10 @@ class TransitionKernel {
   // Bind(joint_state, false) from the already decoded local states.
   void BindLocal(std::span<const int> locals);
   int num_successors() const { return total_; }
+  // Joint actions (joint classes over ActionClasses) of the bound state, and
+  // agent i's local count: the action axes of PushForward and PullBack.
+  int num_actions() const { return num_actions_; }
+  int local_actions(int agent) const { return action_count_[agent]; }
   std::span<const int> successors() const { return successors_; }
   // The successor slots k (ascending) whose step from the bound state is a
   // collision by a swap (MarkovGame::swaps_collide; empty otherwise): their
@@ -35,9 +45,9 @@ class TransitionKernel {
     for (int k : swap_slots_) values[k] = value;
   }
 
-  // out[k] = sum_a weights[a] * T(s, a, successor k)   (weights has |A| entries)
+  // out[k] = sum_a weights[a] * T(s, a, successor k)   (weights has num_actions() entries)
   void PushForward(std::span<const double> action_weights, std::span<double> out);
-  // out[a] = sum_k T(s, a, successor k) * values[k]    (out has |A| entries)
+  // out[a] = sum_k T(s, a, successor k) * values[k]    (out has num_actions() entries)
   void PullBack(std::span<const double> successor_values, std::span<double> out);
 
  private:
@@ -50,7 +60,10 @@ class TransitionKernel {
   void Contract(const double* input, double* output);
 
   const MarkovGame& game_;
+  const ActionClasses* classes_;
   std::vector<int> locals_;
+  std::vector<int> action_count_;  // per agent: local actions (classes) of the bound state
+  int num_actions_ = 0;
   std::vector<int> neighbour_count_;
   std::vector<std::span<const double>> blocks_;  // per agent, A_i x L_i row major
   std::vector<int> successors_;

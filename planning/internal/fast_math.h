@@ -51,6 +51,44 @@ inline double ExpNonPositive(double x) {
   return p * scale;
 }
 
+// Four doubles, as GCC's vector extension (AVX2 in a target_clones("avx2")
+// function, two SSE2 halves otherwise).
+typedef double Double4 __attribute__((vector_size(32)));
+typedef std::uint64_t Bits4 __attribute__((vector_size(32)));
+
+// ExpNonPositive of four values at once: the same operations lane by lane,
+// so each lane equals ExpNonPositive of its value. (By reference: a vector
+// passed by value would change the ABI between the AVX2 and default clones.)
+[[gnu::always_inline]] inline void ExpNonPositive4(const Double4& x, Double4& out) {
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2High = 6.93147180369123816490e-01;
+  constexpr double kLn2Low = 1.90821492927058770002e-10;
+  constexpr double kShift = 0x1.8p52;
+  const Double4 clamped = x > -708.0 ? x : Double4{} - 708.0;
+  const Double4 shifted = clamped * kLog2e + kShift;
+  const Bits4 bits = __builtin_bit_cast(Bits4, shifted);
+  const Double4 k = shifted - kShift;
+  const Double4 r = (clamped - k * kLn2High) - k * kLn2Low;
+  const Double4 r2 = r * r;
+  const Double4 r4 = r2 * r2;
+  const Double4 r8 = r4 * r4;
+  const Double4 p01 = 1.0 + r;
+  const Double4 p23 = 0.5 + r * (1.0 / 6.0);
+  const Double4 p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
+  const Double4 p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
+  const Double4 p89 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
+  const Double4 p1011 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
+  const Double4 p1213 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+  const Double4 p0123 = p01 + r2 * p23;
+  const Double4 p4567 = p45 + r2 * p67;
+  const Double4 p891011 = p89 + r2 * p1011;
+  const Double4 low = p0123 + r4 * p4567;
+  const Double4 high = p891011 + r4 * p1213;
+  const Double4 p = low + r8 * high;
+  const Double4 scale = __builtin_bit_cast(Double4, (bits + 1023) << 52);
+  out = p * scale;
+}
+
 // log(x) for normal x > 0 (x >= DBL_MIN), within a few ulp of std::log.
 // x = 2^e m with m in [sqrt(1/2), sqrt(2)); log m = 2 atanh(s), s = (m-1)/(m+1),
 // |s| <= 0.172, by its odd series to s^21 (the remainder is below 1e-17).

@@ -11,6 +11,16 @@
 #include "planning/transition_kernel.h"
 
 namespace hush::internal {
+
+void SuccessorCodes(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                    const TransitionKernel& kernel, std::span<int> codes) {
+  const std::span<const int> successors = kernel.successors();
+  for (size_t k = 0; k < successors.size(); ++k) {
+    const int slot = analysis.transient_slot[successors[k]];
+    codes[k] = slot >= 0 ? slot : -2 - successors[k];
+  }
+  for (int k : kernel.swap_slots()) codes[k] = -2 - (game.num_joint_states() + successors[k]);
+}
 namespace {
 
 // sum_i a[i] * b[i] in four interleaved partial sums: a fixed order (the
@@ -26,61 +36,85 @@ double Dot(const double* a, const double* b, long long n) {
   return (lane[0] + lane[1]) + (lane[2] + lane[3]);
 }
 
-// The transient slot of each successor of the bound state, in kernel order:
-// -1 for absorbing successors and for swap slots (the step ends in a
-// collision there, whatever the successor).
-std::vector<int> TransientSuccessorSlots(const TransitionKernel& kernel,
+// The code of each successor of the bound state, in kernel order
+// (ChainPattern::SuccessorSlots).
+std::vector<int> TransientSuccessorSlots(const MarkovGame& game, const TransitionKernel& kernel,
                                          const ReachAvoidAnalysis& analysis) {
   std::vector<int> slots(kernel.num_successors());
-  for (int k = 0; k < kernel.num_successors(); ++k) {
-    slots[k] = analysis.transient_slot[kernel.successors()[k]];
-  }
-  for (int k : kernel.swap_slots()) slots[k] = -1;
+  SuccessorCodes(game, analysis, kernel, slots);
   return slots;
 }
 
 }  // namespace
 
+ChainPattern::ChainPattern(const MarkovGame& game, const ReachAvoidAnalysis& analysis)
+    : n_(static_cast<long long>(analysis.transient.size())), agents_(game.num_agents()) {
+  TransitionKernel kernel(game);
+  // Sizes first, so that the arrays are allocated once at their size.
+  long long successors = 0;
+  long long entries = 0;
+  for (long long j = 0; j < n_; ++j) {
+    kernel.Bind(analysis.transient[j]);
+    const std::vector<int> slots = TransientSuccessorSlots(game, kernel, analysis);
+    successors += static_cast<long long>(slots.size());
+    entries += std::count_if(slots.begin(), slots.end(), [](int slot) { return slot >= 0; });
+    entries += std::find(slots.begin(), slots.end(), static_cast<int>(j)) == slots.end() ? 1 : 0;
+  }
+  row_start_.reserve(n_ + 1);
+  row_start_.push_back(0);
+  columns_.reserve(entries);
+  diagonal_.resize(n_);
+  successor_start_.reserve(n_ + 1);
+  successor_start_.push_back(0);
+  successor_slot_.reserve(successors);
+  locals_.resize(static_cast<size_t>(n_) * agents_);
+  for (long long j = 0; j < n_; ++j) {
+    game.DecodeState(analysis.transient[j],
+                     std::span<int>(locals_.data() + j * agents_, static_cast<size_t>(agents_)));
+    kernel.Bind(analysis.transient[j]);
+    const std::vector<int> slots = TransientSuccessorSlots(game, kernel, analysis);
+    successor_slot_.insert(successor_slot_.end(), slots.begin(), slots.end());
+    successor_start_.push_back(static_cast<long long>(successor_slot_.size()));
+    // The row's columns: the transient successors (ascending) and the diagonal.
+    bool diagonal_placed = false;
+    for (int slot : slots) {
+      if (slot < 0) continue;
+      if (!diagonal_placed && slot >= j) {
+        diagonal_[j] = static_cast<int>(columns_.size());
+        if (slot > j) columns_.push_back(static_cast<int>(j));
+        diagonal_placed = true;
+      }
+      columns_.push_back(slot);
+    }
+    if (!diagonal_placed) {
+      diagonal_[j] = static_cast<int>(columns_.size());
+      columns_.push_back(static_cast<int>(j));
+    }
+    row_start_.push_back(static_cast<int>(columns_.size()));
+  }
+}
+
+double ChainPattern::bytes() const {
+  return 4.0 * static_cast<double>(row_start_.size() + columns_.size() + diagonal_.size() +
+                                   successor_slot_.size() + locals_.size()) +
+         8.0 * static_cast<double>(successor_start_.size());
+}
+
 TransientChainSolver::TransientChainSolver(const MarkovGame& game,
                                            const ReachAvoidAnalysis& analysis)
-    : game_(game), analysis_(analysis), n_(static_cast<long long>(analysis.transient.size())) {
-  // Pattern: the diagonal and every transient neighbour of each transient state.
-  std::vector<Eigen::Triplet<double>> pattern;
-  TransitionKernel kernel(game);
-  for (long long j = 0; j < n_; ++j) {
-    pattern.emplace_back(j, j, 1.0);
-    kernel.Bind(analysis.transient[j]);
-    const std::vector<int> slots = TransientSuccessorSlots(kernel, analysis);
-    for (int slot : slots) {
-      if (slot >= 0) pattern.emplace_back(j, slot, 1.0);
-    }
-  }
-  system_.resize(n_, n_);
-  system_.setFromTriplets(pattern.begin(), pattern.end());
-  system_.makeCompressed();
+    : TransientChainSolver(game, analysis, std::make_shared<const ChainPattern>(game, analysis)) {}
 
-  // Value index of every (row j, column slot) entry, in kernel successor order.
-  auto index_of = [&](long long row, long long col) {
-    const int* inner = system_.innerIndexPtr();
-    const int begin = system_.outerIndexPtr()[row];
-    const int end = system_.outerIndexPtr()[row + 1];
-    return static_cast<int>(std::lower_bound(inner + begin, inner + end, col) - inner);
-  };
-  diagonal_.resize(n_);
-  absorption_.assign(n_, 0.0);
-  row_start_.assign(1, 0);
-  locals_.resize(static_cast<size_t>(n_) * game.num_agents());
-  for (long long j = 0; j < n_; ++j) {
-    diagonal_[j] = index_of(j, j);
-    game.DecodeState(analysis.transient[j],
-                     std::span<int>(locals_.data() + j * game.num_agents(), game.num_agents()));
-    kernel.Bind(analysis.transient[j]);
-    for (int slot : TransientSuccessorSlots(kernel, analysis)) {
-      position_.push_back(slot >= 0 ? index_of(j, slot) : -1);
-      successor_slot_.push_back(slot);
-    }
-    row_start_.push_back(static_cast<int>(position_.size()));
-  }
+TransientChainSolver::TransientChainSolver(const MarkovGame& game,
+                                           const ReachAvoidAnalysis& analysis,
+                                           std::shared_ptr<const ChainPattern> pattern)
+    : game_(game),
+      analysis_(analysis),
+      pattern_(std::move(pattern)),
+      n_(pattern_->size()),
+      values_(static_cast<size_t>(pattern_->entries()), 0.0),
+      absorption_(n_, 0.0) {
+  // The identity until a policy fills the rows.
+  for (long long j = 0; j < n_; ++j) values_[pattern_->diagonal(j)] = 1.0;
 }
 
 TransientChainSolver::~TransientChainSolver() = default;
@@ -101,17 +135,21 @@ void TransientChainSolver::SetPolicy(const PolicyRowFn& policy, int threads) {
 void TransientChainSolver::SetRow(long long j, TransitionKernel& kernel,
                                   std::span<const double> policy_row, std::vector<double>& next) {
   // Row j owns a contiguous value range: I - P_pi(s_j, .).
-  double* values = system_.valuePtr();
-  const int* outer = system_.outerIndexPtr();
-  std::fill(values + outer[j], values + outer[j + 1], 0.0);
-  values[diagonal_[j]] = 1.0;
+  const int* row_start = pattern_->row_start();
+  const int* columns = pattern_->columns();
+  double* values = values_.data();
+  std::fill(values + row_start[j], values + row_start[j + 1], 0.0);
+  values[pattern_->diagonal(j)] = 1.0;
   next.resize(kernel.num_successors());
   kernel.PushForward(policy_row, next);
-  const int* position = position_.data() + row_start_[j];
+  // The transient successors come in the order of the row's columns.
+  const std::span<const int> slots = pattern_->SuccessorSlots(j);
+  int entry = row_start[j];
   double absorbed = 0.0;
   for (int k = 0; k < kernel.num_successors(); ++k) {
-    if (position[k] >= 0) {
-      values[position[k]] -= next[k];
+    if (slots[k] >= 0) {
+      while (columns[entry] != slots[k]) ++entry;
+      values[entry] -= next[k];
     } else {
       absorbed += next[k];
     }
@@ -119,13 +157,19 @@ void TransientChainSolver::SetRow(long long j, TransitionKernel& kernel,
   absorption_[j] = absorbed;
 }
 
+Eigen::SparseMatrix<double, Eigen::RowMajor> TransientChainSolver::SystemCopy() const {
+  return Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
+      n_, n_, pattern_->entries(), pattern_->row_start(), pattern_->columns(), values_.data());
+}
+
 bool TransientChainSolver::Solve(bool transpose, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                                  double tolerance) {
   const int max_iterations = static_cast<int>(std::min<long long>(100000, 20 * n_ + 100));
   if (TrySolve(transpose, b, z, tolerance, max_iterations)) return true;
   // A nearly improper policy can stall the Krylov method: solve directly.
-  Eigen::SparseMatrix<double> matrix = system_;
-  if (transpose) matrix = Eigen::SparseMatrix<double>(system_.transpose());
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> system = SystemCopy();
+  Eigen::SparseMatrix<double> matrix = system;
+  if (transpose) matrix = Eigen::SparseMatrix<double>(system.transpose());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(matrix);
   if (lu.info() != Eigen::Success) return false;
@@ -140,10 +184,10 @@ bool TransientChainSolver::TrySolve(bool transpose, const Eigen::VectorXd& b, Ei
   // the shipped worlds it beats an LU even when the LU is reused across
   // policies (fill-in grows fast with the number of agents). A state the
   // policy never leaves (deterministic stay) has a zero diagonal: no scaling.
-  const double* values = system_.valuePtr();
+  const double* values = values_.data();
   inverse_diagonal_.resize(n_);
   for (long long j = 0; j < n_; ++j) {
-    const double diagonal = values[diagonal_[j]];
+    const double diagonal = values[pattern_->diagonal(j)];
     inverse_diagonal_[j] = diagonal > 1e-12 ? 1.0 / diagonal : 1.0;
   }
   const bool converged = transpose
@@ -158,9 +202,9 @@ std::vector<char> TransientChainSolver::ReachedFromStart() const {
   if (start < 0) return reached;
   // Depth-first over the entries of P that are positive (off the diagonal
   // of I - P they are negative).
-  const int* outer = system_.outerIndexPtr();
-  const int* inner = system_.innerIndexPtr();
-  const double* values = system_.valuePtr();
+  const int* outer = pattern_->row_start();
+  const int* inner = pattern_->columns();
+  const double* values = values_.data();
   std::vector<int> stack = {start};
   reached[start] = 1;
   while (!stack.empty()) {
@@ -179,9 +223,9 @@ std::vector<char> TransientChainSolver::ReachedFromStart() const {
 long long TransientChainSolver::NeverEndingSlot() const {
   const std::vector<char> reached = ReachedFromStart();
   // Predecessors among the reached slots, by positive entries of P.
-  const int* outer = system_.outerIndexPtr();
-  const int* inner = system_.innerIndexPtr();
-  const double* values = system_.valuePtr();
+  const int* outer = pattern_->row_start();
+  const int* inner = pattern_->columns();
+  const double* values = values_.data();
   std::vector<int> first(n_ + 1, 0);
   for (long long j = 0; j < n_; ++j) {
     if (!reached[j]) continue;
@@ -223,26 +267,32 @@ long long TransientChainSolver::NeverEndingSlot() const {
 
 void TransientChainSolver::IsolateUnreached() {
   const std::vector<char> reached = ReachedFromStart();
-  const int* outer = system_.outerIndexPtr();
-  double* values = system_.valuePtr();
+  const int* outer = pattern_->row_start();
+  double* values = values_.data();
   for (long long j = 0; j < n_; ++j) {
     if (reached[j]) continue;
     std::fill(values + outer[j], values + outer[j + 1], 0.0);
-    values[diagonal_[j]] = 1.0;
+    values[pattern_->diagonal(j)] = 1.0;
   }
 }
 
+// The fewest rows worth a thread of their own in a product with I - P.
+constexpr long long kRowsPerThread = 8192;
+
 template <bool kTransposed>
 void TransientChainSolver::Multiply(const double* x, double* y) const {
-  const int* outer = system_.outerIndexPtr();
-  const int* inner = system_.innerIndexPtr();
-  const double* values = system_.valuePtr();
+  const int* outer = pattern_->row_start();
+  const int* inner = pattern_->columns();
+  const double* values = values_.data();
   if constexpr (!kTransposed) {
-    for (long long i = 0; i < n_; ++i) {
-      double sum = 0.0;
-      for (int k = outer[i]; k < outer[i + 1]; ++k) sum += values[k] * x[inner[k]];
-      y[i] = sum;
-    }
+    // Rows are independent: on threads_ threads, with the same sums.
+    ParallelFor(n_, threads_, kRowsPerThread, [&](long long begin, long long end) {
+      for (long long i = begin; i < end; ++i) {
+        double sum = 0.0;
+        for (int k = outer[i]; k < outer[i + 1]; ++k) sum += values[k] * x[inner[k]];
+        y[i] = sum;
+      }
+    });
   } else {
     std::fill(y, y + n_, 0.0);
     for (long long i = 0; i < n_; ++i) {

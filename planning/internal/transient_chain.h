@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/SparseCore>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -22,13 +23,69 @@ namespace hush::internal {
 // so callers that can do without a solution give up instead (TrySolve).
 inline constexpr long long kDirectSolveLimit = 20000;
 
+// The code of each successor of the state `kernel` is bound to (successors
+// included), in kernel order: its transient slot (>= 0), or where the step
+// ends: EndCode(s) for an absorbing s, EndCode(|S| + s) for the collided copy
+// of s that a swap enters (TransitionKernel::swap_slots).
+constexpr int EndCode(int end) { return -2 - end; }
+constexpr int EndOfCode(int code) { return -2 - code; }
+void SuccessorCodes(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                    const TransitionKernel& kernel, std::span<int> codes);
+
+// What the chain of every policy on one game shares: the sparsity pattern of
+// I - P (the diagonal and every transient neighbour of each transient slot,
+// columns ascending, which is the kernel's successor order), the transient
+// slot of each kernel successor and the local states of each slot. Built
+// once per game, directly in compressed rows (a row's transient successors
+// come ascending from the kernel, so nothing is sorted); solvers share it.
+class ChainPattern {
+ public:
+  ChainPattern(const MarkovGame& game, const ReachAvoidAnalysis& analysis);
+
+  long long size() const { return n_; }
+  long long entries() const { return row_start_[n_]; }
+  const int* row_start() const { return row_start_.data(); }
+  const int* columns() const { return columns_.data(); }
+  int diagonal(long long j) const { return diagonal_[j]; }
+  // The code of each successor of slot j (kernel order, SuccessorCodes):
+  // its transient slot, or negative where the step ends.
+  std::span<const int> SuccessorSlots(long long j) const {
+    return {successor_slot_.data() + successor_start_[j],
+            successor_slot_.data() + successor_start_[j + 1]};
+  }
+  // Local states of transient slot j (decoded once: hot loops bind by them).
+  std::span<const int> Locals(long long j) const {
+    return {locals_.data() + j * agents_, static_cast<size_t>(agents_)};
+  }
+  // Bytes held.
+  double bytes() const;
+
+ private:
+  long long n_ = 0;
+  long long agents_ = 0;
+  std::vector<int> row_start_;              // per slot: first entry of its row in columns_
+  std::vector<int> columns_;                // per entry: the transient slot of its column
+  std::vector<int> diagonal_;               // per slot: entry index of (j, j)
+  std::vector<long long> successor_start_;  // per slot: first kernel successor
+  std::vector<int> successor_slot_;         // per (slot, kernel successor): transient slot or -1
+  std::vector<int> locals_;                 // per slot: the agents' local states
+};
+
 class TransientChainSolver {
  public:
   TransientChainSolver(const MarkovGame& game, const ReachAvoidAnalysis& analysis);
+  // A solver on a pattern built before (shared with other solvers).
+  TransientChainSolver(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                       std::shared_ptr<const ChainPattern> pattern);
   ~TransientChainSolver();
 
   // The number of transient slots (the order of I - P).
   long long size() const { return n_; }
+
+  // Threads of the products with I - P in Solve (not the transposed ones,
+  // whose sums would depend on the split); 1 by default, 0: all hardware
+  // threads. Results do not depend on it.
+  void set_threads(int threads) { threads_ = threads; }
 
   // Fills P_pi for `policy` (called from `threads` threads).
   void SetPolicy(const PolicyRowFn& policy, int threads);
@@ -50,16 +107,14 @@ class TransientChainSolver {
   // which it never enters T u D' (a closed class of transient states), or -1
   // when P ends with probability 1. Exact: a graph search on P's support.
   long long NeverEndingSlot() const;
-  // Transient slot of each successor of slot j (kernel order), -1 if absorbing
-  // or reached by a swap collision (TransitionKernel::swap_slots).
-  std::span<const int> SuccessorSlots(long long j) const {
-    return {successor_slot_.data() + row_start_[j], successor_slot_.data() + row_start_[j + 1]};
-  }
+  // The code of each successor of slot j (SuccessorCodes): its transient
+  // slot, or negative where the step ends.
+  std::span<const int> SuccessorSlots(long long j) const { return pattern_->SuccessorSlots(j); }
   // Local states of transient slot j (decoded once: hot loops bind by them).
-  std::span<const int> Locals(long long j) const {
-    const size_t agents = static_cast<size_t>(game_.num_agents());
-    return {locals_.data() + j * agents, agents};
-  }
+  std::span<const int> Locals(long long j) const { return pattern_->Locals(j); }
+  const std::shared_ptr<const ChainPattern>& pattern() const { return pattern_; }
+  // P_pi(s_j, T u D'), with swap collisions, of the current P.
+  double Absorption(long long j) const { return absorption_[j]; }
   // Expected visits of the transient slots: (I - P)^T y = e_{s0}. Throws
   // ImproperPolicyError when P never ends from a slot it reaches.
   std::vector<double> Visits();
@@ -83,18 +138,18 @@ class TransientChainSolver {
   bool Bicgstab(const Eigen::VectorXd& rhs, Eigen::VectorXd& solution, double tolerance,
                 int max_iterations);
 
+  // I - P as an Eigen matrix (a copy), for the direct solve.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> SystemCopy() const;
+
   const MarkovGame& game_;
   const ReachAvoidAnalysis& analysis_;
+  std::shared_ptr<const ChainPattern> pattern_;
   long long n_ = 0;
-  // I - P, row major with a fixed pattern: each row's entries are contiguous,
-  // so threads fill rows without sharing cache lines.
-  Eigen::SparseMatrix<double, Eigen::RowMajor> system_;
-  std::vector<int> diagonal_;             // value index of (j, j)
-  std::vector<int> row_start_;            // per slot: first entry in `position_`
-  std::vector<int> position_;             // per (slot, kernel successor): value index or -1
-  std::vector<int> successor_slot_;       // per (slot, kernel successor): transient slot or -1
-  std::vector<int> locals_;               // per slot: the agents' local states
-  std::vector<double> absorption_;        // per slot: P_pi(s_j, T u D') of the current P
+  // Values of I - P on the pattern's entries, row major: each row's entries
+  // are contiguous, so threads fill rows without sharing cache lines.
+  std::vector<double> values_;
+  std::vector<double> absorption_;  // per slot: P_pi(s_j, T u D') of the current P
+  int threads_ = 1;
   Eigen::VectorXd last_visits_;           // warm start of the next Visits()
   std::vector<double> inverse_diagonal_;  // Jacobi preconditioner of the current P
   // BiCGSTAB work vectors.
