@@ -286,16 +286,8 @@ Policy GreedyBaseline(const MarkovGame& game, const ReachAvoidAnalysis& analysis
 
 Policy PolicyFromDense(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                        const std::vector<double>& dense) {
-  const int actions = game.num_joint_actions();
-  std::vector<std::vector<PolicyEntry>> rows(game.num_joint_states());
-  for (size_t j = 0; j < analysis.transient.size(); ++j) {
-    auto& row = rows[analysis.transient[j]];
-    for (int a = 0; a < actions; ++a) {
-      const double p = dense[j * actions + a];
-      if (p > 0.0) row.push_back({a, p});
-    }
-  }
-  return Policy(actions, std::move(rows));
+  return Policy::FromDense(game.num_joint_states(), game.num_joint_actions(), analysis.transient,
+                           dense);
 }
 
 LpBaseline SolveLpBaseline(const MarkovGame& game, const ReachAvoidAnalysis& analysis,

@@ -40,17 +40,61 @@ ImproperPolicyError::ImproperPolicyError(const MarkovGame& game, int joint_state
 Policy::Policy(int num_actions, std::vector<std::vector<PolicyEntry>> rows)
     : num_actions_(num_actions) {
   row_start_.reserve(rows.size() + 1);
+  action_start_.reserve(rows.size());
   for (auto& row : rows) {
     std::sort(row.begin(), row.end(),
               [](const PolicyEntry& a, const PolicyEntry& b) { return a.action < b.action; });
-    entries_.insert(entries_.end(), row.begin(), row.end());
-    row_start_.push_back(static_cast<int>(entries_.size()));
+    const bool full = static_cast<int>(row.size()) == num_actions;
+    action_start_.push_back(full ? -1 : static_cast<int>(action_.size()));
+    for (const PolicyEntry& e : row) {
+      probability_.push_back(e.probability);
+      if (!full) action_.push_back(e.action);
+    }
+    row_start_.push_back(static_cast<long long>(probability_.size()));
+    std::vector<PolicyEntry>().swap(row);
   }
+}
+
+Policy Policy::FromDense(int num_states, int num_actions, std::span<const int> states,
+                         std::vector<double> dense) {
+  Policy policy;
+  policy.num_actions_ = num_actions;
+  policy.row_start_.assign(static_cast<size_t>(num_states) + 1, 0);
+  policy.action_start_.assign(num_states, -1);
+  // Compacts `dense` in place: row k's kept entries move down to `kept`.
+  size_t kept = 0;
+  size_t next = 0;
+  for (int s = 0; s < num_states; ++s) {
+    if (next < states.size() && states[next] == s) {
+      const double* row = dense.data() + next * num_actions;
+      int positive = 0;
+      for (int a = 0; a < num_actions; ++a) positive += row[a] > 0.0 ? 1 : 0;
+      if (positive < num_actions) {
+        policy.action_start_[s] = static_cast<int>(policy.action_.size());
+        for (int a = 0; a < num_actions; ++a) {
+          if (row[a] > 0.0) policy.action_.push_back(a);
+        }
+      }
+      for (int a = 0; a < num_actions; ++a) {
+        if (row[a] > 0.0) dense[kept++] = row[a];
+      }
+      ++next;
+    }
+    policy.row_start_[s + 1] = static_cast<long long>(kept);
+  }
+  dense.resize(kept);
+  policy.probability_ = std::move(dense);
+  return policy;
+}
+
+double Policy::bytes() const {
+  return 8.0 * static_cast<double>(row_start_.size() + probability_.size()) +
+         4.0 * static_cast<double>(action_start_.size() + action_.size());
 }
 
 void Policy::DenseRow(int state, std::span<double> out) const {
   std::fill(out.begin(), out.end(), 0.0);
-  for (const PolicyEntry& e : Row(state)) out[e.action] = e.probability;
+  for (const PolicyEntry e : Row(state)) out[e.action] = e.probability;
 }
 
 Policy UniformPolicy(const MarkovGame& game, std::span<const int> states) {
@@ -77,7 +121,7 @@ void WritePolicyCsv(const Policy& policy, const MarkovGame& game,
   std::fputs((PolicyCsvHeader(game) + "\n").c_str(), file);
   std::fputs("state,action,probability\n", file);
   for (int s = 0; s < policy.num_states(); ++s) {
-    for (const PolicyEntry& e : policy.Row(s)) {
+    for (const PolicyEntry e : policy.Row(s)) {
       if (e.probability > 0.0) std::fprintf(file, "%d,%d,%.17g\n", s, e.action, e.probability);
     }
   }

@@ -4,8 +4,10 @@
 // error of a policy that never ends.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -37,26 +39,82 @@ struct PolicyEntry {
   double probability = 0.0;
 };
 
+// One row of a Policy: its entries by ascending action, as values.
+class PolicyRow {
+ public:
+  PolicyRow(const double* probability, const int* action, int size)
+      : probability_(probability), action_(action), size_(size) {}
+  std::size_t size() const { return static_cast<std::size_t>(size_); }
+  bool empty() const { return size_ == 0; }
+  PolicyEntry operator[](int k) const {
+    return {action_ != nullptr ? action_[k] : k, probability_[k]};
+  }
+
+  class Iterator {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = PolicyEntry;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = PolicyEntry;
+    Iterator(const PolicyRow* row, int k) : row_(row), k_(k) {}
+    PolicyEntry operator*() const { return (*row_)[k_]; }
+    Iterator& operator++() {
+      ++k_;
+      return *this;
+    }
+    bool operator!=(const Iterator& other) const { return k_ != other.k_; }
+    bool operator==(const Iterator& other) const { return k_ == other.k_; }
+
+   private:
+    const PolicyRow* row_;
+    int k_;
+  };
+  Iterator begin() const { return {this, 0}; }
+  Iterator end() const { return {this, size_}; }
+
+ private:
+  const double* probability_;
+  const int* action_;  // nullptr: a full row, entry k is action k
+  int size_;
+};
+
 class Policy {
  public:
   Policy() = default;
   // rows[s] lists the action probabilities of joint state s; an empty row means
   // "not defined here" (absorbing or unreachable states).
   Policy(int num_actions, std::vector<std::vector<PolicyEntry>> rows);
+  // The rows of `states` (ascending) from dense probabilities, row k of
+  // `dense` (num_actions entries) for states[k]; entries of probability 0
+  // are dropped. Rows listing every action keep no action indices (8 bytes
+  // an entry: four agents' soft policies list all 625), and `dense` becomes
+  // the storage, so the policy costs no second copy.
+  static Policy FromDense(int num_states, int num_actions, std::span<const int> states,
+                          std::vector<double> dense);
 
   int num_states() const { return static_cast<int>(row_start_.size()) - 1; }
   int num_actions() const { return num_actions_; }
-  std::span<const PolicyEntry> Row(int state) const {
-    return {entries_.data() + row_start_[state], entries_.data() + row_start_[state + 1]};
+  PolicyRow Row(int state) const {
+    const long long begin = row_start_[state];
+    const int size = static_cast<int>(row_start_[state + 1] - begin);
+    const int at = action_start_.empty() ? -1 : action_start_[state];
+    return {probability_.data() + begin, at >= 0 ? action_.data() + at : nullptr, size};
   }
   bool HasRow(int state) const { return row_start_[state + 1] > row_start_[state]; }
   // Dense probabilities of one row (|A| entries, zeros where not listed).
   void DenseRow(int state, std::span<double> out) const;
+  // Bytes held.
+  double bytes() const;
 
  private:
   int num_actions_ = 0;
-  std::vector<int> row_start_{0};
-  std::vector<PolicyEntry> entries_;
+  std::vector<long long> row_start_{0};  // per state: first entry in probability_
+  std::vector<double> probability_;
+  // Per state: first entry of its actions in action_, -1 for a full row
+  // (empty: every row sparse with actions from 0, i.e. none stored).
+  std::vector<int> action_start_;
+  std::vector<int> action_;
 };
 
 // The policy that is uniform over joint actions in every listed state.

@@ -8,17 +8,25 @@ JointPolicySampler::JointPolicySampler(const MarkovGame& game, const ReachAvoidA
   const int states = game.num_joint_states();
   start_.assign(states, -1);
   count_.assign(states, 0);
+  value_start_.assign(states, -1);
+  long long slots = 0;
   for (int s = 0; s < states; ++s) {
     if (!analysis.IsTransient(s) || s >= policy.num_states() || !policy.HasRow(s)) continue;
-    start_[s] = static_cast<int>(threshold_.size());
+    slots += static_cast<long long>(policy.Row(s).size());
+  }
+  threshold_.reserve(slots);
+  alias_.reserve(slots);
+  for (int s = 0; s < states; ++s) {
+    if (!analysis.IsTransient(s) || s >= policy.num_states() || !policy.HasRow(s)) continue;
+    start_[s] = static_cast<long long>(threshold_.size());
     count_[s] = static_cast<int>(policy.Row(s).size());
-    AddRow(policy.Row(s));
+    AddRow(s, policy.Row(s));
   }
 }
 
 // Vose's alias method: slot k keeps its own action with probability
 // threshold[k] and takes alias[k] otherwise.
-void JointPolicySampler::AddRow(std::span<const PolicyEntry> row) {
+void JointPolicySampler::AddRow(int joint_state, PolicyRow row) {
   const int n = static_cast<int>(row.size());
   std::vector<double> scaled(n);
   std::vector<int> small, large;
@@ -41,10 +49,13 @@ void JointPolicySampler::AddRow(std::span<const PolicyEntry> row) {
       small.push_back(hi);
     }
   }
+  // A row of every action needs no action of its own per slot.
+  const bool full = n == num_joint_actions_;
+  if (!full) value_start_[joint_state] = static_cast<int>(value_.size());
   for (int k = 0; k < n; ++k) {
     threshold_.push_back(threshold[k]);
     alias_.push_back(row[alias[k]].action);
-    value_.push_back(row[k].action);
+    if (!full) value_.push_back(row[k].action);
   }
 }
 

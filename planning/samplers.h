@@ -29,19 +29,25 @@ class JointPolicySampler {
     if (n == 0) return random.Below(num_joint_actions_);
     const double u = random.Uniform() * n;
     const int k = std::min(n - 1, static_cast<int>(u));
-    const int slot = start_[joint_state] + k;
-    return (u - k) < threshold_[slot] ? value_[slot] : alias_[slot];
+    const long long slot = start_[joint_state] + k;
+    if ((u - k) < threshold_[slot]) {
+      const int values = value_start_[joint_state];
+      return values < 0 ? k : value_[values + k];
+    }
+    return alias_[slot];
   }
 
  private:
-  void AddRow(std::span<const PolicyEntry> row);
+  void AddRow(int joint_state, PolicyRow row);
 
   int num_joint_actions_;
-  std::vector<int> start_;  // per joint state: first slot, -1 if none
-  std::vector<int> count_;  // per joint state: slots (0: uniform)
-  std::vector<double> threshold_;
-  std::vector<int> alias_;
-  std::vector<int> value_;
+  std::vector<long long> start_;   // per joint state: first slot, -1 if none
+  std::vector<int> count_;         // per joint state: slots (0: uniform)
+  std::vector<int> value_start_;   // per joint state: first of its actions in value_, -1:
+                                   // a row of every action (slot k is action k)
+  std::vector<double> threshold_;  // per slot
+  std::vector<int> alias_;         // per slot
+  std::vector<int> value_;         // per slot of a row that lists some actions only
 };
 
 // Draws an agent's successor local state.

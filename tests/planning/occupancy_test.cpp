@@ -128,8 +128,7 @@ TEST(ImproperPolicy, CyclesOutsideThePolicysReachDoNotMatter) {
   std::vector<std::vector<PolicyEntry>> rows(problem.game.num_joint_states());
   int unvisited = 0;
   for (int s : problem.analysis.transient) {
-    const std::span<const PolicyEntry> row =
-        visits.state_visits[s] > 0.0 ? greedy.Row(s) : stay.Row(s);
+    const PolicyRow row = visits.state_visits[s] > 0.0 ? greedy.Row(s) : stay.Row(s);
     rows[s].assign(row.begin(), row.end());
     unvisited += visits.state_visits[s] > 0.0 ? 0 : 1;
   }
