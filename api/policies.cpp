@@ -89,7 +89,7 @@ Policy ObtainPolicy(const WorldSpec& world, const GridAbstraction& problem,
       SynthesizePiMd(problem, tables, request, baseline.synthesis.policy, optimum.initial_value);
   for (const std::string& warning : md.warnings) spdlog::warn("{}", warning);
   if (!md.result.ok) throw SolverError("no pi_MD was found: " + md.result.failure);
-  return PolicyFromDense(problem.game, problem.analysis, md.result.policy);
+  return MinDependencyPolicy(problem.game, problem.analysis, md.result, threads);
 }
 
 }  // namespace hush

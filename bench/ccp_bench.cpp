@@ -2,8 +2,11 @@
 // the fast and the Ipopt subproblem solvers side by side, and imaginary-play
 // rollouts per second with pi_base.
 // Usage: ccp_bench [world.yaml] [iterations] [--no-ipopt] [--threads N]
-//                  [--fast-only [repeats]] [--against-one-thread]
-// --threads sets the synthesis threads (default 0: all cores).
+//                  [--fast-only [repeats]] [--against-one-thread] [--trace]
+//                  [--layout auto|dense|streamed]
+// --threads sets the synthesis threads (default 0: all cores). --trace prints
+// each CCP iteration of the fast runs as it ends (seconds, Newton steps,
+// C-bar, v); --layout picks the fast solver's layout (CcpLayout, default auto).
 // --fast-only runs only the fast CCP, `repeats` times (for profilers), and
 // prints the median time. With --against-one-thread the repeats alternate
 // between one thread and --threads, so both see the same machine load, and
@@ -12,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +36,8 @@ struct Arguments {
   int fast_only_repeats = 0;  // > 0: only the fast CCP, this many times
   int threads = 0;
   bool against_one_thread = false;
+  bool trace = false;
+  CcpLayout layout = CcpLayout::kAuto;
 };
 
 bool ParseArguments(int argc, char** argv, Arguments& args) {
@@ -44,6 +50,17 @@ bool ParseArguments(int argc, char** argv, Arguments& args) {
       args.threads = std::atoi(argv[++k]);
     } else if (std::strcmp(argv[k], "--against-one-thread") == 0) {
       args.against_one_thread = true;
+    } else if (std::strcmp(argv[k], "--trace") == 0) {
+      args.trace = true;
+    } else if (std::strcmp(argv[k], "--layout") == 0 && k + 1 < argc) {
+      const std::string layout = argv[++k];
+      if (layout != "auto" && layout != "dense" && layout != "streamed") {
+        std::fprintf(stderr, "ccp_bench: --layout auto|dense|streamed\n");
+        return false;
+      }
+      args.layout = layout == "dense"      ? CcpLayout::kDense
+                    : layout == "streamed" ? CcpLayout::kStreamed
+                                           : CcpLayout::kAuto;
     } else if (std::strcmp(argv[k], "--fast-only") == 0) {
       args.fast_only_repeats = std::max(1, k + 1 < argc ? std::atoi(argv[++k]) : 1);
     } else {
@@ -58,6 +75,16 @@ double SecondsSince(std::chrono::steady_clock::time_point started) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
+// Prints a trace row as its iteration ends (with --trace).
+std::function<void(const CcpIterate&)> Tracer(const Arguments& args) {
+  if (!args.trace) return nullptr;
+  return [](const CcpIterate& it) {
+    std::printf("  iteration %3d  %7.3f s  %2d Newton steps  C-bar %.6f  v %.6f  %s\n",
+                it.iteration, it.seconds, it.solver_iterations, it.total_correlation_bound,
+                it.reach_avoid, ToString(it.status));
+  };
+}
+
 // The fast CCP only, repeated; with against_one_thread alternating one thread
 // and --threads in the same run.
 void TimeFastOnly(const GridAbstraction& problem, const TransientTables& tables, CcpOptions options,
@@ -70,7 +97,7 @@ void TimeFastOnly(const GridAbstraction& problem, const TransientTables& tables,
     for (size_t c = 0; c < counts.size(); ++c) {
       options.soft.threads = counts[c];
       const MinDependencyResult run =
-          SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+          SynthesizeMinDependency(problem.game, problem.analysis, tables, options, Tracer(args));
       seconds[c].push_back(run.seconds);
       c_bar = run.metrics.total_correlation_bound;
     }
@@ -93,7 +120,7 @@ void TimeFastOnly(const GridAbstraction& problem, const TransientTables& tables,
 double CompareSolvers(const GridAbstraction& problem, const TransientTables& tables,
                       CcpOptions options, const Arguments& args) {
   const MinDependencyResult fast =
-      SynthesizeMinDependency(problem.game, problem.analysis, tables, options);
+      SynthesizeMinDependency(problem.game, problem.analysis, tables, options, Tracer(args));
   std::printf(
       "fast : %d iterations + initial guess  %.3f s  (initial guess %.3f s)  C-bar %.4f  v %.4f\n",
       args.iterations, fast.seconds, fast.trace[0].seconds, fast.metrics.total_correlation_bound,
@@ -157,6 +184,7 @@ int main(int argc, char** argv) {
   options.correlation_weight = world.synthesis.correlation_weight;
   options.iterations = args.iterations;
   options.soft.threads = args.threads;
+  options.layout = args.layout;
   std::printf("world %s: %zu transient joint states, %d joint actions\n", world.name.c_str(),
               problem.analysis.transient.size(), problem.game.num_joint_actions());
   if (args.fast_only_repeats > 0) {

@@ -21,6 +21,7 @@ add_library(hush_planning
   multistart.cpp
   constrained.cpp
   internal/transient_chain.cpp
+  internal/streamed_ccp.cpp
 )
 target_include_directories(hush_planning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # Lets min/max and selects in the numeric kernels vectorize; hush never reads

@@ -14,12 +14,21 @@
 namespace hush {
 namespace {
 
+// Scratch space of ActionValues, one per thread.
+struct ActionValueScratch {
+  std::vector<double> next;
+  std::vector<double> target;
+  std::vector<double> terminal;
+  explicit ActionValueScratch(int actions) : target(actions) {}
+};
+
 // q(a) = P(T | s_j, a) + sum_{s' transient} T(s_j, a, s') V(s').
 void ActionValues(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                   const TransientTables& tables, const std::vector<double>& value, long long j,
-                  TransitionKernel& kernel, std::vector<double>& next, std::span<double> q) {
+                  TransitionKernel& kernel, ActionValueScratch& scratch, std::span<double> q) {
   const int actions = game.num_joint_actions();
   kernel.Bind(analysis.transient[j]);
+  std::vector<double>& next = scratch.next;
   next.resize(kernel.num_successors());
   for (int k = 0; k < kernel.num_successors(); ++k) {
     const int slot = analysis.transient_slot[kernel.successors()[k]];
@@ -27,7 +36,8 @@ void ActionValues(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   }
   kernel.MaskSwaps(next, 0.0);
   kernel.PullBack(next, q);
-  for (int a = 0; a < actions; ++a) q[a] += tables.target_probability[j * actions + a];
+  TargetProbabilityRow(game, analysis, tables, j, kernel, scratch.terminal, scratch.target);
+  for (int a = 0; a < actions; ++a) q[a] += scratch.target[a];
 }
 
 // Per transient slot, the joint actions whose value is within `tolerance` of
@@ -46,10 +56,10 @@ ActionSets NearOptimalActions(const MarkovGame& game, const ReachAvoidAnalysis& 
   std::vector<std::uint8_t> near(static_cast<size_t>(n) * actions, 0);
   internal::ParallelForStates(n, actions, threads, [&](long long begin, long long end) {
     TransitionKernel kernel(game);
-    std::vector<double> next;
+    ActionValueScratch scratch(actions);
     std::vector<double> q(actions);
     for (long long j = begin; j < end; ++j) {
-      ActionValues(game, analysis, tables, value, j, kernel, next, q);
+      ActionValues(game, analysis, tables, value, j, kernel, scratch, q);
       const double best = *std::max_element(q.begin(), q.end());
       for (int a = 0; a < actions; ++a) near[j * actions + a] = q[a] >= best - tolerance;
     }
@@ -216,10 +226,17 @@ void JumpToPolicyValue(const MarkovGame& game, const ReachAvoidAnalysis& analysi
   // (I - P_pi) V = P_pi(s, T).
   Eigen::VectorXd reach(n);
   Eigen::VectorXd policy_value(n);
-  for (long long j = 0; j < n; ++j) {
-    reach[j] = tables.target_probability[j * actions + chosen[j]];
-    policy_value[j] = value[j];
-  }
+  internal::ParallelForStates(n, actions, threads, [&](long long begin, long long end) {
+    TransitionKernel kernel(game);
+    std::vector<double> scratch;
+    std::vector<double> target(actions);
+    for (long long j = begin; j < end; ++j) {
+      if (!tables.stored) kernel.Bind(analysis.transient[j]);
+      TargetProbabilityRow(game, analysis, tables, j, kernel, scratch, target);
+      reach[j] = target[chosen[j]];
+    }
+  });
+  for (long long j = 0; j < n; ++j) policy_value[j] = value[j];
   // A jump is an acceleration only: skipped when the solve is slow (a
   // policy of long expected length).
   if (!chain.TrySolve(/*transpose=*/false, reach, policy_value, 1e-14, kJumpIterations)) return;
@@ -246,10 +263,10 @@ MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysi
   for (result.sweeps = 1; result.sweeps <= options.max_sweeps; ++result.sweeps) {
     internal::ParallelForStates(n, actions, options.threads, [&](long long begin, long long end) {
       TransitionKernel kernel(game);
-      std::vector<double> next;
+      ActionValueScratch scratch(actions);
       std::vector<double> q(actions);
       for (long long j = begin; j < end; ++j) {
-        ActionValues(game, analysis, tables, result.value, j, kernel, next, q);
+        ActionValues(game, analysis, tables, result.value, j, kernel, scratch, q);
         updated[j] = *std::max_element(q.begin(), q.end());
       }
     });
@@ -293,7 +310,9 @@ Policy PolicyFromDense(const MarkovGame& game, const ReachAvoidAnalysis& analysi
 LpBaseline SolveLpBaseline(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                            const TransientTables& tables, const IpoptOptions& options) {
   LpBaseline result;
-  result.solution = SolveWithIpopt(game, analysis, tables, tables.target_probability, 0.0,
+  TransientTables built;
+  const TransientTables& stored = StoredTables(game, analysis, tables, built);
+  result.solution = SolveWithIpopt(game, analysis, stored, stored.target_probability, 0.0,
                                    std::nullopt, nullptr, options);
   result.policy = PolicyFromDense(game, analysis, result.solution.policy);
   return result;

@@ -6,6 +6,10 @@
 #include <limits>
 #include <memory>
 
+#include "planning/baseline.h"
+#include "planning/internal/capped_search.h"
+#include "planning/internal/streamed_ccp.h"
+
 namespace hush {
 
 const char* ToString(SubproblemSolver solver) {
@@ -26,11 +30,7 @@ double ExpectedLengthOf(const ProgramSolution& solution, const TransientTables& 
   return length;
 }
 
-constexpr int kTrialSteps = 12;
-
-bool Usable(const ProgramSolution& s) {
-  return s.status == SolveStatus::kConverged && !s.visits.empty();
-}
+using internal::Usable;
 
 // Soft solve of the program with length cost shifted by lambda.
 ProgramSolution SolveShifted(SoftBellmanSolver& solver, const TransientTables& tables,
@@ -66,74 +66,24 @@ ProgramSolution SolveCappedProgram(const MarkovGame& game, const ReachAvoidAnaly
   }
   SoftBellmanSolver& soft = *soft_solver;
   const auto started = std::chrono::steady_clock::now();
-  auto finish = [&](ProgramSolution s, int solves, double lambda) {
-    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    s.iterations = std::max(s.iterations, solves);
-    if (multiplier) *multiplier = lambda;
-    return s;
-  };
-
-  // Without a binding cap the multiplier is zero.
-  if (!max_length) {
-    return finish(SolveShifted(soft, tables, reward, weight, 0.0, warm), 1, 0.0);
-  }
-  ProgramSolution free = SolveShifted(soft, tables, reward, weight, 0.0, warm, kTrialSteps);
-  const double cap = *max_length;
-  if (Usable(free) && ExpectedLengthOf(free, tables) <= cap) return finish(std::move(free), 1, 0.0);
-
-  // An upper multiplier that makes every step cost more than it can earn.
-  double top = 0.0;
-  for (double c : reward) top = std::max(top, c);
-  double hi = top + weight * std::log(static_cast<double>(tables.num_actions)) + 1.0;
-  ProgramSolution high = SolveShifted(soft, tables, reward, weight, hi, warm);
-  int solves = 2;
-  while (!(Usable(high) && ExpectedLengthOf(high, tables) <= cap) && solves < 60) {
-    hi *= 2.0;
-    high = SolveShifted(soft, tables, reward, weight, hi, &high);
-    ++solves;
-  }
-  if (!Usable(high)) return finish(std::move(high), solves, hi);
-
-  // Illinois (safeguarded regula falsi) on g(lambda) = 1/cap - 1/l(lambda),
-  // which decreases in lambda and stays finite where the program is unbounded
-  // (l = inf there, g = 1/cap), so no trial is wasted on blind bisection.
-  auto gap = [&](const ProgramSolution& s) {
-    return Usable(s) ? 1.0 / cap - 1.0 / ExpectedLengthOf(s, tables) : 1.0 / cap;
-  };
-  double lo = 0.0;
-  double g_lo = gap(free);
-  double g_hi = gap(high);
-  ProgramSolution best = high;
-  int side = 0;
-  for (int round = 0; round < 100; ++round) {
-    double trial = hi - g_hi * (hi - lo) / (g_hi - g_lo);
-    if (!(trial > lo && trial < hi)) trial = 0.5 * (lo + hi);
-    // Near the critical multiplier l grows without bound and Newton slows
-    // down; a trial that has not converged after kTrialSteps counts as too
-    // long. The answer is always a converged solution with l <= cap.
-    ProgramSolution attempt = SolveShifted(soft, tables, reward, weight, trial, &best, kTrialSteps);
-    ++solves;
-    const double g = gap(attempt);
-    if (Usable(attempt) && std::abs(ExpectedLengthOf(attempt, tables) - cap) <= 1e-10 * cap) {
-      best = std::move(attempt);
-      hi = trial;
-      break;
-    }
-    if (g > 0.0) {
-      lo = trial;
-      g_lo = g;
-      if (side == -1) g_hi *= 0.5;
-      side = -1;
-    } else {
-      hi = trial;
-      g_hi = g;
-      best = std::move(attempt);
-      if (side == 1) g_lo *= 0.5;
-      side = 1;
-    }
-    if (hi - lo <= 1e-14 * std::max(1.0, hi)) break;
-  }
-  return finish(std::move(best), solves, hi);
+  double lambda = 0.0;
+  int solves = 1;
+  ProgramSolution solution = internal::CappedSearch<ProgramSolution>(
+      [&](double shift, const ProgramSolution* from, int max_steps) {
+        return SolveShifted(soft, tables, reward, weight, shift, from, max_steps);
+      },
+      [&](const ProgramSolution& s) { return ExpectedLengthOf(s, tables); },
+      [&] {
+        double top = 0.0;
+        for (double c : reward) top = std::max(top, c);
+        return top;
+      },
+      weight, tables.num_actions, max_length, warm, &lambda, &solves);
+  solution.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  solution.iterations = std::max(solution.iterations, solves);
+  if (multiplier) *multiplier = lambda;
+  return solution;
 }
 
 ProgramSolution SolveInitialGuess(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
@@ -302,15 +252,36 @@ MinDependencyResult NothingToSynthesize(const MarkovGame& game,
 
 }  // namespace
 
+bool UsesStreamedLayout(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                        const CcpOptions& options) {
+  if (options.solver != SubproblemSolver::kFast) return false;
+  return options.layout == CcpLayout::kStreamed ||
+         (options.layout == CcpLayout::kAuto && IsLargeGame(game, analysis));
+}
+
+Policy MinDependencyPolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                           const MinDependencyResult& result, int threads) {
+  if (result.streamed)
+    return internal::ExpandStreamedPolicy(game, analysis, *result.streamed, threads);
+  return PolicyFromDense(game, analysis, result.policy);
+}
+
 MinDependencyResult SynthesizeMinDependency(
     const MarkovGame& game, const ReachAvoidAnalysis& analysis, const TransientTables& tables,
     const CcpOptions& options, const std::function<void(const CcpIterate&)>& progress) {
   const auto started = std::chrono::steady_clock::now();
   if (analysis.transient.empty()) return NothingToSynthesize(game, analysis);
+  if (UsesStreamedLayout(game, analysis, options)) {
+    return internal::SynthesizeStreamed(
+        std::make_shared<const internal::StreamedGame>(game, analysis), options, "entropy", nullptr,
+        0, 0.0, progress);
+  }
+  TransientTables built;
+  const TransientTables& stored = StoredTables(game, analysis, tables, built);
   double multiplier = 0.0;
   SoftBellmanSolver soft(game, analysis, options.soft);
-  ProgramSolution start = SolveInitialGuess(game, analysis, tables, options, &multiplier, &soft);
-  return RunCcp(game, analysis, tables, options, std::move(start), multiplier, soft,
+  ProgramSolution start = SolveInitialGuess(game, analysis, stored, options, &multiplier, &soft);
+  return RunCcp(game, analysis, stored, options, std::move(start), multiplier, soft,
                 "initial guess", progress, started);
 }
 
@@ -320,8 +291,10 @@ MinDependencyResult SynthesizeMinDependencyFrom(
     const std::function<void(const CcpIterate&)>& progress) {
   const auto started = std::chrono::steady_clock::now();
   if (analysis.transient.empty()) return NothingToSynthesize(game, analysis);
+  TransientTables built;
+  const TransientTables& stored = StoredTables(game, analysis, tables, built);
   SoftBellmanSolver soft(game, analysis, options.soft);
-  return RunCcp(game, analysis, tables, options, std::move(start), 0.0, soft, "start", progress,
+  return RunCcp(game, analysis, stored, options, std::move(start), 0.0, soft, "start", progress,
                 started);
 }
 

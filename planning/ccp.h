@@ -7,6 +7,7 @@
 // (reference). The initial guess maximizes v - 0.1 l + 0.1 H(X) s.t. l <= 20.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,19 @@ namespace hush {
 
 enum class SubproblemSolver { kFast, kIpopt };
 const char* ToString(SubproblemSolver solver);
+
+// How the fast solver holds what it knows per (transient state, joint
+// action). Dense: arrays over every pair (the reward, the policy, the
+// tables); streamed: the large-game path of internal/streamed_ccp.h, which
+// holds O(|S|) per program, solves on joint action classes (duplicate local
+// actions merged, ActionClasses) and regenerates a policy when it is needed.
+// Both solve the same programs; their figures agree to rounding, not bit for
+// bit, so the default keeps the paper's worlds (at most 727,000 pairs) dense.
+enum class CcpLayout {
+  kAuto,  // streamed on a large game (IsLargeGame, transient_program.h), else dense
+  kDense,
+  kStreamed,  // the fast solver only; Ipopt is always dense
+};
 
 struct InitialGuessOptions {
   double reach_weight = 1.0;    // weight of v
@@ -37,6 +51,7 @@ struct CcpOptions {
   std::optional<double> max_length;  // optional cap on l in every subproblem (steps)
   InitialGuessOptions initial_guess;
   SubproblemSolver solver = SubproblemSolver::kFast;
+  CcpLayout layout = CcpLayout::kAuto;
   SoftBellmanOptions soft;
   IpoptOptions ipopt;
 };
@@ -56,15 +71,29 @@ struct CcpIterate {
   double seconds = 0.0;
 };
 
+namespace internal {
+struct StreamedPolicy;
+}
+
 struct MinDependencyResult {
   bool ok = false;  // false: a subproblem failed (see trace and failure)
   std::string failure;
-  std::vector<double> policy;  // dense pi over transient slots (j * |A| + a)
-  std::vector<double> visits;  // y_j of transient slots
+  std::vector<double> policy;  // dense pi over transient slots (j * |A| + a); empty if streamed
+  std::shared_ptr<const internal::StreamedPolicy> streamed;  // the streamed path's pi
+  std::vector<double> visits;                                // y_j of transient slots
   PolicyMetrics metrics;
   std::vector<CcpIterate> trace;
   double seconds = 0.0;
 };
+
+// Whether `options` runs the streamed path on `game` (CcpLayout).
+bool UsesStreamedLayout(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                        const CcpOptions& options);
+
+// pi_MD of a result as a sparse policy over joint actions (rows of the
+// transient states), from either path. Empty when !result.ok.
+Policy MinDependencyPolicy(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                           const MinDependencyResult& result, int threads = 0);
 
 // Solves max c x + w H s.t. flow and optionally l <= cap, for either solver;
 // with the fast solver the cap is enforced by its Lagrange multiplier, found

@@ -7,6 +7,7 @@
 
 #include "base/parallel.h"
 #include "base/random.h"
+#include "planning/internal/streamed_ccp.h"
 #include "planning/occupancy.h"
 
 namespace hush {
@@ -42,22 +43,40 @@ std::vector<double> RandomPolicy(const MarkovGame& game, const ReachAvoidAnalysi
   return policy;
 }
 
+// The seed of the random start `name` (random-<k>).
+std::uint64_t RandomSeed(const MultiStartOptions& starts, const std::string& name) {
+  return starts.seed * 0x100000001b3ULL + std::stoull(name.substr(7));
+}
+
+// The rows of the baseline start: pi_base mixed with uniform.
+PolicyRowFn BaselineStartRows(const MarkovGame& game, const Policy& baseline,
+                              const MultiStartOptions& starts) {
+  const int actions = game.num_joint_actions();
+  const double mix = starts.baseline_mix;
+  return [&baseline, actions, mix](int s, std::span<double> row) {
+    RowsOf(baseline)(s, row);
+    for (int a = 0; a < actions; ++a) row[a] = (1.0 - mix) * row[a] + mix / actions;
+  };
+}
+
 // The CCP from the start called `name` (see multistart.h).
 MinDependencyResult RunStart(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                              const TransientTables& tables, const CcpOptions& options,
                              const MultiStartOptions& starts, const Policy* baseline,
                              const std::string& name) {
-  if (name == "entropy") return SynthesizeMinDependency(game, analysis, tables, options);
+  TransientTables built;
+  const TransientTables& stored = StoredTables(game, analysis, tables, built);
+  if (name == "entropy") return SynthesizeMinDependency(game, analysis, stored, options);
   const int actions = game.num_joint_actions();
   ProgramSolution start;
   if (name == "reach") {
     // max v - delta_r l + w H with delta_r = 1.25 w log|A| (bounded).
     const double w = starts.reach_entropy_weight;
     const double delta = 1.25 * w * std::log(static_cast<double>(actions));
-    std::vector<double> reward(tables.step_length.size());
+    std::vector<double> reward(stored.step_length.size());
     for (size_t k = 0; k < reward.size(); ++k) {
       reward[k] =
-          options.reach_weight * tables.target_probability[k] - delta * tables.step_length[k];
+          options.reach_weight * stored.target_probability[k] - delta * stored.step_length[k];
     }
     start = SolveSoftBellman(game, analysis, reward, w, nullptr, options.soft);
   } else if (name == "baseline") {
@@ -73,10 +92,9 @@ MinDependencyResult RunStart(const MarkovGame& game, const ReachAvoidAnalysis& a
     }
     start = StartFromPolicy(game, analysis, std::move(policy));
   } else {
-    const std::uint64_t seed = starts.seed * 0x100000001b3ULL + std::stoull(name.substr(7));
-    start = StartFromPolicy(game, analysis, RandomPolicy(game, analysis, seed));
+    start = StartFromPolicy(game, analysis, RandomPolicy(game, analysis, RandomSeed(starts, name)));
   }
-  return SynthesizeMinDependencyFrom(game, analysis, tables, options, std::move(start));
+  return SynthesizeMinDependencyFrom(game, analysis, stored, options, std::move(start));
 }
 
 }  // namespace
@@ -144,11 +162,23 @@ MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAn
   result.starts.resize(names.size());
   CcpOptions inner = options;
   inner.soft.threads = 1;  // parallel across starts instead
+  // A large game: the streamed path, on one shared StreamedGame.
+  std::shared_ptr<const internal::StreamedGame> streamed;
+  PolicyRowFn baseline_rows;
+  if (UsesStreamedLayout(game, analysis, options)) {
+    streamed = std::make_shared<const internal::StreamedGame>(game, analysis);
+    if (baseline != nullptr) baseline_rows = BaselineStartRows(game, *baseline, starts);
+  }
   auto run = [&](long long begin, long long end) {
     for (long long i = begin; i < end; ++i) {
       StartOutcome& out = result.starts[i];
       out.name = names[i];
-      out.result = RunStart(game, analysis, tables, inner, starts, baseline, names[i]);
+      out.result = streamed
+                       ? internal::SynthesizeStreamed(
+                             streamed, inner, names[i], baseline_rows,
+                             names[i].rfind("random-", 0) == 0 ? RandomSeed(starts, names[i]) : 0,
+                             starts.reach_entropy_weight, nullptr)
+                       : RunStart(game, analysis, tables, inner, starts, baseline, names[i]);
       out.objective = out.result.ok && !out.result.trace.empty()
                           ? out.result.trace.back().objective
                           : -std::numeric_limits<double>::infinity();

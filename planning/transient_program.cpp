@@ -1,5 +1,7 @@
 #include "planning/transient_program.h"
 
+#include <algorithm>
+
 #include "planning/transition_kernel.h"
 
 namespace hush {
@@ -26,9 +28,47 @@ std::vector<double> PullBackTerminal(const MarkovGame& game, const ReachAvoidAna
   return out;
 }
 
-TransientTables BuildTransientTables(const MarkovGame& game, const ReachAvoidAnalysis& analysis) {
+bool IsLargeGame(const MarkovGame& game, const ReachAvoidAnalysis& analysis) {
+  return static_cast<double>(analysis.transient.size()) * game.num_joint_actions() > kStreamedPairs;
+}
+
+const TransientTables& StoredTables(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                    const TransientTables& tables, TransientTables& built) {
+  if (tables.stored) return tables;
+  built = BuildTransientTables(game, analysis, TableStorage::kStored);
+  return built;
+}
+
+void TargetProbabilityRow(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                          const TransientTables& tables, long long j, TransitionKernel& kernel,
+                          std::vector<double>& scratch, std::span<double> out) {
+  const int actions = game.num_joint_actions();
+  if (tables.stored) {
+    std::copy(tables.target_probability.begin() + j * actions,
+              tables.target_probability.begin() + (j + 1) * actions, out.begin());
+    return;
+  }
+  // As PullBackTerminal of the target indicator: swaps never reach T.
+  scratch.resize(kernel.num_successors());
+  bool any = false;
+  for (int k = 0; k < kernel.num_successors(); ++k) {
+    const int next = kernel.successors()[k];
+    scratch[k] = analysis.IsAbsorbing(next) && game.IsTarget(next) ? 1.0 : 0.0;
+  }
+  for (int k : kernel.swap_slots()) scratch[k] = 0.0;
+  for (int k = 0; k < kernel.num_successors(); ++k) any = any || scratch[k] != 0.0;
+  std::fill(out.begin(), out.end(), 0.0);
+  if (any) kernel.PullBack(scratch, out);
+}
+
+TransientTables BuildTransientTables(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                     TableStorage storage) {
   TransientTables tables;
   tables.num_actions = game.num_joint_actions();
+  if (storage == TableStorage::kAuto && IsLargeGame(game, analysis)) {
+    tables.stored = false;
+    return tables;
+  }
   std::vector<double> is_target(game.num_joint_states(), 0.0);
   std::vector<double> is_absorbing(game.num_joint_states(), 0.0);
   for (int s : analysis.absorbing) {

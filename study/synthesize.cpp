@@ -74,8 +74,8 @@ SynthesisReport SynthesizeAndEvaluate(const WorldSpec& world, const GridAbstract
   report.evaluation = EvaluationOptionsFromWorld(world, options.threads);
   report.baseline = Evaluate(problem, baseline, report.evaluation, "baseline");
   if (report.min_dependency.result.ok) {
-    min_dependency =
-        PolicyFromDense(problem.game, problem.analysis, report.min_dependency.result.policy);
+    min_dependency = MinDependencyPolicy(problem.game, problem.analysis,
+                                         report.min_dependency.result, options.threads);
     report.min_dependency_figures = Evaluate(problem, min_dependency, report.evaluation, "pi_MD");
   } else {
     spdlog::error("pi_MD synthesis failed: {}", report.min_dependency.result.failure);

@@ -96,7 +96,7 @@ void RunTradeoff(const WorldSpec& world, const TradeoffOptions& options) {
       spdlog::error("beta {:.4g}: no minimum-dependency policy", beta);
       continue;
     }
-    const Policy policy = PolicyFromDense(game, problem.analysis, md.result.policy);
+    const Policy policy = MinDependencyPolicy(game, problem.analysis, md.result, options.threads);
     const SuccessEstimate none = PolicyExecutor(game, problem.analysis, policy)
                                      .Estimate(CommunicationModel::Never(), rollouts);
     const TradeoffRows rows = Rows(beta, md, none);

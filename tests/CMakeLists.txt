@@ -57,6 +57,7 @@ hush_test(evaluation_test SOURCES planning/evaluation_test.cpp LIBS ${planning})
 hush_test(ccp_test SOURCES planning/ccp_test.cpp LIBS ${planning}
           GROUP scale "ScaleWorlds/*" ipopt "TwoAgentWorlds/SolversAgreeOnWorld.*")
 hush_test(multistart_test SOURCES planning/multistart_test.cpp LIBS ${planning})
+hush_test(streamed_ccp_test SOURCES planning/streamed_ccp_test.cpp LIBS ${planning})
 hush_test(constrained_test SOURCES planning/constrained_test.cpp LIBS ${planning})
 
 hush_test(world_file_test SOURCES sim/world_file_test.cpp LIBS hush_sim)
