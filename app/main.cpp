@@ -1,4 +1,5 @@
 // hush: the command line. Exit codes: app/errors.h.
+#include <malloc.h>
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -380,6 +381,12 @@ void PrintAbstraction(const AbstractFlags& flags) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Blocks of 4 MB and more are mapped and unmapped on their own, so that
+  // what a phase frees goes back to the system: glibc otherwise raises the
+  // threshold up to 32 MB as blocks are freed, and the per-program arrays
+  // of the CCP's worker threads (15 MB each on four agents) stay resident
+  // after the CCP (200 MB at the peak of `hush synthesize` there).
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
   // Before any thread exists: every thread inherits the blocked signals.
   hush::InstallInterruptCleanup();
   spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));

@@ -1,7 +1,6 @@
 #include "study/prism_export.h"
 
 #include <cstdio>
-#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -34,34 +33,35 @@ void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   TransitionKernel kernel(game);
   std::vector<double> row(game.num_joint_actions());
   std::vector<double> next;
-  // Rows are built first: the header needs the transition count.
-  std::vector<std::vector<std::pair<int, double>>> chain(states);
-  long long transitions = 0;
-  for (int s = 0; s < states; ++s) {
-    if (analysis.IsTransient(s)) {
-      rows(s, row);
-      kernel.Bind(s);
-      next.resize(kernel.num_successors());
-      kernel.PushForward(row, next);
-      double swapped = 0.0;
-      for (int k : kernel.swap_slots()) {
-        swapped += next[k];
-        next[k] = 0.0;
-      }
-      for (int k = 0; k < kernel.num_successors(); ++k) {
-        if (next[k] > 0.0) chain[s].emplace_back(kernel.successors()[k], next[k]);
-      }
-      if (swapped > 0.0) chain[s].emplace_back(sink, swapped);
-    } else {
-      chain[s].emplace_back(s, 1.0);
+  // The transitions of state s, in order, to `emit(target, probability)`.
+  // Two passes, counting then writing (the header needs the count), so that
+  // no chain is held: four agents' pi_MD has 11 million transitions.
+  auto for_each_transition = [&](int s, auto&& emit) {
+    if (s >= joint_states || !analysis.IsTransient(s)) {
+      emit(s, 1.0);
+      return;
     }
-    transitions += static_cast<long long>(chain[s].size());
-  }
+    rows(s, row);
+    kernel.Bind(s);
+    next.resize(kernel.num_successors());
+    kernel.PushForward(row, next);
+    double swapped = 0.0;
+    for (int k : kernel.swap_slots()) {
+      swapped += next[k];
+      next[k] = 0.0;
+    }
+    for (int k = 0; k < kernel.num_successors(); ++k) {
+      if (next[k] > 0.0) emit(kernel.successors()[k], next[k]);
+    }
+    if (swapped > 0.0) emit(sink, swapped);
+  };
+  long long transitions = 0;
+  for (int s = 0; s < states; ++s) for_each_transition(s, [&](int, double) { ++transitions; });
   std::FILE* out = std::fopen(tra.c_str(), "w");
   if (!out) throw std::runtime_error("cannot write " + tra.string());
   std::fprintf(out, "%d %lld\n", states, transitions);
   for (int s = 0; s < states; ++s) {
-    for (const auto& [t, p] : chain[s]) std::fprintf(out, "%d %d %.17g\n", s, t, p);
+    for_each_transition(s, [&](int t, double p) { std::fprintf(out, "%d %d %.17g\n", s, t, p); });
   }
   CloseChecked(out, tra);
 
