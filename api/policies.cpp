@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+
 #include "abstraction/world_settings.h"
 #include "planning/policy.h"
 
@@ -55,21 +57,35 @@ BaselineSource ChooseBaseline(const WorldSpec& world,
 
 MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const TransientTables& tables,
                                       const MinDependencyRequest& request, const Policy& baseline,
-                                      double max_reach_avoid) {
+                                      double max_reach_avoid, const CcpWorkProgress& progress) {
   const CcpOptions& ccp = request.ccp;
   spdlog::info(
       "synthesizing pi_MD: {} CCP iterations, {} solver, {}", ccp.iterations, ToString(ccp.solver),
       !request.multistart ? "the paper's single start"
       : request.min_reach ? "least C-bar with v_full >= " + std::to_string(*request.min_reach)
                           : "multi-start");
+  // Units of work: each start's row 0 (the initial guess counts
+  // kInitialGuessUnits, a given start one) and its iterations.
+  const std::vector<std::string> names = request.multistart ? MultiStartNames(request.starts, true)
+                                                            : std::vector<std::string>{"entropy"};
+  long long total = 0;
+  for (const std::string& name : names) {
+    total += (name == "entropy" ? kInitialGuessUnits : 1) + ccp.iterations;
+  }
+  std::atomic<long long> done = 0;
   MinDependencySynthesis md = SynthesizeMinDependencyPolicy(
       problem.game, problem.analysis, tables, request, &baseline, max_reach_avoid,
-      [&](const CcpIterate& it) {
-        if (it.iteration % 10 == 0 || it.status != SolveStatus::kConverged) {
+      [&](int start, const CcpIterate& it) {
+        if (!request.multistart &&
+            (it.iteration % 10 == 0 || it.status != SolveStatus::kConverged)) {
           spdlog::info("CCP {:3d}/{}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}  ({})",
                        it.iteration, ccp.iterations, it.objective, it.total_correlation_bound,
                        it.reach_avoid, ToString(it.status));
         }
+        const bool guess =
+            it.iteration == 0 && names[std::min<size_t>(start, names.size() - 1)] == "entropy";
+        const long long units = guess ? kInitialGuessUnits : 1;
+        if (progress && !request.min_reach) progress(done += units, total);
       });
   LogStarts(md);
   return md;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -43,10 +44,19 @@ BaselineSource ChooseBaseline(const WorldSpec& world,
                               const GridAbstraction& problem, const TransientTables& tables,
                               const MaxReachAvoid& optimum);
 
-// pi_MD by the request's CCP, logging every tenth iteration and every start.
+// Progress of the CCP in units of work: `done` of `total` (thread-safe).
+// A CCP iteration is one unit; the paper's initial guess, a search over the
+// length multiplier of a dozen solves, counts as kInitialGuessUnits.
+using CcpWorkProgress = std::function<void(long long done, long long total)>;
+inline constexpr long long kInitialGuessUnits = 20;
+
+// pi_MD by the request's CCP, logging every tenth iteration of a single
+// start and every start, its progress to `progress` (not called for the
+// constrained form).
 MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const TransientTables& tables,
                                       const MinDependencyRequest& request, const Policy& baseline,
-                                      double max_reach_avoid);
+                                      double max_reach_avoid,
+                                      const CcpWorkProgress& progress = nullptr);
 
 // The policy `policy` names: a policy CSV of the game (ReadPolicyCsv), or
 // "baseline" / "min_dependency" synthesized by the world's settings (pi_MD's

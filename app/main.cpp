@@ -141,7 +141,7 @@ CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_opt
                   std::string(kOutHelp) + " (default runs/<world>-<timestamp>)");
   run->add_flag("--force", run_options.force, kForceHelp);
   run->add_flag("--quiet", flags.quiet,
-                "no progress bars on stderr (slip calibration, physics episodes)");
+                "no progress bars on stderr (slip calibration, CCP iterations, physics episodes)");
   run->add_option("--physics-episodes", run_options.physics_episodes,
                   "Box2D episodes per policy and link")
       ->transform(IntegerIn(1, hush::limits::kEpisodes))
@@ -213,6 +213,7 @@ CLI::App* AddSynthesize(CLI::App& app, WorldFlags& flags, hush::SynthesizeOption
                    "as --min-reach, as a fraction of the maximum reach-avoid probability")
       ->check(RealIn(0.0, 1.0))
       ->excludes(min_reach);
+  synthesize->add_flag("--quiet", flags.quiet, "no progress bar on stderr (CCP iterations)");
   synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   return synthesize;
@@ -467,7 +468,9 @@ int main(int argc, char** argv) {
     } else if (*render) {
       hush::RenderRun(render_options);
     } else if (*synthesize) {
-      return hush::ExitCode(hush::RunSynthesize(synth_flags.Load(), synth));
+      const hush::WorldSpec world = synth_flags.Load();
+      return hush::ExitCode(WithProgress(synth_flags.quiet, synth.progress,
+                                         [&] { return hush::RunSynthesize(world, synth); }));
     } else {
       hush::RunTradeoff(trade_flags.Load(), trade);
     }

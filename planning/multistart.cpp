@@ -63,10 +63,11 @@ PolicyRowFn BaselineStartRows(const MarkovGame& game, const Policy& baseline,
 MinDependencyResult RunStart(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                              const TransientTables& tables, const CcpOptions& options,
                              const MultiStartOptions& starts, const Policy* baseline,
-                             const std::string& name) {
+                             const std::string& name,
+                             const std::function<void(const CcpIterate&)>& progress) {
   TransientTables built;
   const TransientTables& stored = StoredTables(game, analysis, tables, built);
-  if (name == "entropy") return SynthesizeMinDependency(game, analysis, stored, options);
+  if (name == "entropy") return SynthesizeMinDependency(game, analysis, stored, options, progress);
   const int actions = game.num_joint_actions();
   ProgramSolution start;
   if (name == "reach") {
@@ -94,7 +95,7 @@ MinDependencyResult RunStart(const MarkovGame& game, const ReachAvoidAnalysis& a
   } else {
     start = StartFromPolicy(game, analysis, RandomPolicy(game, analysis, RandomSeed(starts, name)));
   }
-  return SynthesizeMinDependencyFrom(game, analysis, stored, options, std::move(start));
+  return SynthesizeMinDependencyFrom(game, analysis, stored, options, std::move(start), progress);
 }
 
 }  // namespace
@@ -147,16 +148,21 @@ std::vector<std::string> MultiStartWarnings(const MultiStartResult& result,
   return warnings;
 }
 
-MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
-                                      const TransientTables& tables, const CcpOptions& options,
-                                      const MultiStartOptions& starts, const Policy* baseline,
-                                      double max_reach_avoid) {
-  // The starts' names, in order; each is built inside its own task.
+std::vector<std::string> MultiStartNames(const MultiStartOptions& starts, bool with_baseline) {
   std::vector<std::string> names;
   if (starts.entropy_start) names.push_back("entropy");
   if (starts.reach_start) names.push_back("reach");
-  if (starts.baseline_start && baseline != nullptr) names.push_back("baseline");
+  if (starts.baseline_start && with_baseline) names.push_back("baseline");
   for (int k = 0; k < starts.random_starts; ++k) names.push_back("random-" + std::to_string(k + 1));
+  return names;
+}
+
+MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
+                                      const TransientTables& tables, const CcpOptions& options,
+                                      const MultiStartOptions& starts, const Policy* baseline,
+                                      double max_reach_avoid, const MultiStartProgress& progress) {
+  // The starts' names, in order; each is built inside its own task.
+  const std::vector<std::string> names = MultiStartNames(starts, baseline != nullptr);
 
   MultiStartResult result;
   result.starts.resize(names.size());
@@ -173,12 +179,16 @@ MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAn
     for (long long i = begin; i < end; ++i) {
       StartOutcome& out = result.starts[i];
       out.name = names[i];
-      out.result = streamed
-                       ? internal::SynthesizeStreamed(
-                             streamed, inner, names[i], baseline_rows,
-                             names[i].rfind("random-", 0) == 0 ? RandomSeed(starts, names[i]) : 0,
-                             starts.reach_entropy_weight, nullptr)
-                       : RunStart(game, analysis, tables, inner, starts, baseline, names[i]);
+      std::function<void(const CcpIterate&)> report;
+      if (progress) {
+        report = [&progress, i](const CcpIterate& it) { progress(static_cast<int>(i), it); };
+      }
+      out.result =
+          streamed ? internal::SynthesizeStreamed(
+                         streamed, inner, names[i], baseline_rows,
+                         names[i].rfind("random-", 0) == 0 ? RandomSeed(starts, names[i]) : 0,
+                         starts.reach_entropy_weight, report)
+                   : RunStart(game, analysis, tables, inner, starts, baseline, names[i], report);
       out.objective = out.result.ok && !out.result.trace.empty()
                           ? out.result.trace.back().objective
                           : -std::numeric_limits<double>::infinity();

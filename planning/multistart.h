@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,13 +44,22 @@ struct MultiStartResult {
   std::vector<std::string> warnings;  // plain-language warnings for the user
 };
 
+// Called after each CCP iteration of each start (row 0: the start itself)
+// with the start's index among MultiStartNames; from the threads the starts
+// run on, so it must be thread-safe.
+using MultiStartProgress = std::function<void(int start, const CcpIterate& iterate)>;
+
+// The names of the starts SynthesizeMultiStart runs, in order.
+std::vector<std::string> MultiStartNames(const MultiStartOptions& starts, bool with_baseline);
+
 // Runs every start's CCP (options.iterations each) and picks the best final
 // objective (ties: the earlier start). max_reach_avoid (the optimum of v) is
 // used for the warnings.
 MultiStartResult SynthesizeMultiStart(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
                                       const TransientTables& tables, const CcpOptions& options,
                                       const MultiStartOptions& starts, const Policy* baseline,
-                                      double max_reach_avoid);
+                                      double max_reach_avoid,
+                                      const MultiStartProgress& progress = nullptr);
 
 // Plain-language warnings about one pi_MD result, whichever way it was
 // synthesized (single start, multi-start, constrained): the CCP failed, or

@@ -77,12 +77,14 @@ MinDependencySynthesis SynthesizeMinDependencyPolicy(const MarkovGame& game,
     throw std::invalid_argument("the constrained form (min_reach) runs the multi-start CCP");
   }
   if (!request.multistart) {
-    return FromSingleStart(SynthesizeMinDependency(game, analysis, tables, request.ccp, progress),
+    std::function<void(const CcpIterate&)> report;
+    if (progress) report = [&progress](const CcpIterate& it) { progress(0, it); };
+    return FromSingleStart(SynthesizeMinDependency(game, analysis, tables, request.ccp, report),
                            request.ccp, max_reach_avoid);
   }
   if (!request.min_reach) {
     return FromMultiStart(SynthesizeMultiStart(game, analysis, tables, request.ccp, request.starts,
-                                               baseline, max_reach_avoid),
+                                               baseline, max_reach_avoid, progress),
                           request.ccp.reach_weight);
   }
   // Constrained form: the least correlated pi_MD with v_full >= v_min.

@@ -51,8 +51,10 @@ struct MinDependencySynthesis {
   std::vector<std::string> warnings;            // plain words for the user
 };
 
-// Called after each CCP iteration of a single-start run.
-using CcpProgress = std::function<void(const CcpIterate&)>;
+// Called after each CCP iteration (row 0: the start) with the start's index
+// (MultiStartNames; 0 for a single start), from the threads the starts run
+// on: it must be thread-safe. The constrained form reports nothing.
+using CcpProgress = MultiStartProgress;
 
 // pi_MD as `request` asks. max_reach_avoid (the optimum of v) feeds the
 // warnings and the constrained form; `baseline` (may be null) seeds the

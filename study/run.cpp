@@ -218,6 +218,7 @@ MainJobResult RunMainJob(const WorldSpec& world, const MainJobOptions& options) 
 
   SynthesizeOptions synthesis;
   synthesis.threads = options.threads;
+  synthesis.progress = options.progress;
   Policy min_dependency;
   const SynthesisReport report = SynthesizeAndEvaluate(world, problem, synthesis, min_dependency);
   RunPhysics physics;

@@ -65,8 +65,14 @@ SynthesisReport SynthesizeAndEvaluate(const WorldSpec& world, const GridAbstract
       ChooseBaseline(world, options.baseline_file, problem, tables, report.optimum);
   const Policy& baseline = report.baseline_source.synthesis.policy;
   report.request = RequestFor(world, options, report.optimum.initial_value);
-  report.min_dependency =
-      SynthesizePiMd(problem, tables, report.request, baseline, report.optimum.initial_value);
+  CcpWorkProgress ccp_progress;
+  if (options.progress) {
+    ccp_progress = [&](long long done, long long total) {
+      options.progress("pi_MD CCP", done, total);
+    };
+  }
+  report.min_dependency = SynthesizePiMd(problem, tables, report.request, baseline,
+                                         report.optimum.initial_value, ccp_progress);
   report.warnings = report.min_dependency.warnings;
   for (const std::string& warning : report.warnings) spdlog::warn("{}", warning);
 

@@ -20,6 +20,9 @@ struct SynthesizeOptions {
   std::optional<double> min_reach;                     // constrained form: v_full >= this
   std::optional<double> min_reach_fraction;            // ... >= this times the maximum
   int threads = 0;                                     // 0: all cores
+  // Progress of the CCP (stage "pi_MD CCP", in CCP iterations over all
+  // starts; the initial guess counts 20), from worker threads; empty: none.
+  StageProgress progress;
 };
 
 // The synthesis of `problem` (the world's grid game) and both policies' grid
