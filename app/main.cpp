@@ -1,4 +1,5 @@
 // hush: the command line. Exit codes: app/errors.h.
+#include <malloc.h>
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -147,7 +148,7 @@ CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_opt
   run->add_flag("--force", run_options.force, kForceHelp);
   run->add_flag("--wait", run_options.wait, kWaitHelp);
   run->add_flag("--quiet", flags.quiet,
-                "no progress bars on stderr (slip calibration, physics episodes)");
+                "no progress bars on stderr (slip calibration, CCP iterations, physics episodes)");
   run->add_option("--physics-episodes", run_options.physics_episodes,
                   "Box2D episodes per policy and link")
       ->transform(IntegerIn(1, hush::limits::kEpisodes))
@@ -221,6 +222,7 @@ CLI::App* AddSynthesize(CLI::App& app, WorldFlags& flags, hush::SynthesizeOption
                    "as --min-reach, as a fraction of the maximum reach-avoid probability")
       ->check(RealIn(0.0, 1.0))
       ->excludes(min_reach);
+  synthesize->add_flag("--quiet", flags.quiet, "no progress bar on stderr (CCP iterations)");
   synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   return synthesize;
@@ -397,6 +399,12 @@ void PrintAbstraction(const AbstractFlags& flags) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Blocks of 4 MB and more are mapped and unmapped on their own, so that
+  // what a phase frees goes back to the system: glibc otherwise raises the
+  // threshold up to 32 MB as blocks are freed, and the per-program arrays
+  // of the CCP's worker threads (15 MB each on four agents) stay resident
+  // after the CCP (200 MB at the peak of `hush synthesize` there).
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
   // Before any thread exists: every thread inherits the blocked signals.
   hush::InstallInterruptCleanup();
   spdlog::set_default_logger(spdlog::stderr_color_mt("hush"));
@@ -481,7 +489,9 @@ int main(int argc, char** argv) {
     } else if (*render) {
       hush::RenderRun(render_options);
     } else if (*synthesize) {
-      return hush::ExitCode(hush::RunSynthesize(synth_flags.Load(), synth));
+      const hush::WorldSpec world = synth_flags.Load();
+      return hush::ExitCode(WithProgress(synth_flags.quiet, synth.progress,
+                                         [&] { return hush::RunSynthesize(world, synth); }));
     } else {
       if (trade_flags.quiet) spdlog::set_level(spdlog::level::warn);
       hush::RunTradeoff(trade_flags.Load(), trade);

@@ -8,6 +8,7 @@ add_library(hush_planning
   game_fingerprint.cpp
   occupancy.cpp
   transient_program.cpp
+  action_classes.cpp
   soft_bellman.cpp
   ipopt_program.cpp
   baseline.cpp
@@ -20,6 +21,7 @@ add_library(hush_planning
   multistart.cpp
   constrained.cpp
   internal/transient_chain.cpp
+  internal/streamed_ccp.cpp
 )
 target_include_directories(hush_planning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # Lets min/max and selects in the numeric kernels vectorize; hush never reads
