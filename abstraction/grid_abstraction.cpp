@@ -91,26 +91,38 @@ CellLayout LayoutOf(const WorldSpec& world, const ContinuousSpec& physics) {
   return layout;
 }
 
-// The grid game's dimensions from the map: joint states, a bound on the
-// transient ones (agents on distinct free cells), and the mean joint
-// successors (each agent's mean count of valid moves, stay included).
-GameDimensions DimensionsOf(const GridMap& map, int agents) {
-  const double cells = static_cast<double>(map.rows) * map.cols;
+// What a game's dimensions come from: a map's cells, its open cells and
+// their mean count of valid moves (stay included).
+struct MapSize {
+  double cells = 0.0;
   double free = 0.0;
+  double moves = 1.0;  // per open cell
+};
+
+MapSize SizeOf(const GridMap& map) {
+  MapSize size;
+  size.cells = static_cast<double>(map.rows) * map.cols;
   double moves = 0.0;
   for (int cell = 0; cell < map.rows * map.cols; ++cell) {
     if (map.terrain[cell] != Terrain::kFree) continue;
-    free += 1.0;
+    size.free += 1.0;
     for (int action = 0; action < kNumGridActions; ++action) {
       if (GridDestination(map, cell, action) >= 0) moves += 1.0;
     }
   }
+  if (size.free > 0.0) size.moves = moves / size.free;
+  return size;
+}
+
+// The grid game's dimensions: joint states, a bound on the transient ones
+// (agents on distinct free cells), and the mean joint successors.
+GameDimensions DimensionsOf(const MapSize& size, int agents) {
   GameDimensions game;
-  game.joint_states = std::pow(cells, agents);
+  game.joint_states = std::pow(size.cells, agents);
   game.transient_states = 1.0;
-  for (int k = 0; k < agents; ++k) game.transient_states *= std::max(0.0, free - k);
+  for (int k = 0; k < agents; ++k) game.transient_states *= std::max(0.0, size.free - k);
   game.joint_actions = std::pow(static_cast<double>(kNumGridActions), agents);
-  game.successors = free > 0.0 ? std::pow(moves / free, agents) : 1.0;
+  game.successors = std::pow(size.moves, agents);
   return game;
 }
 
@@ -130,35 +142,94 @@ double SynthesisBytes(const WorldSpec& world, const GameDimensions& game, int th
   return EstimatePeakBytes(game, synthesis);
 }
 
-// Refuses a game with more than 5e7 joint states, or whose synthesis would
-// not fit in memory or in int indices.
-void CheckGameSize(const WorldSpec& world, const GridMap& map, int agents, Place place,
-                   const GridAbstractionOptions& options) {
-  const GameDimensions game = DimensionsOf(map, agents);
-  if (game.joint_states > 5e7) {
-    char states[64];
-    std::snprintf(states, sizeof states, "%.4g", game.joint_states);
-    Fail(world, place,
-         std::string("the joint state space has ") + states + " states; at most 5e7 are supported");
+constexpr double kMaxJointStates = 5e7;
+constexpr double kLargestIndex = std::numeric_limits<int>::max();
+
+// Why the synthesis of `agents` robots on a map of `size` cannot run within
+// `limit` bytes; empty when it can.
+std::string WhyNot(const WorldSpec& world, const MapSize& size, int agents, double limit) {
+  const GameDimensions game = DimensionsOf(size, agents);
+  char text[200];
+  if (game.joint_states > kMaxJointStates) {
+    std::snprintf(text, sizeof text,
+                  "the joint state space has %.4g states; at most 5e7 are supported",
+                  game.joint_states);
+    return text;
   }
-  const double pairs = game.transient_states * game.joint_actions;
-  char size[160];
-  std::snprintf(size, sizeof size,
+  std::snprintf(text, sizeof text,
                 "%d agents: up to %.0f transient joint states x %.0f joint actions", agents,
                 game.transient_states, game.joint_actions);
-  constexpr double kLargestIndex = std::numeric_limits<int>::max();
+  const std::string dimensions = text;
+  const double pairs = game.transient_states * game.joint_actions;
   if (pairs > kLargestIndex || game.transient_states * (game.successors + 1.0) > kLargestIndex) {
-    Fail(world, place, std::string("the grid game is too large for 32-bit indices (") + size + ")");
+    return "the grid game is too large for 32-bit indices (" + dimensions + ")";
   }
   const double needed = SynthesisBytes(world, game, 0);
+  if (needed <= limit) return "";
+  return "the synthesis on this grid game would need about " + Gigabytes(needed) + " of memory (" +
+         dimensions + "); the limit is " + Gigabytes(limit);
+}
+
+// The most open cells, at most `size.free`, on which `agents` robots fit
+// (cells and moves scaled alike); 0 if not even `agents` cells do.
+double MostOpenCells(const WorldSpec& world, const MapSize& size, int agents, double limit) {
+  auto fits = [&](double free) {
+    const MapSize scaled{size.cells * free / size.free, free, size.moves};
+    return WhyNot(world, scaled, agents, limit).empty();
+  };
+  double low = agents, high = size.free;  // fits(low) is asked first; fits(high) is false
+  if (low >= high || !fits(low)) return 0.0;
+  while (high - low > 1.0) {
+    const double mid = std::floor((low + high) / 2.0);
+    (fits(mid) ? low : high) = mid;
+  }
+  return low;
+}
+
+// What would fit instead of `agents` robots on this map: fewer robots, or
+// fewer open cells (fewer rows and cols of a continuous world's abstraction).
+std::string WhatFits(const WorldSpec& world, const MapSize& size, int agents, double limit,
+                     const ContinuousSpec& physics) {
+  std::vector<std::string> fits;
+  for (int fewer = agents - 1; fewer >= 1 && fits.empty(); --fewer) {
+    if (WhyNot(world, size, fewer, limit).empty()) {
+      fits.push_back(std::to_string(fewer) + (fewer == 1 ? " robot" : " robots") + " on this map");
+    }
+  }
+  const double cells = MostOpenCells(world, size, agents, limit);
+  if (cells > 0.0) {
+    char text[200];
+    std::snprintf(text, sizeof text, "%d robots on at most %.0f open cells (this map has %.0f",
+                  agents, cells, size.free);
+    std::string option = text;
+    if (world.grid.rows == 0) {
+      // Fewer cells over the same bounds, in the same proportion.
+      const AbstractionSpec& grid = physics.abstraction;
+      const double scale = std::sqrt(cells / size.free);
+      std::snprintf(text, sizeof text, " of %d x %d cells: try abstraction rows: %d, cols: %d",
+                    grid.rows, grid.cols, std::max(1, static_cast<int>(grid.rows * scale)),
+                    std::max(1, static_cast<int>(grid.cols * scale)));
+      option += text;
+    }
+    fits.push_back(option + ")");
+  }
+  if (fits.empty()) return "";
+  return "; what would fit: " + fits[0] + (fits.size() > 1 ? ", or " + fits[1] : "");
+}
+
+// Refuses a game with more than 5e7 joint states, or whose synthesis would
+// not fit in memory or in int indices, and says what would fit.
+void CheckGameSize(const WorldSpec& world, const GridMap& map, int agents, Place place,
+                   const ContinuousSpec& physics, const GridAbstractionOptions& options) {
+  const MapSize size = SizeOf(map);
   const bool default_limit = !(options.memory_limit > 0.0);
   const double limit = default_limit ? DefaultMemoryLimit() : options.memory_limit;
-  if (needed > limit) {
-    Fail(world, place,
-         "the synthesis on this grid game would need about " + Gigabytes(needed) + " of memory (" +
-             size + "); the limit is " + Gigabytes(limit) +
-             (default_limit ? " (3/4 of this machine's memory)" : ""));
+  std::string why = WhyNot(world, size, agents, limit);
+  if (why.empty()) return;
+  if (default_limit && why.find("of memory") != std::string::npos) {
+    why += " (3/4 of this machine's memory)";
   }
+  Fail(world, place, why + WhatFits(world, size, agents, limit, physics));
 }
 
 // An agent's cells with where the file gives them, and how messages name it.
@@ -337,7 +408,8 @@ CollisionRule ToCollisionRule(AbstractionCollisionSetting setting) {
 double EstimateSynthesisBytes(const WorldSpec& world, int threads) {
   const ContinuousSpec physics = ContinuousForm(world);
   const CellLayout layout = LayoutOf(world, physics);
-  return SynthesisBytes(world, DimensionsOf(layout.map, physics.physics.robots.size()), threads);
+  return SynthesisBytes(world, DimensionsOf(SizeOf(layout.map), physics.physics.robots.size()),
+                        threads);
 }
 
 namespace {
@@ -365,7 +437,7 @@ CheckedLayout CheckLayout(const WorldSpec& world, const GridAbstractionOptions& 
   checked.places = PlacesOf(world, physics);
   checked.agents = AgentsOf(world, physics, checked.layout);
   CheckAgents(world, checked.layout.map, checked.agents, checked.places);
-  CheckGameSize(world, checked.layout.map, robots, whole, options);
+  CheckGameSize(world, checked.layout.map, robots, whole, physics, options);
   return checked;
 }
 
@@ -373,7 +445,7 @@ CheckedLayout CheckLayout(const WorldSpec& world, const GridAbstractionOptions& 
 
 GameDimensions CheckGridWorld(const WorldSpec& world, const GridAbstractionOptions& options) {
   const CheckedLayout checked = CheckLayout(world, options);
-  return DimensionsOf(checked.layout.map, static_cast<int>(checked.agents.size()));
+  return DimensionsOf(SizeOf(checked.layout.map), static_cast<int>(checked.agents.size()));
 }
 
 GridAbstraction BuildGridAbstraction(const WorldSpec& world,

@@ -7,16 +7,17 @@
 #include <limits>
 
 #include "base/parallel.h"
+#include "planning/transient_program.h"
 
 namespace hush {
 
-double EstimatePeakBytes(const GameDimensions& game, const SynthesisFootprint& synthesis) {
+namespace {
+
+double DenseLayoutPeak(const GameDimensions& game, const SynthesisFootprint& synthesis, double runs,
+                       double concurrent) {
   const double pairs = game.transient_states * game.joint_actions;
   const double dense = 8.0 * pairs;  // D
   const double chain = 40.0 * game.transient_states * (game.successors + 1.0);
-  const double runs = std::max(1, synthesis.ccp_runs);
-  const int threads = synthesis.threads > 0 ? synthesis.threads : HardwareThreads();
-  const double concurrent = std::min(runs, static_cast<double>(std::max(1, threads)));
   // Ipopt: Jacobian (a diagonal and the successors per column), Hessian (two
   // entries per x, one per y) and the variables.
   const double ipopt =
@@ -34,7 +35,41 @@ double EstimatePeakBytes(const GameDimensions& game, const SynthesisFootprint& s
   // Report: the kept policies, the best copied, its sparse form and alias
   // tables, and a chain to evaluate it.
   const double report_phase = tables + runs * dense + dense + 4.0 * dense + chain;
-  return 100.0 * game.joint_states + std::max({synthesis_phase, baseline_phase, report_phase});
+  return std::max({synthesis_phase, baseline_phase, report_phase});
+}
+
+// Per transient slot, what the streamed path holds (internal/streamed_ccp.h):
+// a run in flight its values, visits, per-slot summaries and BiCGSTAB
+// vectors; a finished run its two value vectors. Each run's reward also has
+// two end values per joint state.
+constexpr double kStreamedRunBytesPerSlot = 600.0;
+constexpr double kStreamedKeptBytesPerSlot = 16.0;
+
+double StreamedLayoutPeak(const GameDimensions& game, double runs, double concurrent) {
+  const double slots = game.transient_states;
+  const double entries = slots * (game.successors + 1.0);
+  const double pattern = 8.0 * entries + 64.0 * slots;
+  const double reward = 16.0 * game.joint_states;
+  const double run = 8.0 * entries + kStreamedRunBytesPerSlot * slots + reward;
+  const double kept = kStreamedKeptBytesPerSlot * slots + reward;
+  const double synthesis_phase = pattern + runs * kept + concurrent * run;
+  // Report: pi_MD's rows list every joint action (8 bytes an entry), its
+  // sampler's alias tables (12 bytes an entry), and a chain to evaluate it.
+  const double report_phase = pattern + runs * kept + 20.0 * slots * game.joint_actions + run;
+  return std::max(synthesis_phase, report_phase);
+}
+
+}  // namespace
+
+double EstimatePeakBytes(const GameDimensions& game, const SynthesisFootprint& synthesis) {
+  const double runs = std::max(1, synthesis.ccp_runs);
+  const int threads = synthesis.threads > 0 ? synthesis.threads : HardwareThreads();
+  const double concurrent = std::min(runs, static_cast<double>(std::max(1, threads)));
+  const bool streamed =
+      !synthesis.ipopt && game.transient_states * game.joint_actions > kStreamedPairs;
+  return 100.0 * game.joint_states + (streamed
+                                          ? StreamedLayoutPeak(game, runs, concurrent)
+                                          : DenseLayoutPeak(game, synthesis, runs, concurrent));
 }
 
 double DefaultMemoryLimit() {

@@ -39,9 +39,16 @@ struct SynthesisFootprint {
 //    flags, visits, sparse row starts, per-state row vectors);
 //  - with Ipopt, a rough allowance of 100 bytes per Jacobian, Hessian and
 //    variable entry for its matrices and factorization (fill-in may exceed it).
-// An upper-ish bound: each phase is counted at its largest (within about 1.4x
-// of the measured peak on the four-agent 4x4 world). The constrained search
-// (--min-reach) keeps a second multi-start result, which is not counted.
+// That is the dense layout (ccp.h, CcpLayout). A large game (IsLargeGame,
+// more than kStreamedPairs transient state-action pairs) with the fast
+// solver streams instead and holds no dense array during the CCP: its chain
+// pattern and each run's chain (8 bytes per successor entry each), a few
+// hundred bytes per transient state for a run in flight, two end values per
+// joint state for every run's reward; at the report pi_MD's rows over every
+// joint action and their alias tables (20 bytes per state-action pair).
+// An upper-ish bound: each phase is counted at its largest (bench/RESULTS.md
+// compares it with measured peaks). The constrained search (--min-reach)
+// keeps a second multi-start result, which is not counted.
 double EstimatePeakBytes(const GameDimensions& game, const SynthesisFootprint& synthesis);
 
 // The memory the synthesis may use by default: 3/4 of the physical memory,

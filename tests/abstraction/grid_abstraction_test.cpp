@@ -7,6 +7,7 @@
 #include <string>
 
 #include "planning/memory_estimate.h"
+#include "planning/transient_program.h"
 #include "tests/fixture.h"
 
 namespace hush {
@@ -44,10 +45,85 @@ TEST(GridAbstraction, GameTooLargeForMemoryIsRefusedWithTheEstimate) {
               std::string::npos)
         << message;
     EXPECT_NE(message.find("the limit is 8 GB"), std::string::npos) << message;
-    // At least the three transient tables of |S_transient| x |A| doubles.
-    EXPECT_GE(NeededBytes(message), 3.0 * 524160.0 * 3125.0 * 8.0) << message;
+    // At least pi_MD's rows over every joint action and their alias tables
+    // (20 bytes a transient state-action pair; the CCP itself streams).
+    EXPECT_GE(NeededBytes(message), 20.0 * 524160.0 * 3125.0) << message;
     EXPECT_NEAR(NeededBytes(message), EstimateSynthesisBytes(world), 0.01 * NeededBytes(message));
   }
+}
+
+// The open cells a refusal offers ("5 robots on at most 9 open cells"), or 0.
+int OfferedOpenCells(const std::string& message) {
+  const size_t at = message.find("robots on at most ");
+  return at == std::string::npos ? 0 : std::stoi(message.substr(at + 18));
+}
+
+TEST(GridAbstraction, ARefusalSaysWhatWouldFitAndItFits) {
+  GridAbstractionOptions options;
+  options.memory_limit = 8e9;
+  std::string message;
+  try {
+    BuildGridAbstraction(ParseWorld(kFiveOn4x4, "five.yaml"), options);
+  } catch (const WorldError& e) {
+    message = e.what();
+  }
+  const std::string fewer = "; what would fit: 4 robots on this map, or 5 robots on at most ";
+  ASSERT_NE(message.find(fewer), std::string::npos) << message;
+  EXPECT_NE(message.find(" open cells (this map has 16)"), std::string::npos) << message;
+  // Four robots on the map fit under the same limit.
+  EXPECT_NO_THROW(BuildGridAbstraction(
+      ParseWorld("grid:\n  layout: |\n    S1 .  .  S2\n    .  G1 G2 .\n    .  G4 G3 .\n"
+                 "    S4 .  .  S3\n",
+                 "four.yaml"),
+      options));
+  // Five robots on the open cells offered fit too, and one more does not.
+  const int cells = OfferedOpenCells(message);
+  ASSERT_GE(cells, 5) << message;
+  ASSERT_LT(cells, 16) << message;
+  auto five_on = [](int open) {
+    std::string row = "S1G2 S2G3 S3G4 S4G5 S5G1";
+    for (int k = 5; k < open; ++k) row += " .";
+    return ParseWorld("grid:\n  layout: |\n    " + row + "\n", "row.yaml");
+  };
+  // One row of open cells has fewer moves than the map, so it fits at least as well.
+  EXPECT_NO_THROW(BuildGridAbstraction(five_on(cells), options)) << message;
+  EXPECT_GT(EstimateSynthesisBytes(five_on(cells + 2)), EstimateSynthesisBytes(five_on(cells)));
+}
+
+// Four robots on an open 8 m x 6 m world with `abstraction` as given.
+WorldSpec FourOnOpenGround(const std::string& abstraction) {
+  return ParseWorld(
+      "bounds: {min: [0, 0], max: [8, 6]}\n"
+      "robots:\n"
+      "  - {name: a, radius: 0.25, start: [0.5, 0.5], goal: {box: {min: [7, 5], max: [8, 6]}}}\n"
+      "  - {name: b, radius: 0.25, start: [7.5, 0.5], goal: {box: {min: [0, 5], max: [1, 6]}}}\n"
+      "  - {name: c, radius: 0.25, start: [0.5, 5.5], goal: {box: {min: [7, 0], max: [8, 1]}}}\n"
+      "  - {name: d, radius: 0.25, start: [7.5, 5.5], goal: {box: {min: [0, 0], max: [1, 1]}}}\n"
+      "abstraction: " +
+          abstraction + "\n",
+      "open.yaml");
+}
+
+TEST(GridAbstraction, ARefusedContinuousWorldIsOfferedFewerCellsThatFit) {
+  GridAbstractionOptions options;
+  options.memory_limit = 8e9;
+  std::string message;
+  try {
+    BuildGridAbstraction(FourOnOpenGround("{cell_size: 1.0}"), options);
+  } catch (const WorldError& e) {
+    message = e.what();
+  }
+  const std::string offer = "(this map has 48 of 6 x 8 cells: try abstraction rows: ";
+  const size_t at = message.find(offer);
+  ASSERT_NE(at, std::string::npos) << message;
+  const int rows = std::stoi(message.substr(at + offer.size()));
+  const size_t cols_at = message.find("cols: ", at);
+  ASSERT_NE(cols_at, std::string::npos) << message;
+  const int cols = std::stoi(message.substr(cols_at + 6));
+  EXPECT_LT(rows * cols, 48) << message;
+  const std::string fewer =
+      "{rows: " + std::to_string(rows) + ", cols: " + std::to_string(cols) + "}";
+  EXPECT_NO_THROW(BuildGridAbstraction(FourOnOpenGround(fewer), options)) << message;
 }
 
 TEST(GridAbstraction, GameTooLargeForIntIndicesIsRefused) {
@@ -55,13 +131,16 @@ TEST(GridAbstraction, GameTooLargeForIntIndicesIsRefused) {
   // limit), but 9! / 1! * 5^8 transient state-action pairs exceed 2^31.
   const WorldSpec world = ParseWorld(
       "grid:\n  layout: |\n    S1G2 S2G3 S3G4\n    S4G5 S5G6 S6G7\n    S7G8 S8G1 .\n", "w.yaml");
+  GridAbstractionOptions options;
+  options.memory_limit = 8e9;  // what fits instead depends on it
   try {
-    BuildGridAbstraction(world);
+    BuildGridAbstraction(world, options);
     ADD_FAILURE() << "eight agents on 3x3 were accepted";
   } catch (const WorldError& e) {
     EXPECT_EQ(std::string(e.what()),
               "w.yaml:1: the grid game is too large for 32-bit indices (8 agents: up to 362880 "
-              "transient joint states x 390625 joint actions)");
+              "transient joint states x 390625 joint actions); what would fit: 5 robots on this "
+              "map");
   }
 }
 
@@ -73,12 +152,18 @@ TEST(GridAbstraction, TooManyJointStatesAreRefused) {
     for (int col = 6; col < 20; ++col) cells += " .";
     layout += "    " + cells + "\n";
   }
+  GridAbstractionOptions options;
+  // What fits instead is then bound by the indices: 259 * 258 * 257 * 5^3
+  // transient state-action pairs are below 2^31, 260 * 259 * 258 * 5^3 not.
+  options.memory_limit = 1e15;
   try {
-    BuildGridAbstraction(ParseWorld(layout, "w.yaml"));
+    BuildGridAbstraction(ParseWorld(layout, "w.yaml"), options);
     ADD_FAILURE() << "6.4e7 joint states were accepted";
   } catch (const WorldError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "w.yaml:1: the joint state space has 6.4e+07 states; at most 5e7 are supported");
+              "w.yaml:1: the joint state space has 6.4e+07 states; at most 5e7 are supported; "
+              "what would fit: 2 robots on this map, or 3 robots on at most 259 open cells "
+              "(this map has 400)");
   }
 }
 
@@ -87,8 +172,11 @@ TEST(GridAbstraction, ShippedWorldsFitAndTheirTransientStatesAreBounded) {
     const WorldSpec world = LoadWorld(entry.path());
     if (world.grid.rows == 0) continue;  // continuous only: abstracted from its geometry
     const GridAbstraction problem = BuildGridAbstraction(world);
-    // The estimate counts at least the tables of the actual transient states.
-    const double tables = 3.0 * 8.0 * static_cast<double>(problem.analysis.transient.size()) *
+    // The estimate counts at least the tables of the actual transient states
+    // (a large game's CCP streams, but pi_MD's rows and their alias tables
+    // hold 20 bytes a pair).
+    const double per_pair = IsLargeGame(problem.game, problem.analysis) ? 20.0 : 24.0;
+    const double tables = per_pair * static_cast<double>(problem.analysis.transient.size()) *
                           problem.game.num_joint_actions();
     EXPECT_GE(EstimateSynthesisBytes(world), tables) << entry.path();
     EXPECT_LE(EstimateSynthesisBytes(world), DefaultMemoryLimit()) << entry.path();
@@ -97,20 +185,21 @@ TEST(GridAbstraction, ShippedWorldsFitAndTheirTransientStatesAreBounded) {
 
 TEST(GridAbstraction, EstimateIsAboveTheMeasuredPeakAndNotFarAbove) {
   // Measured maximum resident sets (bench/RESULTS.md), all on two threads:
-  // the bench on paper_three_agent_5x5, multi-start included, 111 MB; on
-  // four_agent_4x4 one CCP 2.16 GB, `hush synthesize` with five starts 3.28 GB.
+  // the bench on paper_three_agent_5x5, multi-start included, 111 MB (dense);
+  // on four_agent_4x4 (streamed) `hush synthesize` with five starts 751 MB,
+  // ccp_bench's one CCP without the report 212 MB.
   const double three_agents =
       EstimateSynthesisBytes(LoadWorld(testing::WorldPath("paper_three_agent_5x5")), 2);
   EXPECT_GE(three_agents, 111e6);
   EXPECT_LE(three_agents, 2.0 * 111e6);
   WorldSpec world = LoadWorld(testing::WorldPath("four_agent_4x4"));
   const double all_starts = EstimateSynthesisBytes(world, 2);
-  EXPECT_GE(all_starts, 3.28e9);
-  EXPECT_LE(all_starts, 2.0 * 3.28e9);
+  EXPECT_GE(all_starts, 751e6);
+  EXPECT_LE(all_starts, 2.0 * 751e6);
   world.synthesis.multistart = false;
   const double one_start = EstimateSynthesisBytes(world, 2);
-  EXPECT_GE(one_start, 2.16e9);
-  EXPECT_LE(one_start, 2.0 * 2.16e9);
+  EXPECT_GE(one_start, 212e6);
+  EXPECT_LE(one_start, all_starts);
 }
 
 // The world-file error BuildGridAbstraction gives for `text`, without the
