@@ -170,15 +170,26 @@ std::string WhyNot(const WorldSpec& world, const MapSize& size, int agents, doub
          dimensions + "); the limit is " + Gigabytes(limit);
 }
 
-// The most open cells, at most `size.free`, on which `agents` robots fit
-// (cells and moves scaled alike); 0 if not even `agents` cells do.
-double MostOpenCells(const WorldSpec& world, const MapSize& size, int agents, double limit) {
-  auto fits = [&](double free) {
-    const MapSize scaled{size.cells * free / size.free, free, size.moves};
-    return WhyNot(world, scaled, agents, limit).empty();
-  };
-  double low = agents, high = size.free;  // fits(low) is asked first; fits(high) is false
-  if (low >= high || !fits(low)) return 0.0;
+// The most cells, at most `size.cells`, whose joint states for `agents`
+// robots are within kMaxJointStates (mountains and water count: every cell
+// is a local state).
+double MostCells(const MapSize& size, int agents) {
+  double cells = std::min(size.cells, std::floor(std::pow(kMaxJointStates, 1.0 / agents)));
+  while (cells > 1.0 && std::pow(cells, agents) > kMaxJointStates) cells -= 1.0;
+  while (cells + 1.0 <= size.cells && std::pow(cells + 1.0, agents) <= kMaxJointStates) {
+    cells += 1.0;
+  }
+  return cells;
+}
+
+// The most open cells, from `agents` up to `most`, on which `agents` robots
+// fit when the map with `free` open cells is `map_of(free)`; 0 if not even
+// `agents` cells do.
+template <typename MapOf>
+double MostOpenCells(const WorldSpec& world, int agents, double most, double limit, MapOf map_of) {
+  auto fits = [&](double free) { return WhyNot(world, map_of(free), agents, limit).empty(); };
+  double low = agents, high = most + 1.0;  // fits(low) is asked first; high is beyond
+  if (low > most || !fits(low)) return 0.0;
   while (high - low > 1.0) {
     const double mid = std::floor((low + high) / 2.0);
     (fits(mid) ? low : high) = mid;
@@ -186,8 +197,49 @@ double MostOpenCells(const WorldSpec& world, const MapSize& size, int agents, do
   return low;
 }
 
-// What would fit instead of `agents` robots on this map: fewer robots, or
-// fewer open cells (fewer rows and cols of a continuous world's abstraction).
+// A smaller grid map on which `agents` robots fit: at most so many cells
+// (joint states) and so many of them open (memory and indices).
+std::string SmallerGridMap(const WorldSpec& world, const MapSize& size, int agents, double limit) {
+  const double cells = MostCells(size, agents);
+  const double open =
+      MostOpenCells(world, agents, std::min(size.free, cells), limit, [&](double free) {
+        return MapSize{cells, free, size.moves};
+      });
+  if (open <= 0.0) return "";
+  char text[240];
+  if (cells < size.cells) {
+    std::snprintf(text, sizeof text,
+                  "%d robots on a map of at most %.0f cells, mountains and water included, at "
+                  "most %.0f of them open (this map has %.0f cells, %.0f open)",
+                  agents, cells, open, size.cells, size.free);
+  } else {
+    std::snprintf(text, sizeof text, "%d robots on at most %.0f open cells (this map has %.0f)",
+                  agents, open, size.free);
+  }
+  return text;
+}
+
+// Fewer rows and cols of a continuous world's abstraction, over the same
+// bounds, on which `agents` robots fit (the open share of the cells kept).
+std::string CoarserAbstraction(const WorldSpec& world, const MapSize& size, int agents,
+                               double limit, const AbstractionSpec& grid) {
+  const double open = MostOpenCells(world, agents, size.free, limit, [&](double free) {
+    return MapSize{size.cells * free / size.free, free, size.moves};
+  });
+  if (open <= 0.0) return "";
+  const double scale = std::sqrt(open / size.free);
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "%d robots on at most %.0f open cells (this map has %.0f of %d x %d cells: try "
+                "abstraction rows: %d, cols: %d)",
+                agents, open, size.free, grid.rows, grid.cols,
+                std::max(1, static_cast<int>(grid.rows * scale)),
+                std::max(1, static_cast<int>(grid.cols * scale)));
+  return text;
+}
+
+// What would fit instead of `agents` robots on this map: fewer robots, or a
+// smaller map (fewer rows and cols of a continuous world's abstraction).
 std::string WhatFits(const WorldSpec& world, const MapSize& size, int agents, double limit,
                      const ContinuousSpec& physics) {
   std::vector<std::string> fits;
@@ -196,23 +248,10 @@ std::string WhatFits(const WorldSpec& world, const MapSize& size, int agents, do
       fits.push_back(std::to_string(fewer) + (fewer == 1 ? " robot" : " robots") + " on this map");
     }
   }
-  const double cells = MostOpenCells(world, size, agents, limit);
-  if (cells > 0.0) {
-    char text[200];
-    std::snprintf(text, sizeof text, "%d robots on at most %.0f open cells (this map has %.0f",
-                  agents, cells, size.free);
-    std::string option = text;
-    if (world.grid.rows == 0) {
-      // Fewer cells over the same bounds, in the same proportion.
-      const AbstractionSpec& grid = physics.abstraction;
-      const double scale = std::sqrt(cells / size.free);
-      std::snprintf(text, sizeof text, " of %d x %d cells: try abstraction rows: %d, cols: %d",
-                    grid.rows, grid.cols, std::max(1, static_cast<int>(grid.rows * scale)),
-                    std::max(1, static_cast<int>(grid.cols * scale)));
-      option += text;
-    }
-    fits.push_back(option + ")");
-  }
+  const std::string smaller =
+      world.grid.rows > 0 ? SmallerGridMap(world, size, agents, limit)
+                          : CoarserAbstraction(world, size, agents, limit, physics.abstraction);
+  if (!smaller.empty()) fits.push_back(smaller);
   if (fits.empty()) return "";
   return "; what would fit: " + fits[0] + (fits.size() > 1 ? ", or " + fits[1] : "");
 }
@@ -437,7 +476,7 @@ CheckedLayout CheckLayout(const WorldSpec& world, const GridAbstractionOptions& 
   checked.places = PlacesOf(world, physics);
   checked.agents = AgentsOf(world, physics, checked.layout);
   CheckAgents(world, checked.layout.map, checked.agents, checked.places);
-  CheckGameSize(world, checked.layout.map, robots, whole, physics, options);
+  CheckGameSize(world, checked.layout.map, robots, checked.layout_place, physics, options);
   return checked;
 }
 

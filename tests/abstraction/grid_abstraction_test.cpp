@@ -39,7 +39,7 @@ TEST(GridAbstraction, GameTooLargeForMemoryIsRefusedWithTheEstimate) {
     ADD_FAILURE() << "five robots on 4x4 were accepted under an 8 GB limit";
   } catch (const WorldError& e) {
     const std::string message = e.what();
-    EXPECT_EQ(message.rfind("five.yaml:1: the synthesis on this grid game would need about", 0), 0u)
+    EXPECT_EQ(message.rfind("five.yaml:3: the synthesis on this grid game would need about", 0), 0u)
         << message;
     EXPECT_NE(message.find("5 agents: up to 524160 transient joint states x 3125 joint actions"),
               std::string::npos)
@@ -90,6 +90,36 @@ TEST(GridAbstraction, ARefusalSaysWhatWouldFitAndItFits) {
   EXPECT_GT(EstimateSynthesisBytes(five_on(cells + 2)), EstimateSynthesisBytes(five_on(cells)));
 }
 
+TEST(GridAbstraction, AMapWithTooManyCellsIsOfferedASmallerOneThatFits) {
+  // Five robots on an open 7 x 7 map: 49^5 joint states, mountains count.
+  std::string layout = "grid:\n  layout: |\n    S1G2 S2G3 S3G4 S4G5 S5G1 . .\n";
+  for (int row = 1; row < 7; ++row) layout += "    . . . . . . .\n";
+  GridAbstractionOptions options;
+  options.memory_limit = 8e9;
+  std::string message;
+  try {
+    BuildGridAbstraction(ParseWorld(layout, "open.yaml"), options);
+  } catch (const WorldError& e) {
+    message = e.what();
+  }
+  const std::string offer = "5 robots on a map of at most ";
+  const size_t at = message.find(offer);
+  ASSERT_NE(at, std::string::npos) << message;
+  const int cells = std::stoi(message.substr(at + offer.size()));
+  const size_t open_at = message.find("included, at most ", at);
+  ASSERT_NE(open_at, std::string::npos) << message;
+  const int open = std::stoi(message.substr(open_at + 18));
+  EXPECT_NE(message.find("(this map has 49 cells, 49 open)"), std::string::npos) << message;
+  ASSERT_GE(open, 5) << message;
+  ASSERT_LE(open, cells) << message;
+  // A map of that many cells in one row, `open` of them open, is accepted.
+  std::string row = "S1G2 S2G3 S3G4 S4G5 S5G1";
+  for (int k = 5; k < cells; ++k) row += k < open ? " ." : " M";
+  EXPECT_NO_THROW(BuildGridAbstraction(
+      ParseWorld("grid:\n  layout: |\n    " + row + "\n", "row.yaml"), options))
+      << message;
+}
+
 // Four robots on an open 8 m x 6 m world with `abstraction` as given.
 WorldSpec FourOnOpenGround(const std::string& abstraction) {
   return ParseWorld(
@@ -138,7 +168,7 @@ TEST(GridAbstraction, GameTooLargeForIntIndicesIsRefused) {
     ADD_FAILURE() << "eight agents on 3x3 were accepted";
   } catch (const WorldError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "w.yaml:1: the grid game is too large for 32-bit indices (8 agents: up to 362880 "
+              "w.yaml:3: the grid game is too large for 32-bit indices (8 agents: up to 362880 "
               "transient joint states x 390625 joint actions); what would fit: 5 robots on this "
               "map");
   }
@@ -153,17 +183,19 @@ TEST(GridAbstraction, TooManyJointStatesAreRefused) {
     layout += "    " + cells + "\n";
   }
   GridAbstractionOptions options;
-  // What fits instead is then bound by the indices: 259 * 258 * 257 * 5^3
-  // transient state-action pairs are below 2^31, 260 * 259 * 258 * 5^3 not.
+  // What fits instead is then bound by the joint states (368^3 < 5e7 < 369^3)
+  // and the indices: 259 * 258 * 257 * 5^3 transient state-action pairs are
+  // below 2^31, 260 * 259 * 258 * 5^3 not.
   options.memory_limit = 1e15;
   try {
     BuildGridAbstraction(ParseWorld(layout, "w.yaml"), options);
     ADD_FAILURE() << "6.4e7 joint states were accepted";
   } catch (const WorldError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "w.yaml:1: the joint state space has 6.4e+07 states; at most 5e7 are supported; "
-              "what would fit: 2 robots on this map, or 3 robots on at most 259 open cells "
-              "(this map has 400)");
+              "w.yaml:3: the joint state space has 6.4e+07 states; at most 5e7 are supported; "
+              "what would fit: 2 robots on this map, or 3 robots on a map of at most 368 cells, "
+              "mountains and water included, at most 259 of them open (this map has 400 cells, "
+              "400 open)");
   }
 }
 

@@ -140,7 +140,7 @@ TEST(CommandLine, WorldTooLargeForMemoryIsRefusedAtOnce) {
   }
   const Outcome run = Hush(dir, "synthesize " + world.string());
   EXPECT_EQ(run.status, 2);
-  EXPECT_NE(run.errors.find("five.yaml:1: the synthesis on this grid game would need about "),
+  EXPECT_NE(run.errors.find("five.yaml:3: the synthesis on this grid game would need about "),
             std::string::npos)
       << run.errors;
   EXPECT_NE(run.errors.find("(3/4 of this machine's memory)"), std::string::npos) << run.errors;
