@@ -219,7 +219,8 @@ TEST(GridAbstraction, EstimateIsAboveTheMeasuredPeakAndNotFarAbove) {
   // Measured maximum resident sets (bench/RESULTS.md), all on two threads:
   // the bench on paper_three_agent_5x5, multi-start included, 111 MB (dense);
   // on four_agent_4x4 (streamed) `hush synthesize` with five starts 751 MB,
-  // ccp_bench's one CCP without the report 212 MB.
+  // ccp_bench's one CCP without the report 212 MB (1 MB = 1e6 bytes, from
+  // /usr/bin/time's kilobytes of 1024 bytes).
   const double three_agents =
       EstimateSynthesisBytes(LoadWorld(testing::WorldPath("paper_three_agent_5x5")), 2);
   EXPECT_GE(three_agents, 111e6);
@@ -232,6 +233,11 @@ TEST(GridAbstraction, EstimateIsAboveTheMeasuredPeakAndNotFarAbove) {
   const double one_start = EstimateSynthesisBytes(world, 2);
   EXPECT_GE(one_start, 212e6);
   EXPECT_LE(one_start, all_starts);
+  // four_agent_crossing_7x7, `hush synthesize` with five starts: 1.67 GB.
+  const double crossing =
+      EstimateSynthesisBytes(LoadWorld(testing::WorldPath("four_agent_crossing_7x7")), 2);
+  EXPECT_GE(crossing, 1.67e9);
+  EXPECT_LE(crossing, 2.0 * 1.67e9);
 }
 
 // The world-file error BuildGridAbstraction gives for `text`, without the
