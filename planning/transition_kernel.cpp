@@ -202,6 +202,11 @@ template <bool kTransposed>
 template <bool kTransposed>
 [[gnu::always_inline]] inline void ContractAxis(const double* in, double* out, int outer, int from,
                                                 int inner, int to, const double* m, int cols) {
+  // The blocked loops hold at most kMaxBlock weights a row (a grid agent's
+  // 5 actions and neighbours); a calibrated local MDP may have more.
+  if (from > kMaxBlock || to > kMaxBlock) {
+    return ForwardAxis<kTransposed>(in, out, outer, from, inner, to, m, cols);
+  }
   if (inner == 1) {
     switch (to) {
       case 4:
