@@ -290,6 +290,18 @@ class StreamedSoftSolver {
   std::vector<double> summary_;
 };
 
+// Binds the kernel to slot j and puts its soft policy over joint classes in
+// scratch.q (ClassValues, then SoftmaxClasses); returns V(s_j) and the
+// policy's mean Q in `mean_q`.
+double SlotPolicy(const StreamedGame& streamed, const FactoredReward& reward, double weight,
+                  double step, const std::vector<double>& value, long long j, SlotScratch& scratch,
+                  double& mean_q) {
+  scratch.kernel.BindLocal(streamed.pattern->Locals(j));
+  ClassValues(streamed.game, *streamed.classes, reward, step, value, streamed.pattern->Locals(j),
+              streamed.pattern->SuccessorSlots(j), scratch);
+  return SoftmaxClasses(scratch.q.data(), static_cast<int>(scratch.q.size()), weight, mean_q);
+}
+
 void StreamedSoftSolver::Backup(const FactoredReward& reward, double weight, double step,
                                 const std::vector<double>& value, std::vector<double>& backup,
                                 Eigen::VectorXd& gain, bool summarize) {
@@ -300,12 +312,8 @@ void StreamedSoftSolver::Backup(const FactoredReward& reward, double weight, dou
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);
         for (long long j = begin; j < end; ++j) {
-          scratch.kernel.BindLocal(streamed.pattern->Locals(j));
-          ClassValues(streamed.game, *streamed.classes, reward, step, value,
-                      streamed.pattern->Locals(j), streamed.pattern->SuccessorSlots(j), scratch);
           double mean_q = 0.0;
-          const double v =
-              SoftmaxClasses(scratch.q.data(), static_cast<int>(scratch.q.size()), weight, mean_q);
+          const double v = SlotPolicy(streamed, reward, weight, step, value, j, scratch, mean_q);
           chain_.SetRow(j, scratch.kernel, scratch.q, scratch.next);
           const double expected =
               ExpectedValue(streamed.pattern->SuccessorSlots(j), value, scratch);
@@ -329,12 +337,8 @@ void StreamedSoftSolver::SummarizeOnly(const FactoredReward& reward, double weig
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);
         for (long long j = begin; j < end; ++j) {
-          scratch.kernel.BindLocal(streamed.pattern->Locals(j));
-          ClassValues(streamed.game, *streamed.classes, reward, step, value,
-                      streamed.pattern->Locals(j), streamed.pattern->SuccessorSlots(j), scratch);
           double mean_q = 0.0;
-          const double v =
-              SoftmaxClasses(scratch.q.data(), static_cast<int>(scratch.q.size()), weight, mean_q);
+          const double v = SlotPolicy(streamed, reward, weight, step, value, j, scratch, mean_q);
           scratch.next.resize(scratch.kernel.num_successors());
           scratch.kernel.PushForward(scratch.q, scratch.next);
           Summarize(streamed, j, (v - mean_q) / weight, scratch,
