@@ -249,46 +249,33 @@ void Summarize(const StreamedGame& streamed, long long j, double entropy, SlotSc
   AddMarginals(terminal.data(), agents, width, end, scratch.reduced);
 }
 
-// The streamed soft value iteration in Newton form (soft_bellman.h) of one
-// game, keeping the chain between programs.
-class StreamedSoftSolver {
- public:
-  StreamedSoftSolver(std::shared_ptr<const StreamedGame> streamed,
-                     const SoftBellmanOptions& options)
-      : streamed_(std::move(streamed)),
-        options_(options),
-        chain_(streamed_->game, streamed_->analysis, streamed_->pattern) {
-    chain_.set_threads(options.threads);
+// The one-step gain sum_c pi(c) (c(j, c) - w log pi(c)) under `reward` of the
+// policy of slot j summarized in `summary`: every term of c(j, c) is linear
+// in what the summary keeps (the step's end mass, u_i's agent marginals, t's
+// factors by target mass and by each agent's next local state).
+double SummarizedGain(const StreamedGame& streamed, const FactoredReward& reward, double step,
+                      double weight, long long j, const double* summary) {
+  const MarkovGame& game = streamed.game;
+  const int agents = game.num_agents();
+  const std::span<const int> locals = streamed.pattern->Locals(j);
+  double gain = step * (1.0 + summary[kAbsorbed]) + weight * summary[kEntropy] +
+                reward.target_end * summary[kTarget];
+  const double* entry = summary + kAgentEntries;
+  for (int i = 0; i < agents; ++i) {
+    const int count = streamed.classes->Count(i, locals[i]);
+    const double* u = reward.local[i].data() + streamed.classes->Offset(i, locals[i]);
+    for (int c = 0; c < count; ++c) gain += entry[c] * u[c];
+    entry += count;
   }
-
-  // evaluation_budget > 0: a trial of a multiplier search, whose Newton
-  // evaluations may take that many BiCGSTAB iterations; one that needs more
-  // evaluates a policy too long to be the answer, and the trial ends as
-  // diverged (no restart).
-  StreamedSolution Solve(std::shared_ptr<const FactoredReward> reward, double weight, double shift,
-                         const std::vector<double>* warm, int max_newton_steps = -1,
-                         int evaluation_budget = 0);
-
- private:
-  // One soft backup of `value` into `backup`, with each slot's one-step gain
-  // of the softmax policy; fills the chain, and the summaries if
-  // `summarize` (only a solve's last backup needs them).
-  void Backup(const FactoredReward& reward, double weight, double step,
-              const std::vector<double>& value, std::vector<double>& backup, Eigen::VectorXd& gain,
-              bool summarize);
-  // The summaries of the policy of `value` alone (the chain holds it).
-  void SummarizeOnly(const FactoredReward& reward, double weight, double step,
-                     const std::vector<double>& value);
-  // The value of the policy uniform over each slot's joint classes; false
-  // when it is not finite within the divergence bound.
-  bool UniformValue(const FactoredReward& reward, double weight, double step,
-                    Eigen::VectorXd& value);
-
-  std::shared_ptr<const StreamedGame> streamed_;
-  SoftBellmanOptions options_;
-  TransientChainSolver chain_;
-  std::vector<double> summary_;
-};
+  for (int i = 0; i < agents; ++i) {
+    const std::span<const int> around = game.agent(i).Neighbours(locals[i]);
+    if (!reward.local_end.empty()) {
+      for (size_t d = 0; d < around.size(); ++d) gain += entry[d] * reward.local_end[i][around[d]];
+    }
+    entry += around.size();
+  }
+  return gain;
+}
 
 // Binds the kernel to slot j and puts its soft policy over joint classes in
 // scratch.q (ClassValues, then SoftmaxClasses); returns V(s_j) and the
@@ -302,12 +289,39 @@ double SlotPolicy(const StreamedGame& streamed, const FactoredReward& reward, do
   return SoftmaxClasses(scratch.q.data(), static_cast<int>(scratch.q.size()), weight, mean_q);
 }
 
+// The residual (relative, as the solve's tolerance) below which the next
+// backup is expected to end the solve, and summarizes.
+constexpr double kSummarizeResidual = 1e-4;
+
+// BiCGSTAB iterations of a Newton evaluation and of the visits (as the dense
+// path gives a large chain, soft_bellman.cpp).
+constexpr int kNewtonIterations = 500;
+// BiCGSTAB iterations of a Newton evaluation in a trial of a multiplier
+// search: a policy of l = 20 takes about 20 on four agents on 16 cells, one
+// of l = 2,000 hundreds (a third of the initial guess's time went there).
+constexpr int kTrialEvaluationIterations = 100;
+
+bool Evaluate(TransientChainSolver& chain, const Eigen::VectorXd& gain, Eigen::VectorXd& value,
+              double tolerance) {
+  if (chain.size() <= kDirectSolveLimit) {
+    return chain.Solve(/*transpose=*/false, gain, value, tolerance);
+  }
+  return chain.TrySolve(/*transpose=*/false, gain, value, tolerance, kNewtonIterations);
+}
+
+// The relative residual of the evaluated warm start: it is a starting point
+// (Newton refines it), so it need not be the evaluation's 1e-7 of a residual.
+constexpr double kWarmEvaluationTolerance = 1e-10;
+
+}  // namespace
+
 void StreamedSoftSolver::Backup(const FactoredReward& reward, double weight, double step,
                                 const std::vector<double>& value, std::vector<double>& backup,
                                 Eigen::VectorXd& gain, bool summarize) {
   const StreamedGame& streamed = *streamed_;
   const long long n = static_cast<long long>(streamed.analysis.transient.size());
   summary_.resize(streamed.summary_start.back());
+  rows_stamp_ = ++last_stamp_;
   ParallelForStates(
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);
@@ -353,6 +367,7 @@ bool StreamedSoftSolver::UniformValue(const FactoredReward& reward, double weigh
   const long long n = static_cast<long long>(streamed.analysis.transient.size());
   Eigen::VectorXd gain(n);
   const std::vector<double> zero(n, 0.0);
+  rows_stamp_ = ++last_stamp_;
   ParallelForStates(
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);
@@ -378,29 +393,49 @@ bool StreamedSoftSolver::UniformValue(const FactoredReward& reward, double weigh
          value.minCoeff() >= -options_.divergence_value;
 }
 
-// The residual (relative, as the solve's tolerance) below which the next
-// backup is expected to end the solve, and summarizes.
-constexpr double kSummarizeResidual = 1e-4;
+std::vector<double> SummarizedGains(const StreamedGame& streamed, const StreamedSolution& solution,
+                                    const FactoredReward& reward, double step, double weight,
+                                    int threads) {
+  const long long n = static_cast<long long>(streamed.analysis.transient.size());
+  std::vector<double> gains(n);
+  ParallelForStates(
+      n, streamed.game.num_joint_actions(), threads, [&](long long begin, long long end) {
+        for (long long j = begin; j < end; ++j) {
+          gains[j] = SummarizedGain(streamed, reward, step, weight, j,
+                                    solution.summary.data() + streamed.summary_start[j]);
+        }
+      });
+  return gains;
+}
 
-// BiCGSTAB iterations of a Newton evaluation and of the visits (as the dense
-// path gives a large chain, soft_bellman.cpp).
-constexpr int kNewtonIterations = 500;
-// BiCGSTAB iterations of a Newton evaluation in a trial of a multiplier
-// search: a policy of l = 20 takes about 20 on four agents on 16 cells, one
-// of l = 2,000 hundreds (a third of the initial guess's time went there).
-constexpr int kTrialEvaluationIterations = 100;
-
-bool Evaluate(TransientChainSolver& chain, const Eigen::VectorXd& gain, Eigen::VectorXd& value,
-              double tolerance) {
-  if (chain.size() <= kDirectSolveLimit) {
-    return chain.Solve(/*transpose=*/false, gain, value, tolerance);
+bool StreamedSoftSolver::EvaluateWarm(const FactoredReward& reward, double weight, double step,
+                                      const StreamedSolution& warm, int budget,
+                                      std::vector<double>& value) {
+  const StreamedGame& streamed = *streamed_;
+  const long long n = static_cast<long long>(streamed.analysis.transient.size());
+  if (warm.chain_stamp == 0 || warm.chain_stamp != rows_stamp_ ||
+      static_cast<long long>(warm.value.size()) != n ||
+      static_cast<long long>(warm.summary.size()) != streamed.summary_start.back()) {
+    return false;
   }
-  return chain.TrySolve(/*transpose=*/false, gain, value, tolerance, kNewtonIterations);
+  const std::vector<double> gains =
+      SummarizedGains(streamed, warm, reward, step, weight, options_.threads);
+  const Eigen::VectorXd gain = Eigen::Map<const Eigen::VectorXd>(gains.data(), n);
+  Eigen::VectorXd evaluated = Eigen::Map<const Eigen::VectorXd>(warm.value.data(), n);
+  const bool solved = budget > 0 ? chain_.TrySolve(/*transpose=*/false, gain, evaluated,
+                                                   kWarmEvaluationTolerance, budget)
+                                 : Evaluate(chain_, gain, evaluated, kWarmEvaluationTolerance);
+  if (!solved || !evaluated.allFinite() ||
+      evaluated.cwiseAbs().maxCoeff() > options_.divergence_value) {
+    return false;
+  }
+  for (long long j = 0; j < n; ++j) value[j] = evaluated[j];
+  return true;
 }
 
 StreamedSolution StreamedSoftSolver::Solve(std::shared_ptr<const FactoredReward> reward,
                                            double weight, double shift,
-                                           const std::vector<double>* warm, int max_newton_steps,
+                                           const StreamedSolution* warm, int max_newton_steps,
                                            int evaluation_budget) {
   const StreamedGame& streamed = *streamed_;
   const auto started = std::chrono::steady_clock::now();
@@ -416,9 +451,10 @@ StreamedSolution StreamedSoftSolver::Solve(std::shared_ptr<const FactoredReward>
   }
   const double step = reward->step - shift;
   const int start_slot = streamed.analysis.transient_slot[streamed.game.initial_state()];
-  std::vector<double> value = warm != nullptr && static_cast<long long>(warm->size()) == n
-                                  ? *warm
+  std::vector<double> value = warm != nullptr && static_cast<long long>(warm->value.size()) == n
+                                  ? warm->value
                                   : std::vector<double>(n, 0.0);
+  if (warm != nullptr) EvaluateWarm(*reward, weight, step, *warm, evaluation_budget, value);
   std::vector<double> backup(n);
   Eigen::VectorXd evaluated(n);
   Eigen::VectorXd gain(n);
@@ -515,9 +551,12 @@ StreamedSolution StreamedSoftSolver::Solve(std::shared_ptr<const FactoredReward>
   }
   solution.value = std::move(value);
   solution.reward = std::move(reward);
+  if (!solution.summary.empty()) solution.chain_stamp = rows_stamp_;
   solution.seconds = Seconds(started);
   return solution;
 }
+
+namespace {
 
 // Visits times (1 + absorption): l_full.
 double StreamedLength(const StreamedGame& streamed, const StreamedSolution& s) {
@@ -539,9 +578,7 @@ StreamedSolution SolveStreamedProgram(StreamedSoftSolver& solver, const Streamed
   int solves = 1;
   StreamedSolution solution = CappedSearch<StreamedSolution>(
       [&](double shift, const StreamedSolution* from, int max_steps) {
-        const std::vector<double>* warm_value =
-            from != nullptr && !from->value.empty() ? &from->value : nullptr;
-        StreamedSolution s = solver.Solve(reward, weight, shift, warm_value, max_steps,
+        StreamedSolution s = solver.Solve(reward, weight, shift, from, max_steps,
                                           max_steps >= 0 ? kTrialEvaluationIterations : 0);
         // Report the objective of the unshifted program: add back lambda * l.
         if (shift != 0.0 && Usable(s)) s.objective += shift * StreamedLength(streamed, s);
@@ -594,6 +631,30 @@ std::vector<std::vector<double>> LogLocalPolicies(const StreamedGame& streamed,
   return log_local;
 }
 
+// t per end from its factors (FactoredReward).
+void FillEnds(const StreamedGame& streamed, FactoredReward& reward) {
+  const MarkovGame& game = streamed.game;
+  const int agents = game.num_agents();
+  std::vector<int> locals(agents);
+  auto local_ends = [&](int s) {
+    if (reward.local_end.empty()) return 0.0;
+    game.DecodeState(s, locals);
+    double sum = 0.0;
+    for (int i = 0; i < agents; ++i) sum += reward.local_end[i][locals[i]];
+    return sum;
+  };
+  const int joint_states = game.num_joint_states();
+  reward.end.assign(static_cast<size_t>(joint_states) * (game.swaps_collide() ? 2 : 1), 0.0);
+  for (int s : streamed.analysis.absorbing) {
+    reward.end[s] = local_ends(s) + (game.IsTarget(s) ? reward.target_end : 0.0);
+  }
+  if (game.swaps_collide()) {
+    for (int s = 0; s < joint_states; ++s) reward.end[joint_states + s] = local_ends(s);
+  }
+}
+
+}  // namespace
+
 // The CCP subproblem's reward linearized at `local` (class level):
 // t(s') = reach [s' in T] + beta sum_i log pi_i(eps | s'^i), u_i = beta log pi_i.
 std::shared_ptr<const FactoredReward> LinearizedStreamedReward(
@@ -605,34 +666,25 @@ std::shared_ptr<const FactoredReward> LinearizedStreamedReward(
   const std::vector<std::vector<double>> log_local = LogLocalPolicies(streamed, local);
   auto reward = std::make_shared<FactoredReward>();
   reward->step = -options.length_weight;
+  reward->target_end = options.reach_weight;
   reward->local.resize(agents);
+  reward->local_end.resize(agents);
   for (int i = 0; i < agents; ++i) {
     const std::vector<int>& start = streamed.local_start[i];
     reward->local[i].resize(streamed.classes->Total(i));
+    reward->local_end[i].resize(game.agent(i).num_states());
     for (int s = 0; s < game.agent(i).num_states(); ++s) {
       for (int c = 0; c < streamed.classes->Count(i, s); ++c) {
         reward->local[i][streamed.classes->Offset(i, s) + c] = beta * log_local[i][start[s] + c];
       }
+      reward->local_end[i][s] = beta * log_local[i][start[s + 1] - 1];
     }
   }
-  std::vector<int> locals(agents);
-  auto end_value = [&](int s) {
-    game.DecodeState(s, locals);
-    double log_prior = 0.0;
-    for (int i = 0; i < agents; ++i)
-      log_prior += log_local[i][streamed.local_start[i][locals[i] + 1] - 1];
-    return beta * log_prior;
-  };
-  const int joint_states = game.num_joint_states();
-  reward->end.assign(static_cast<size_t>(joint_states) * (game.swaps_collide() ? 2 : 1), 0.0);
-  for (int s : streamed.analysis.absorbing) {
-    reward->end[s] = end_value(s) + (game.IsTarget(s) ? options.reach_weight : 0.0);
-  }
-  if (game.swaps_collide()) {
-    for (int s = 0; s < joint_states; ++s) reward->end[joint_states + s] = end_value(s);
-  }
+  FillEnds(streamed, *reward);
   return reward;
 }
+
+namespace {
 
 // The reward of an entropy-regularized start: reach [s' in T] at the end,
 // step `step`, and u_i = transition_entropy_weight H(T^i(s^i, c)) + weight
@@ -655,9 +707,8 @@ std::shared_ptr<const FactoredReward> StartReward(const StreamedGame& streamed, 
       }
     }
   }
-  reward->end.assign(static_cast<size_t>(game.num_joint_states()) * (game.swaps_collide() ? 2 : 1),
-                     0.0);
-  for (int s : streamed.analysis.absorbing) reward->end[s] = game.IsTarget(s) ? reach : 0.0;
+  reward->target_end = reach;
+  FillEnds(streamed, *reward);
   return reward;
 }
 

@@ -10,7 +10,9 @@
 //    agent's next local state, target and absorption mass): after the visits
 //    these give v_full, l_full, C-bar and the next linearization exactly;
 //  - a policy is regenerated from the values its backup read when it is
-//    needed in full (the returned pi_MD).
+//    needed in full (the returned pi_MD);
+//  - the next program starts from the last policy's value under its reward,
+//    whose one-step gains the summaries give (SummarizedGains).
 // Figures agree with the dense path to rounding (tests/planning/
 // streamed_ccp_test.cpp), not bit for bit: sums run in another order.
 #pragma once
@@ -48,9 +50,14 @@ struct StreamedGame {
 // The reward of one program over joint classes (see the top of this file).
 struct FactoredReward {
   std::vector<std::vector<double>> local;  // per agent: u_i, indexed by ActionClasses::Offset + c
-  // Per end (EndOfCode of a successor code, internal/transient_chain.h): t of
-  // ending at absorbing joint state s (index s), or, where swaps collide, in
-  // the collided copy of s (index |S| + s).
+  // t is factored: t(s') = target_end [s' in T] + sum_i local_end[i][s'^i]
+  // (a collided copy is in no T), so a summarized policy's gain under this
+  // reward needs no backup (the evaluated warm start, StreamedSoftSolver).
+  double target_end = 0.0;
+  std::vector<std::vector<double>> local_end;  // per agent and local state
+  // t per end (EndOfCode of a successor code, internal/transient_chain.h),
+  // from the factors (FillEnds): ending at absorbing joint state s (index
+  // s), or, where swaps collide, in the collided copy of s (index |S| + s).
   std::vector<double> end;
   double step = 0.0;  // per step, the end step included
 };
@@ -69,7 +76,80 @@ struct StreamedSolution {
   std::shared_ptr<const FactoredReward> reward;
   double weight = 0.0;  // entropy weight of the program
   double shift = 0.0;   // length multiplier: the program's step is reward->step - shift
+  // Which policy the solver's chain held when this solution was returned
+  // (its rows change with every backup); 0: none.
+  long long chain_stamp = 0;
 };
+
+// The streamed soft value iteration in Newton form (soft_bellman.h) of one
+// game, keeping the chain between programs.
+class StreamedSoftSolver {
+ public:
+  StreamedSoftSolver(std::shared_ptr<const StreamedGame> streamed,
+                     const SoftBellmanOptions& options)
+      : streamed_(std::move(streamed)),
+        options_(options),
+        chain_(streamed_->game, streamed_->analysis, streamed_->pattern) {
+    chain_.set_threads(options.threads);
+  }
+
+  // `warm` (may be null) seeds the iteration: its value, or, where the chain
+  // still holds its policy, that policy's value under this reward.
+  // evaluation_budget > 0: a trial of a multiplier search, whose Newton
+  // evaluations may take that many BiCGSTAB iterations; one that needs more
+  // evaluates a policy too long to be the answer, and the trial ends as
+  // diverged (no restart).
+  StreamedSolution Solve(std::shared_ptr<const FactoredReward> reward, double weight, double shift,
+                         const StreamedSolution* warm, int max_newton_steps = -1,
+                         int evaluation_budget = 0);
+
+ private:
+  // V of the policy of `warm` under `reward` into `value`: a Newton
+  // evaluation whose gain comes from warm's summaries instead of a backup.
+  // From the solution of a nearby program (the last CCP iteration's, a
+  // multiplier search's last trial) it starts closer than warm's value: on
+  // four_agent_4x4 the first 15 CCP iterations took 49 Newton steps instead
+  // of 56, and the initial guess's search 17 s instead of 24 s. False (value
+  // untouched) where the chain no longer holds warm's policy or the
+  // evaluation fails; `budget` > 0: at most that many BiCGSTAB iterations.
+  bool EvaluateWarm(const FactoredReward& reward, double weight, double step,
+                    const StreamedSolution& warm, int budget, std::vector<double>& value);
+  // One soft backup of `value` into `backup`, with each slot's one-step gain
+  // of the softmax policy; fills the chain, and the summaries if
+  // `summarize` (only a solve's last backup needs them).
+  void Backup(const FactoredReward& reward, double weight, double step,
+              const std::vector<double>& value, std::vector<double>& backup, Eigen::VectorXd& gain,
+              bool summarize);
+  // The summaries of the policy of `value` alone (the chain holds it).
+  void SummarizeOnly(const FactoredReward& reward, double weight, double step,
+                     const std::vector<double>& value);
+  // The value of the policy uniform over each slot's joint classes; false
+  // when it is not finite within the divergence bound.
+  bool UniformValue(const FactoredReward& reward, double weight, double step,
+                    Eigen::VectorXd& value);
+
+  std::shared_ptr<const StreamedGame> streamed_;
+  SoftBellmanOptions options_;
+  TransientChainSolver chain_;
+  std::vector<double> summary_;
+  long long rows_stamp_ = 0;  // the policy the chain's rows hold (StreamedSolution::chain_stamp)
+  long long last_stamp_ = 0;
+};
+
+// The one-step gains sum_c pi(c | s_j) (c(j, c) - w log pi(c | s_j)) of the
+// policy that `solution` summarizes, under `reward` (its own or another
+// program's) with its step and entropy weight: the right-hand side of that
+// policy's evaluation (StreamedSoftSolver's warm start). `threads` as
+// SoftBellmanOptions::threads.
+std::vector<double> SummarizedGains(const StreamedGame& streamed, const StreamedSolution& solution,
+                                    const FactoredReward& reward, double step, double weight,
+                                    int threads);
+
+// The reward of the CCP subproblem linearized at the class-level local
+// occupancies `local` (LocalClassOccupancies).
+std::shared_ptr<const FactoredReward> LinearizedStreamedReward(
+    const StreamedGame& streamed, const std::vector<std::vector<double>>& local,
+    const CcpOptions& options);
 
 // Class-level local occupancies x_i(s^i, c^i), the end action last in each
 // local state (StreamedGame::local_start), from a solution's visits and

@@ -119,6 +119,57 @@ TEST_P(StreamedOnWorld, EveryMultiStartStartAsDense) {
   EXPECT_EQ(dense.best, streamed.best);
 }
 
+// sum_j y_j g_j: a policy's objective in a program from its visits and its
+// one-step gains there.
+double Objective(const std::vector<double>& visits, const std::vector<double>& gains) {
+  double sum = 0.0;
+  for (size_t j = 0; j < visits.size(); ++j) sum += visits[j] * gains[j];
+  return sum;
+}
+
+// A CCP step as the streamed solver makes it: the gains it reads off a
+// solution's summaries give that solution's own objective, and the last
+// policy's value under the next reward is a warm start that ends at the
+// same optimum as the last value alone, in no more Newton steps.
+TEST_P(StreamedOnWorld, WarmStartEvaluatesTheLastPolicyUnderTheNextReward) {
+  const WorldSpec world = LoadWorld(testing::WorldPath(GetParam()));
+  const GridAbstraction problem = BuildGridAbstraction(world);
+  const CcpOptions options = CcpOptionsFromWorld(world, 0);
+  const double beta = options.correlation_weight;
+  auto streamed = std::make_shared<const internal::StreamedGame>(problem.game, problem.analysis);
+  std::vector<std::vector<double>> uniform(problem.game.num_agents());
+  for (int i = 0; i < problem.game.num_agents(); ++i) {
+    uniform[i].assign(streamed->local_start[i].back(), 1.0);
+  }
+  const auto first = internal::LinearizedStreamedReward(*streamed, uniform, options);
+  internal::StreamedSoftSolver solver(streamed, options.soft);
+  const internal::StreamedSolution a = solver.Solve(first, beta, 0.0, nullptr);
+  ASSERT_EQ(a.status, SolveStatus::kConverged) << a.message;
+  EXPECT_NEAR(
+      Objective(a.visits, internal::SummarizedGains(*streamed, a, *first, first->step, beta, 1)),
+      a.objective, 1e-10 * std::max(1.0, std::abs(a.objective)));
+
+  const auto next = internal::LinearizedStreamedReward(
+      *streamed, internal::LocalClassOccupancies(*streamed, a), options);
+  const double a_under_next =
+      Objective(a.visits, internal::SummarizedGains(*streamed, a, *next, next->step, beta, 1));
+  const internal::StreamedSolution evaluated = solver.Solve(next, beta, 0.0, &a);
+  ASSERT_EQ(evaluated.status, SolveStatus::kConverged) << evaluated.message;
+  // The optimum of the next program is at least what the last policy earns there.
+  EXPECT_LE(a_under_next, evaluated.objective + 1e-9);
+
+  // The same program from the last value alone (a solver whose chain no
+  // longer holds the last policy).
+  internal::StreamedSoftSolver other(streamed, options.soft);
+  internal::StreamedSolution value_only = other.Solve(first, beta, 0.0, nullptr);
+  value_only.chain_stamp = 0;
+  const internal::StreamedSolution plain = other.Solve(next, beta, 0.0, &value_only);
+  ASSERT_EQ(plain.status, SolveStatus::kConverged) << plain.message;
+  EXPECT_NEAR(evaluated.objective, plain.objective,
+              1e-9 * std::max(1.0, std::abs(plain.objective)));
+  EXPECT_LE(evaluated.iterations, plain.iterations);
+}
+
 // paper_two_agent: the paper's same-cell rule; long_valley: swaps collide.
 INSTANTIATE_TEST_SUITE_P(SmallWorlds, StreamedOnWorld,
                          ::testing::Values("paper_two_agent", "long_valley", "paper_three_agent"));
