@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/line_writer.h"
 #include "planning/game_fingerprint.h"
 
 namespace hush {
@@ -122,9 +123,13 @@ void WritePolicyCsv(const Policy& policy, const MarkovGame& game,
   }
   std::fputs((PolicyCsvHeader(game) + "\n").c_str(), file);
   std::fputs("state,action,probability\n", file);
-  for (int s = 0; s < policy.num_states(); ++s) {
-    for (const PolicyEntry e : policy.Row(s)) {
-      if (e.probability > 0.0) std::fprintf(file, "%d,%d,%.17g\n", s, e.action, e.probability);
+  {
+    LineWriter out(file);
+    for (int s = 0; s < policy.num_states(); ++s) {
+      for (const PolicyEntry e : policy.Row(s)) {
+        if (e.probability <= 0.0) continue;
+        out.Put(s).Put(',').Put(e.action).Put(',').Put(e.probability).Put('\n');
+      }
     }
   }
   // A failed earlier write (a full disk) sets the error flag even when the

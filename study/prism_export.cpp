@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/line_writer.h"
 #include "planning/occupancy.h"
 #include "planning/transition_kernel.h"
 
@@ -72,8 +73,12 @@ void WritePrismChain(const MarkovGame& game, const ReachAvoidAnalysis& analysis,
   for (int s = 0; s < states; ++s) for_each_transition(s, [&](int, double) { ++transitions; });
   std::FILE* out = OpenChecked(tra);
   std::fprintf(out, "%d %lld\n", states, transitions);
-  for (int s = 0; s < states; ++s) {
-    for_each_transition(s, [&](int t, double p) { std::fprintf(out, "%d %d %.17g\n", s, t, p); });
+  {
+    LineWriter line(out);
+    for (int s = 0; s < states; ++s) {
+      for_each_transition(
+          s, [&](int t, double p) { line.Put(s).Put(' ').Put(t).Put(' ').Put(p).Put('\n'); });
+    }
   }
   CloseChecked(out, tra);
 

@@ -39,6 +39,7 @@ set(planning hush_abstraction)  # hush_planning, and the fixture's world loading
 
 hush_test(random_test SOURCES base/random_test.cpp LIBS hush_base)
 hush_test(parallel_test SOURCES base/parallel_test.cpp LIBS hush_base)
+hush_test(line_writer_test SOURCES base/line_writer_test.cpp LIBS hush_base)
 # Reads the sources, links nothing of hush: the include graph stands in layers.
 hush_test(include_graph_test SOURCES base/include_graph_test.cpp)
 
