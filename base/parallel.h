@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <functional>
 #include <thread>
 #include <vector>
@@ -41,6 +42,30 @@ void ParallelFor(long long count, int threads, long long min_per_thread, Body&& 
   if (RunOnPool(chunks, run_chunk)) return;
   std::vector<std::thread> pool;
   for (int t = 0; t < chunks; ++t) pool.emplace_back(run_chunk, t);
+  for (auto& worker : pool) worker.join();
+}
+
+// task(i) for every i in [0, count) on up to `threads` threads (<= 0: all
+// hardware threads), each thread taking the next task nobody has taken. For
+// a few long tasks of unequal length (the CCP's starts): ParallelFor's
+// contiguous chunks would give one thread three starts while the other,
+// done with two, waits. Tasks must be independent; threads are started per
+// call (the tasks run for seconds or more).
+template <typename Task>
+void ParallelTasks(int count, int threads, Task&& task) {
+  if (threads <= 0) threads = HardwareThreads();
+  threads = std::min(threads, count);
+  if (threads <= 1) {
+    for (int i = 0; i < count; ++i) task(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i = next.fetch_add(1); i < count; i = next.fetch_add(1)) task(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
   for (auto& worker : pool) worker.join();
 }
 

@@ -66,5 +66,36 @@ TEST(ParallelFor, NestedAndConcurrentCallsComplete) {
   EXPECT_EQ(concurrent.load(), 2 * 2000 * 16);
 }
 
+TEST(ParallelTasks, RunsEveryTaskOnce) {
+  for (int threads : {0, 1, 2, 3, 7}) {
+    for (int count : {0, 1, 2, 5, 40}) {
+      std::vector<std::atomic<int>> hits(count);
+      ParallelTasks(count, threads, [&](int i) { hits[i].fetch_add(1); });
+      for (int i = 0; i < count; ++i) ASSERT_EQ(hits[i].load(), 1) << threads << " " << i;
+    }
+  }
+}
+
+// While the first task runs, the other thread takes every other task: the
+// first waits for all of them (with contiguous chunks, tasks 1 and 2 would
+// be its own, after it, and the wait would time out).
+TEST(ParallelTasks, AnotherThreadTakesTheRestWhileOneTaskRuns) {
+  constexpr int kTasks = 5;
+  std::atomic<int> others_done{0};
+  bool waited_for_all = false;
+  ParallelTasks(kTasks, 2, [&](int i) {
+    if (i > 0) {
+      others_done.fetch_add(1);
+      return;
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (others_done.load() < kTasks - 1 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    waited_for_all = others_done.load() == kTasks - 1;
+  });
+  EXPECT_TRUE(waited_for_all);
+}
+
 }  // namespace
 }  // namespace hush
