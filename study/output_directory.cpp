@@ -952,7 +952,9 @@ void OutputDirectory::CreateStaging() {
     if (marker.get() < 0) {
       Refuse(given_, "cannot write in " + staging_.string() + ": " + Reason(errno));
     }
-    if (::flock(marker.get(), LOCK_EX) != 0) {
+    // Held while this writer lives (flock, else fcntl: no warning where only
+    // flock is missing; IsHeld then takes every marker for a live one).
+    if (LockFile(marker.get(), true) == Locking::kUnsupported) {
       spdlog::warn("cannot lock {} ({})", path.string(), Reason(errno));
     }
     const std::string text = "hush staging directory of process " + std::to_string(::getpid());

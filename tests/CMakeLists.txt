@@ -104,6 +104,7 @@ hush_test(synthesize_test SOURCES study/synthesize_test.cpp LIBS hush_study CLI
           GROUP ipopt "Synthesize.Ipopt*")
 hush_test(tradeoff_test SOURCES study/tradeoff_test.cpp LIBS hush_study CLI)
 hush_test(output_directory_test SOURCES study/output_directory_test.cpp LIBS hush_study CLI)
+hush_test(output_lock_fallback_test SOURCES study/output_lock_fallback_test.cpp LIBS hush_study spdlog::spdlog)
 hush_test(sweep_file_test SOURCES study/sweep_file_test.cpp LIBS hush_study)
 hush_test(command_line_test SOURCES app/command_line_test.cpp LIBS hush_app CLI)
 hush_test(errors_test SOURCES app/errors_test.cpp LIBS hush_app)
