@@ -73,9 +73,19 @@ MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const Tran
     total += (name == "entropy" ? kInitialGuessUnits : 1) + ccp.iterations;
   }
   std::atomic<long long> done = 0;
+  // Per start: the units its initial guess's solves have counted so far
+  // (each one, up to all but one of kInitialGuessUnits; row 0 adds the rest).
+  std::vector<std::atomic<long long>> trials(names.size());
   MinDependencySynthesis md = SynthesizeMinDependencyPolicy(
       problem.game, problem.analysis, tables, request, &baseline, max_reach_avoid,
       [&](int start, const CcpIterate& it) {
+        std::atomic<long long>& counted = trials[std::min<size_t>(start, names.size() - 1)];
+        if (it.trial) {
+          if (progress && !request.min_reach && ++counted < kInitialGuessUnits) {
+            progress(++done, total);
+          }
+          return;
+        }
         if (!request.multistart &&
             (it.iteration % 10 == 0 || it.status != SolveStatus::kConverged)) {
           spdlog::info("CCP {:3d}/{}: objective {:.6f}  C-bar {:.4f}  v_full {:.4f}  ({})",
@@ -84,7 +94,8 @@ MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const Tran
         }
         const bool guess =
             it.iteration == 0 && names[std::min<size_t>(start, names.size() - 1)] == "entropy";
-        const long long units = guess ? kInitialGuessUnits : 1;
+        const long long units =
+            guess ? kInitialGuessUnits - std::min(counted.load(), kInitialGuessUnits - 1) : 1;
         if (progress && !request.min_reach) progress(done += units, total);
       });
   LogStarts(md);

@@ -46,7 +46,9 @@ BaselineSource ChooseBaseline(const WorldSpec& world,
 
 // Progress of the CCP in units of work: `done` of `total` (thread-safe).
 // A CCP iteration is one unit; the paper's initial guess, a search over the
-// length multiplier of a dozen solves, counts as kInitialGuessUnits.
+// length multiplier of a dozen solves, counts as kInitialGuessUnits: on the
+// streamed path (four robots and more) one as each of its solves ends, the
+// rest when it ends.
 using CcpWorkProgress = std::function<void(long long done, long long total)>;
 inline constexpr long long kInitialGuessUnits = 20;
 

@@ -79,6 +79,7 @@ double SecondsSince(std::chrono::steady_clock::time_point started) {
 std::function<void(const CcpIterate&)> Tracer(const Arguments& args) {
   if (!args.trace) return nullptr;
   return [](const CcpIterate& it) {
+    if (it.trial) return;  // a solve within the initial guess
     std::printf("  iteration %3d  %7.3f s  %2d Newton steps  C-bar %.6f  v %.6f  %s\n",
                 it.iteration, it.seconds, it.solver_iterations, it.total_correlation_bound,
                 it.reach_avoid, ToString(it.status));

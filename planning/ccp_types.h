@@ -62,6 +62,9 @@ struct CcpIterate {
   std::string message;
   int solver_iterations = 0;
   double seconds = 0.0;
+  // A progress row only, never in a trace: one solve of the multiplier search
+  // of the streamed path's initial guess ended (its other fields are unset).
+  bool trial = false;
 };
 
 namespace internal {

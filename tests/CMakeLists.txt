@@ -119,6 +119,7 @@ endif()
 
 hush_test(expectation_test SOURCES api/expectation_test.cpp LIBS hush_api)
 hush_test(combine_test SOURCES api/combine_test.cpp LIBS hush_api)
+hush_test(policies_progress_test SOURCES api/policies_progress_test.cpp LIBS hush_api)
 hush_test(collision_statistics_test SOURCES api/collision_statistics_test.cpp LIBS hush_api
           GROUP physics "PaperTwoAgent.*")
 

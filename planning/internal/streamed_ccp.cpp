@@ -309,9 +309,10 @@ bool Evaluate(TransientChainSolver& chain, const Eigen::VectorXd& gain, Eigen::V
   return chain.TrySolve(/*transpose=*/false, gain, value, tolerance, kNewtonIterations);
 }
 
-// The relative residual of the evaluated warm start: it is a starting point
-// (Newton refines it), so it need not be the evaluation's 1e-7 of a residual.
-constexpr double kWarmEvaluationTolerance = 1e-10;
+// The relative residual of the evaluated warm start: a starting point, whose
+// Bellman residual (about 0.5 on four_agent_4x4) is the policy's, not the
+// evaluation's; at 1e-10 the evaluation cost what it saved.
+constexpr double kWarmEvaluationTolerance = 1e-6;
 
 }  // namespace
 
@@ -568,12 +569,14 @@ double StreamedLength(const StreamedGame& streamed, const StreamedSolution& s) {
 }
 
 // Solves the program (with its cap, if any) from `warm`; *lambda gets the
-// multiplier.
+// multiplier. `trial` (may be empty) is called after each solve of the
+// multiplier search.
 StreamedSolution SolveStreamedProgram(StreamedSoftSolver& solver, const StreamedGame& streamed,
                                       std::shared_ptr<const FactoredReward> reward, double weight,
                                       std::optional<double> max_length,
                                       const StreamedSolution* warm, double* lambda,
-                                      const CappedSearchOptions& search) {
+                                      const CappedSearchOptions& search,
+                                      const std::function<void()>& trial = nullptr) {
   const auto started = std::chrono::steady_clock::now();
   int solves = 1;
   StreamedSolution solution = CappedSearch<StreamedSolution>(
@@ -582,6 +585,7 @@ StreamedSolution SolveStreamedProgram(StreamedSoftSolver& solver, const Streamed
                                           max_steps >= 0 ? kTrialEvaluationIterations : 0);
         // Report the objective of the unshifted program: add back lambda * l.
         if (shift != 0.0 && Usable(s)) s.objective += shift * StreamedLength(streamed, s);
+        if (trial) trial();
         return s;
       },
       [&](const StreamedSolution& s) { return StreamedLength(streamed, s); },
@@ -996,11 +1000,21 @@ MinDependencyResult SynthesizeStreamed(const std::shared_ptr<const StreamedGame>
     double lambda = 0.0;
     if (name == "entropy") {
       const InitialGuessOptions& guess = options.initial_guess;
+      // Its dozen solves take the time of 10 to 60 CCP iterations on four
+      // robots: each one is a progress row of its own (CcpIterate::trial).
+      std::function<void()> trial;
+      if (progress) {
+        trial = [&progress] {
+          CcpIterate row;
+          row.trial = true;
+          progress(row);
+        };
+      }
       current = SolveStreamedProgram(solver, streamed,
                                      StartReward(streamed, guess.reach_weight, -guess.length_weight,
                                                  guess.entropy_weight, guess.entropy_weight),
                                      guess.entropy_weight, guess.max_length, nullptr, &lambda,
-                                     kInitialGuessSearch);
+                                     kInitialGuessSearch, trial);
     } else {
       // max v - delta_r l + w H with delta_r = 1.25 w log|A| (bounded).
       const double w = reach_entropy_weight;
