@@ -1,35 +1,55 @@
 #!/usr/bin/env bash
-# Issue 19's scale figures, side by side with earlier builds, one after the
-# other (run it on an otherwise idle machine):
-#  - one CCP of 100 iterations on four_agent_4x4 (ccp_bench) with each build
-#    given and with this checkout's;
+# Issue 19's scale figures, side by side with earlier builds:
+#  - one CCP of 100 iterations on four_agent_4x4 (ccp_bench): the builds in
+#    turn (each given, then this checkout's), ROUNDS rounds, so that all see
+#    the same drift of a shared machine;
 #  - the default `hush synthesize` (5 starts, 10,000 episodes) of
-#    four_agent_crossing_7x7 with this checkout's build, and with the first
-#    build given when --crossing-both.
-# Each line is followed by /usr/bin/time's wall seconds and peak memory.
-#   bash bench/scale_bench.sh [--crossing-both] [EARLIER_BUILD_DIR ...]
+#    four_agent_crossing_7x7 with this checkout's build (and with the first
+#    build given, first, when --crossing-both).
+# Each run prints /usr/bin/time's wall seconds and peak memory and, where
+# perf is installed, the processor time and cycles it used: on a virtual
+# machine whose host takes time away, cycles vary less than wall time.
+#   bash bench/scale_bench.sh [--rounds N] [--crossing-both] [EARLIER_BUILD_DIR ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+rounds=1
 both=0
-if [ "${1:-}" = --crossing-both ]; then
-  both=1
-  shift
-fi
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --rounds) rounds=$2; shift 2 ;;
+    --crossing-both) both=1; shift ;;
+    *) break ;;
+  esac
+done
 builds=("$@" build)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-T=(/usr/bin/time -f "wall=%e s, maxrss=%M KB")
 
-for b in "${builds[@]}"; do
-  echo "== $b: ccp_bench worlds/four_agent_4x4.yaml 100 --no-ipopt --fast-only 1"
-  "${T[@]}" "$b/bench/ccp_bench" worlds/four_agent_4x4.yaml 100 --no-ipopt --fast-only 1 2>&1 | tail -2
+measure() {
+  local perf=()
+  if command -v perf >/dev/null; then
+    perf=(perf stat -x, -e task-clock,cycles -o "$work/perf")
+  fi
+  /usr/bin/time -f "wall=%e s, maxrss=%M KB" "${perf[@]}" "$@" 2>&1 | tail -2
+  if [ -f "$work/perf" ]; then
+    awk -F, '/task-clock/ {printf "processor %.1f s, ", $1 / 1000} /cycles/ {printf "cycles %.3g\n", $1}' \
+      "$work/perf"
+    rm -f "$work/perf"
+  fi
+}
+
+for ((r = 1; r <= rounds; ++r)); do
+  for b in "${builds[@]}"; do
+    echo "== round $r, $b: ccp_bench worlds/four_agent_4x4.yaml 100 --no-ipopt --fast-only 1"
+    measure "$b/bench/ccp_bench" worlds/four_agent_4x4.yaml 100 --no-ipopt --fast-only 1
+  done
 done
 crossing=(build)
 if [ "$both" = 1 ] && [ $# -gt 0 ]; then crossing=("$1" build); fi
 for b in "${crossing[@]}"; do
   echo "== $b: hush synthesize worlds/four_agent_crossing_7x7.yaml (default)"
-  "${T[@]}" "$b/app/hush" synthesize worlds/four_agent_crossing_7x7.yaml --out "$work/crossing" \
-    --force --quiet 2>&1 | tail -2
+  measure "$b/app/hush" synthesize worlds/four_agent_crossing_7x7.yaml --out "$work/crossing" \
+    --force --quiet
   python3 -c "import json,sys; t=json.load(open(sys.argv[1])); print('starts:', ', '.join('%s %.0f s' % (s['start'], s['seconds']) for s in t['starts']))" \
     "$work/crossing/timings.json"
 done
