@@ -79,7 +79,8 @@ MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const Tran
   MinDependencySynthesis md = SynthesizeMinDependencyPolicy(
       problem.game, problem.analysis, tables, request, &baseline, max_reach_avoid,
       [&](int start, const CcpIterate& it) {
-        std::atomic<long long>& counted = trials[std::min<size_t>(start, names.size() - 1)];
+        const size_t index = std::min<size_t>(start, names.size() - 1);
+        std::atomic<long long>& counted = trials[index];
         if (it.trial) {
           if (progress && !request.min_reach && ++counted < kInitialGuessUnits) {
             progress(++done, total);
@@ -92,8 +93,7 @@ MinDependencySynthesis SynthesizePiMd(const GridAbstraction& problem, const Tran
                        it.iteration, ccp.iterations, it.objective, it.total_correlation_bound,
                        it.reach_avoid, ToString(it.status));
         }
-        const bool guess =
-            it.iteration == 0 && names[std::min<size_t>(start, names.size() - 1)] == "entropy";
+        const bool guess = it.iteration == 0 && names[index] == "entropy";
         const long long units =
             guess ? kInitialGuessUnits - std::min(counted.load(), kInitialGuessUnits - 1) : 1;
         if (progress && !request.min_reach) progress(done += units, total);

@@ -322,7 +322,7 @@ void StreamedSoftSolver::Backup(const FactoredReward& reward, double weight, dou
   const StreamedGame& streamed = *streamed_;
   const long long n = static_cast<long long>(streamed.analysis.transient.size());
   summary_.resize(streamed.summary_start.back());
-  rows_stamp_ = ++last_stamp_;
+  ++rows_stamp_;  // new rows
   ParallelForStates(
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);
@@ -368,7 +368,7 @@ bool StreamedSoftSolver::UniformValue(const FactoredReward& reward, double weigh
   const long long n = static_cast<long long>(streamed.analysis.transient.size());
   Eigen::VectorXd gain(n);
   const std::vector<double> zero(n, 0.0);
-  rows_stamp_ = ++last_stamp_;
+  ++rows_stamp_;  // new rows
   ParallelForStates(
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);

@@ -132,8 +132,9 @@ class StreamedSoftSolver {
   SoftBellmanOptions options_;
   TransientChainSolver chain_;
   std::vector<double> summary_;
-  long long rows_stamp_ = 0;  // the policy the chain's rows hold (StreamedSolution::chain_stamp)
-  long long last_stamp_ = 0;
+  // The policy the chain's rows hold (StreamedSolution::chain_stamp): one
+  // more at every fill.
+  long long rows_stamp_ = 0;
 };
 
 // The one-step gains sum_c pi(c | s_j) (c(j, c) - w log pi(c | s_j)) of the
