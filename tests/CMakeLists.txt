@@ -44,6 +44,7 @@ hush_test(line_writer_test SOURCES base/line_writer_test.cpp LIBS hush_base)
 hush_test(include_graph_test SOURCES base/include_graph_test.cpp)
 
 hush_test(fast_math_test SOURCES planning/internal/fast_math_test.cpp LIBS ${planning})
+hush_test(transient_chain_test SOURCES planning/internal/transient_chain_test.cpp LIBS ${planning})
 hush_test(gridworld_test SOURCES planning/gridworld_test.cpp LIBS ${planning})
 hush_test(reach_avoid_test SOURCES planning/reach_avoid_test.cpp LIBS ${planning})
 hush_test(swap_collision_test SOURCES planning/swap_collision_test.cpp LIBS ${planning})

@@ -129,25 +129,44 @@ void AddMarginals(const double* tensor, int agents, const int* dims, double* con
   }
 }
 
+// V on the transient slots and t + step at the ends, in one array indexed by
+// a successor's code (SuccessorCodes): the value after a successor is one
+// load, with no branch on its kind.
+class SuccessorValueTable {
+ public:
+  void Fill(const FactoredReward& reward, double step, std::span<const double> value) {
+    // Code -2 - e (end e) at offset - 2 - e, code j >= 0 at offset + j.
+    const long long ends = static_cast<long long>(reward.end.size());
+    offset_ = ends + 2;
+    table_.resize(offset_ + value.size());
+    for (long long e = 0; e < ends; ++e) table_[offset_ - 2 - e] = reward.end[e] + step;
+    table_[offset_ - 1] = 0.0;  // no code is -1
+    std::copy(value.begin(), value.end(), table_.begin() + offset_);
+  }
+  // The value after the successor of code `code` is at()[code].
+  const double* at() const { return table_.data() + offset_; }
+
+ private:
+  std::vector<double> table_;
+  long long offset_ = 0;
+};
+
+// w[k] = value[codes[k]] for k < count.
+void Gather(const int* codes, int count, const double* value, double* w) {
+  for (int k = 0; k < count; ++k) w[k] = value[codes[k]];
+}
+
 // Q(j, c) of every joint class of slot j (local states `locals`) into
-// scratch.q: the pull-back of the successor values (V on transient
-// successors, t + step where the step ends: their codes, SuccessorCodes)
-// plus step and the agents' u_i. The kernel must be bound to s_j.
+// scratch.q: the pull-back of the successor values (`after`: V on transient
+// successors, t + step where the step ends, by their codes) plus step and
+// the agents' u_i. The kernel must be bound to s_j.
 void ClassValues(const MarkovGame& game, const ActionClasses& classes, const FactoredReward& reward,
-                 double step, std::span<const double> value, std::span<const int> locals,
+                 double step, const SuccessorValueTable& after, std::span<const int> locals,
                  std::span<const int> codes, SlotScratch& scratch) {
   TransitionKernel& kernel = scratch.kernel;
   std::vector<double>& w = scratch.successor_values;
   w.resize(codes.size());
-  // Both loads, then a select: no branch on the successor's kind.
-  const double* end_value = reward.end.data();
-  const double* v = value.data();
-  for (size_t k = 0; k < codes.size(); ++k) {
-    const int code = codes[k];
-    const double transient = v[std::max(code, 0)];
-    const double ends = end_value[std::max(EndOfCode(code), 0)] + step;
-    w[k] = code >= 0 ? transient : ends;
-  }
+  Gather(codes.data(), static_cast<int>(codes.size()), after.at(), w.data());
   scratch.q.resize(kernel.num_actions());
   kernel.PullBack(w, scratch.q);
   // step + sum_i u_i(c_i): for each class of the leading agents (an
@@ -281,10 +300,10 @@ double SummarizedGain(const StreamedGame& streamed, const FactoredReward& reward
 // scratch.q (ClassValues, then SoftmaxClasses); returns V(s_j) and the
 // policy's mean Q in `mean_q`.
 double SlotPolicy(const StreamedGame& streamed, const FactoredReward& reward, double weight,
-                  double step, const std::vector<double>& value, long long j, SlotScratch& scratch,
+                  double step, const SuccessorValueTable& after, long long j, SlotScratch& scratch,
                   double& mean_q) {
   scratch.kernel.BindLocal(streamed.pattern->Locals(j));
-  ClassValues(streamed.game, *streamed.classes, reward, step, value, streamed.pattern->Locals(j),
+  ClassValues(streamed.game, *streamed.classes, reward, step, after, streamed.pattern->Locals(j),
               streamed.pattern->SuccessorSlots(j), scratch);
   return SoftmaxClasses(scratch.q.data(), static_cast<int>(scratch.q.size()), weight, mean_q);
 }
@@ -323,12 +342,14 @@ void StreamedSoftSolver::Backup(const FactoredReward& reward, double weight, dou
   const long long n = static_cast<long long>(streamed.analysis.transient.size());
   summary_.resize(streamed.summary_start.back());
   ++rows_stamp_;  // new rows
+  SuccessorValueTable after;
+  after.Fill(reward, step, value);
   ParallelForStates(
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);
         for (long long j = begin; j < end; ++j) {
           double mean_q = 0.0;
-          const double v = SlotPolicy(streamed, reward, weight, step, value, j, scratch, mean_q);
+          const double v = SlotPolicy(streamed, reward, weight, step, after, j, scratch, mean_q);
           chain_.SetRow(j, scratch.kernel, scratch.q, scratch.next);
           const double expected =
               ExpectedValue(streamed.pattern->SuccessorSlots(j), value, scratch);
@@ -348,12 +369,14 @@ void StreamedSoftSolver::SummarizeOnly(const FactoredReward& reward, double weig
   const StreamedGame& streamed = *streamed_;
   const long long n = static_cast<long long>(streamed.analysis.transient.size());
   summary_.resize(streamed.summary_start.back());
+  SuccessorValueTable after;
+  after.Fill(reward, step, value);
   ParallelForStates(
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
         SlotScratch scratch(streamed.game, *streamed.classes);
         for (long long j = begin; j < end; ++j) {
           double mean_q = 0.0;
-          const double v = SlotPolicy(streamed, reward, weight, step, value, j, scratch, mean_q);
+          const double v = SlotPolicy(streamed, reward, weight, step, after, j, scratch, mean_q);
           scratch.next.resize(scratch.kernel.num_successors());
           scratch.kernel.PushForward(scratch.q, scratch.next);
           Summarize(streamed, j, (v - mean_q) / weight, scratch,
@@ -367,7 +390,8 @@ bool StreamedSoftSolver::UniformValue(const FactoredReward& reward, double weigh
   const StreamedGame& streamed = *streamed_;
   const long long n = static_cast<long long>(streamed.analysis.transient.size());
   Eigen::VectorXd gain(n);
-  const std::vector<double> zero(n, 0.0);
+  SuccessorValueTable after;
+  after.Fill(reward, step, std::vector<double>(n, 0.0));
   ++rows_stamp_;  // new rows
   ParallelForStates(
       n, streamed.game.num_joint_actions(), options_.threads, [&](long long begin, long long end) {
@@ -375,7 +399,7 @@ bool StreamedSoftSolver::UniformValue(const FactoredReward& reward, double weigh
         for (long long j = begin; j < end; ++j) {
           // c(j, c): Q with no value after the step.
           scratch.kernel.BindLocal(streamed.pattern->Locals(j));
-          ClassValues(streamed.game, *streamed.classes, reward, step, zero,
+          ClassValues(streamed.game, *streamed.classes, reward, step, after,
                       streamed.pattern->Locals(j), streamed.pattern->SuccessorSlots(j), scratch);
           const int count = static_cast<int>(scratch.q.size());
           double sum = 0.0;
@@ -908,6 +932,8 @@ Policy ExpandStreamedPolicy(const MarkovGame& game, const ReachAvoidAnalysis& an
   const StreamedSolution& solution = policy.solution;
   const ActionClasses& classes = *policy.classes;
   const double step = solution.reward->step - solution.shift;
+  SuccessorValueTable after;
+  after.Fill(*solution.reward, step, solution.policy_value);
   ParallelForStates(n, actions, threads, [&](long long begin, long long end) {
     SlotScratch scratch(game, classes);
     std::vector<int> locals(game.num_agents());
@@ -916,8 +942,7 @@ Policy ExpandStreamedPolicy(const MarkovGame& game, const ReachAvoidAnalysis& an
       game.DecodeState(analysis.transient[j], locals);
       scratch.kernel.Bind(analysis.transient[j]);
       SuccessorSlotsOf(game, analysis, scratch.kernel, slots);
-      ClassValues(game, classes, *solution.reward, step, solution.policy_value, locals, slots,
-                  scratch);
+      ClassValues(game, classes, *solution.reward, step, after, locals, slots, scratch);
       double mean_q = 0.0;
       SoftmaxClasses(scratch.q.data(), static_cast<int>(scratch.q.size()), solution.weight, mean_q);
       // pi(a) = pi(class of a) prod_i q_i(a^i | s^i, c^i), over joint actions.

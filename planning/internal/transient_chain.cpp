@@ -276,11 +276,32 @@ void TransientChainSolver::IsolateUnreached() {
   }
 }
 
+namespace {
+
 // The fewest rows worth a thread of their own in a product with I - P.
 constexpr long long kRowsPerThread = 8192;
 
+// The parts of the rows whose transposed products (I - P)^T x are summed
+// separately (and so may run on threads of their own): one per
+// kRowsPerThread rows, at most 4; a function of the order only.
+long long TransposedParts(long long n) { return std::clamp(n / kRowsPerThread, 1LL, 4LL); }
+
+// y (of n entries) = the sum over the rows i in [begin, end) of x[i] times
+// row i of I - P: those rows' part of (I - P)^T x.
+void MultiplyTransposedRows(const int* outer, const int* inner, const double* values,
+                            const double* x, long long begin, long long end, long long n,
+                            double* y) {
+  std::fill(y, y + n, 0.0);
+  for (long long i = begin; i < end; ++i) {
+    const double xi = x[i];
+    for (int k = outer[i]; k < outer[i + 1]; ++k) y[inner[k]] += values[k] * xi;
+  }
+}
+
+}  // namespace
+
 template <bool kTransposed>
-void TransientChainSolver::Multiply(const double* x, double* y) const {
+void TransientChainSolver::Multiply(const double* x, double* y) {
   const int* outer = pattern_->row_start();
   const int* inner = pattern_->columns();
   const double* values = values_.data();
@@ -294,11 +315,27 @@ void TransientChainSolver::Multiply(const double* x, double* y) const {
       }
     });
   } else {
-    std::fill(y, y + n_, 0.0);
-    for (long long i = 0; i < n_; ++i) {
-      const double xi = x[i];
-      for (int k = outer[i]; k < outer[i + 1]; ++k) y[inner[k]] += values[k] * xi;
-    }
+    // Row i adds to every y[column]: each part of the rows adds into its own
+    // copy of y, and the copies are summed in part order. The parts depend
+    // on n only, so the sums are the same on any number of threads.
+    const long long parts = TransposedParts(n_);
+    if (parts == 1) return MultiplyTransposedRows(outer, inner, values, x, 0, n_, n_, y);
+    partial_.resize(static_cast<size_t>(parts) * n_);
+    const long long rows = (n_ + parts - 1) / parts;
+    ParallelFor(parts, threads_, 1, [&](long long begin, long long end) {
+      for (long long part = begin; part < end; ++part) {
+        MultiplyTransposedRows(outer, inner, values, x, part * rows,
+                               std::min(n_, (part + 1) * rows), n_, partial_.data() + part * n_);
+      }
+    });
+    const double* partial = partial_.data();
+    ParallelFor(n_, threads_, kRowsPerThread, [&](long long begin, long long end) {
+      for (long long c = begin; c < end; ++c) {
+        double sum = partial[c];
+        for (long long part = 1; part < parts; ++part) sum += partial[part * n_ + c];
+        y[c] = sum;
+      }
+    });
   }
 }
 

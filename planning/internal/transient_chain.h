@@ -82,9 +82,8 @@ class TransientChainSolver {
   // The number of transient slots (the order of I - P).
   long long size() const { return n_; }
 
-  // Threads of the products with I - P in Solve (not the transposed ones,
-  // whose sums would depend on the split); 1 by default, 0: all hardware
-  // threads. Results do not depend on it.
+  // Threads of the products with I - P and its transpose in Solve; 1 by
+  // default, 0: all hardware threads. Results do not depend on it.
   void set_threads(int threads) { threads_ = threads; }
 
   // Fills P_pi for `policy` (called from `threads` threads).
@@ -131,7 +130,7 @@ class TransientChainSolver {
   void IsolateUnreached();
   // y = (I - P) x, or (I - P)^T x when kTransposed.
   template <bool kTransposed>
-  void Multiply(const double* x, double* y) const;
+  void Multiply(const double* x, double* y);
   // Jacobi-preconditioned BiCGSTAB on (I - P) or its transpose, warm-started
   // from `solution`; false on breakdown or at the iteration limit.
   template <bool kTransposed>
@@ -154,6 +153,8 @@ class TransientChainSolver {
   std::vector<double> inverse_diagonal_;  // Jacobi preconditioner of the current P
   // BiCGSTAB work vectors.
   std::vector<double> r_, r0_, p_, v_, s_, t_, y_, z_;
+  // The parts' sums of a transposed product (Multiply).
+  std::vector<double> partial_;
 };
 
 }  // namespace hush::internal
