@@ -131,6 +131,20 @@ constexpr char kWaitHelp[] =
     "if another hush process is writing the same --out, wait for it to finish instead of "
     "refusing (exit 2)";
 
+// --min-reach and --min-reach-fraction (synthesize, run): pi_MD's constrained form.
+void AddMinReach(CLI::App* command, std::optional<double>& min_reach,
+                 std::optional<double>& fraction) {
+  CLI::Option* absolute = command->add_option(
+      "--min-reach", min_reach,
+      "least correlated pi_MD with v_full at least this (search on the reach weight)");
+  absolute->check(RealIn(0.0, 1.0));
+  command
+      ->add_option("--min-reach-fraction", fraction,
+                   "as --min-reach, as a fraction of the maximum reach-avoid probability")
+      ->check(RealIn(0.0, 1.0))
+      ->excludes(absolute);
+}
+
 CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_options) {
   CLI::App* run = app.add_subcommand(
       "run",
@@ -161,6 +175,7 @@ CLI::App* AddRun(CLI::App& app, WorldFlags& flags, hush::MainJobOptions& run_opt
       ->check(RealIn(0.01, 1000.0));
   AddMonteCarlo(run, flags.overrides.episodes, &flags.overrides.seed);
   AddOverrides(run, flags.overrides, true);
+  AddMinReach(run, run_options.min_reach, run_options.min_reach_fraction);
   run->add_option("--threads", run_options.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));
   const std::map<std::string, hush::VideoSelection> videos = {{"none", hush::VideoSelection::kNone},
@@ -213,15 +228,7 @@ CLI::App* AddSynthesize(CLI::App& app, WorldFlags& flags, hush::SynthesizeOption
                    "import the baseline policy from a CSV (state,action,probability; a "
                    "`# hush policy:` header naming another game is refused)")
       ->check(kUtf8Path);
-  auto* min_reach = synthesize->add_option(
-      "--min-reach", synth.min_reach,
-      "least correlated pi_MD with v_full at least this (search on the reach weight)");
-  min_reach->check(RealIn(0.0, 1.0));
-  synthesize
-      ->add_option("--min-reach-fraction", synth.min_reach_fraction,
-                   "as --min-reach, as a fraction of the maximum reach-avoid probability")
-      ->check(RealIn(0.0, 1.0))
-      ->excludes(min_reach);
+  AddMinReach(synthesize, synth.min_reach, synth.min_reach_fraction);
   synthesize->add_flag("--quiet", flags.quiet, "no progress bar on stderr (CCP iterations)");
   synthesize->add_option("--threads", synth.threads, "threads (0: all cores)")
       ->transform(IntegerIn(0, hush::limits::kThreads));

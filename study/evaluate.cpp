@@ -260,7 +260,11 @@ EvaluateResult RunEvaluation(const WorldSpec& world, const EvaluateOptions& opti
   std::optional<OutputDirectory> output;
   const auto open = [&] {
     if (options.out)
-      output.emplace(*options.out, OutputOptions{"evaluate", options.force, options.wait});
+      output.emplace(*options.out,
+                     OutputOptions{.command = "evaluate",
+                                   .force = options.force,
+                                   .wait = options.wait,
+                                   .writes = {"report.json", "summary.md", "policy.csv"}});
   };
   if (!cluster) {
     open();

@@ -432,13 +432,38 @@ void RefuseBadTarget(const fs::path& given, const fs::path& dir) {
   }
 }
 
-void RefuseForeign(const fs::path& given, const fs::path& dir, bool force) {
+// The foreign entries of `foreign` that a merge of `files` would replace
+// (the reserved names included).
+Names Collisions(const Names& foreign, const Names& files) {
+  Names collisions;
+  for (const std::string& name : foreign) {
+    if (Contains(files, name) || name == kManifestName || name == kMergeJournalName) {
+      collisions.push_back(name);
+    }
+  }
+  return collisions;
+}
+
+[[noreturn]] void RefuseCollisions(const fs::path& given, const fs::path& dir,
+                                   const Names& collisions) {
+  Refuse(given, "hush did not write " + ListForMessage(collisions) + " in " + dir.string() +
+                    " and would replace it; nothing was written. Move it away and run again");
+}
+
+// Foreign entries: refused without --force; with it, those of the names
+// this command always writes.
+void RefuseForeign(const fs::path& given, const fs::path& dir, const OutputOptions& options) {
   const Contents contents = Inspect(dir);
-  if (contents.foreign.empty() || force) return;
-  Refuse(given, dir.string() + " holds files hush did not write (" +
-                    ListForMessage(contents.foreign) +
-                    "); hush never deletes them. Choose a new directory, or pass --force to "
-                    "add hush's files beside them");
+  if (contents.foreign.empty()) return;
+  if (!options.force) {
+    Refuse(given, dir.string() + " holds files hush did not write (" +
+                      ListForMessage(contents.foreign) +
+                      "); hush never deletes them. Choose a new directory, or pass --force to "
+                      "add hush's files beside them");
+  }
+  if (const Names collisions = Collisions(contents.foreign, options.writes); !collisions.empty()) {
+    RefuseCollisions(given, dir, collisions);
+  }
 }
 
 // ---- previous outputs moved aside ------------------------------------------
@@ -923,7 +948,7 @@ OutputDirectory::OutputDirectory(const fs::path& out, const OutputOptions& optio
   const Names siblings = SiblingsOf(dir_);
   RepairAsides(dir_, siblings);
   RepairMerge(given_, dir_);
-  RefuseForeign(given_, dir_, options_.force);
+  RefuseForeign(given_, dir_, options_);
   RemoveStaleStaging(dir_, siblings);
   CreateStaging();
 }
@@ -1087,15 +1112,8 @@ void OutputDirectory::CommitInPlace(const Names& files) {
   Descriptor dir_fd(::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (dir_fd.get() < 0) Fail("cannot open", dir_, errno);
   const Contents contents = InspectAt(dir_fd.get());
-  Names collisions;
-  for (const std::string& name : contents.foreign) {
-    if (Contains(files, name) || name == kManifestName || name == kMergeJournalName) {
-      collisions.push_back(name);
-    }
-  }
-  if (!collisions.empty()) {
-    Refuse(given_, "hush did not write " + ListForMessage(collisions) + " in " + dir_.string() +
-                       " and would replace it; nothing was written. Move it away and run again");
+  if (const Names collisions = Collisions(contents.foreign, files); !collisions.empty()) {
+    RefuseCollisions(given_, dir_, collisions);
   }
   Descriptor staging_fd(::open(staging_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (staging_fd.get() < 0) Fail("cannot open", staging_, errno);

@@ -57,7 +57,8 @@
 // that this run did not write are deleted, the manifest lists this run's
 // files only, and the journal goes; foreign entries are never touched. A
 // foreign entry with the name of a file this run writes is an error (nothing
-// is changed).
+// is changed): found by the constructor for OutputOptions::writes, before
+// any computation, else by the commit.
 //
 // Staging. `.DIR.hush-staging-PID-HEX` beside DIR (HEX random, the directory
 // created anew), holding a marker `.hush-staging` on which the writer holds
@@ -103,6 +104,10 @@ struct OutputOptions {
   std::string command;  // the hush subcommand, recorded in the manifest
   bool force = false;   // --force: write beside foreign files (kept untouched)
   bool wait = false;    // --wait: wait for another writer's lock instead of refusing
+  // Files the command writes on every run: with `force`, a foreign entry of
+  // one of these names (or of a reserved name) is refused by the constructor,
+  // before any computation, as Commit() would refuse it after.
+  std::vector<std::string> writes = {};
 };
 
 // The advisory lock of one output path (see "Lock" above), held from

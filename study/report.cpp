@@ -252,7 +252,6 @@ Json AbstractionJson(const GridAbstraction& problem) {
           {"local_transitions", LocalTransitionsJson(problem)}};
 }
 
-
 Json EstimateJson(const SuccessEstimate& e) {
   return Json{{"rate", e.rate},
               {"ci95", {e.ci_low, e.ci_high}},

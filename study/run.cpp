@@ -212,13 +212,20 @@ void RenderRun(const RenderOptions& options) {
 MainJobResult RunMainJob(const WorldSpec& world, const MainJobOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const std::filesystem::path out = options.out ? *options.out : DefaultOut(world);
-  OutputDirectory output(out, {"run", options.force, options.wait});
-  const GridAbstraction problem = BuildStudyAbstraction(world, options.progress);
-  spdlog::info("world {}", world.name);
-
+  OutputDirectory output(
+      out, {.command = "run",
+            .force = options.force,
+            .wait = options.wait,
+            .writes = {"world.yaml", "report.json", "timings.json", "summary.md", "index.html"}});
   SynthesizeOptions synthesis;
   synthesis.threads = options.threads;
   synthesis.progress = options.progress;
+  synthesis.min_reach = options.min_reach;
+  synthesis.min_reach_fraction = options.min_reach_fraction;
+  CheckSynthesisOptions(world, synthesis);
+  const GridAbstraction problem = BuildStudyAbstraction(world, options.progress);
+  spdlog::info("world {}", world.name);
+
   Policy min_dependency;
   const SynthesisReport report = SynthesizeAndEvaluate(world, problem, synthesis, min_dependency);
   RunPhysics physics;

@@ -22,7 +22,9 @@ struct MainJobOptions {
   bool force = false;                        // write beside files hush did not write
   bool wait = false;                 // wait for another process writing out instead of refusing
   long long physics_episodes = 300;  // per policy and link
-  int threads = 0;                   // 0: all cores; the figures and the files do not depend on it
+  std::optional<double> min_reach;   // pi_MD's constrained form, as SynthesizeOptions
+  std::optional<double> min_reach_fraction;  // ... as a fraction of the maximum
+  int threads = 0;  // 0: all cores; the figures and the files do not depend on it
   VideoFormat video;
   VideoSelection videos = VideoSelection::kAll;
   StageProgress progress;  // "slip calibration of ...", "physics episodes"

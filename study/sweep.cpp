@@ -490,9 +490,16 @@ Json TimingsJson(const std::vector<PlannedJob>& jobs, double total_seconds, int 
           {"jobs", rows}};
 }
 
+// What a sweep writes in results/ on every run.
+OutputOptions ResultsOutput(bool force) {
+  return {.command = "sweep",
+          .force = force,
+          .writes = {"results.csv", "results.dat", "summary.md", "index.html", "timings.json"}};
+}
+
 void WriteResults(const std::filesystem::path& dir, const SweepSpec& sweep,
                   const std::vector<PlannedJob>& jobs, const Json& timings, bool force) {
-  OutputDirectory output(dir / "results", {"sweep", force});
+  OutputDirectory output(dir / "results", ResultsOutput(force));
   output.Write("results.csv", Table(jobs, true));
   output.Write("results.dat", Table(jobs, false));
   const SweepPage page = PageOf(sweep, jobs, WritePlots(output, jobs));
@@ -639,7 +646,7 @@ Status RunSweep(const SweepOptions& options, Cluster& cluster) {
                              MarkerText(sweep), {"jobs"});
     // results/ can be written, before any job runs: its staging directory
     // is made and removed.
-    OutputDirectory probe(dir / "results", {"sweep", options.force});
+    OutputDirectory probe(dir / "results", ResultsOutput(options.force));
   });
   if (!prepared) return Status::kBadInput;  // rank 0 threw
   if (root) {

@@ -54,6 +54,12 @@ void WritePolicyFiles(const OutputDirectory& output, const SynthesisReport& repo
   }
 }
 
+void CheckSynthesisOptions(const WorldSpec& world, const SynthesizeOptions& options) {
+  if ((options.min_reach || options.min_reach_fraction) && !world.synthesis.multistart) {
+    throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
+  }
+}
+
 SynthesisReport SynthesizeAndEvaluate(const WorldSpec& world, const GridAbstraction& problem,
                                       const SynthesizeOptions& options, Policy& min_dependency) {
   SynthesisReport report;
@@ -92,10 +98,11 @@ SynthesisReport SynthesizeAndEvaluate(const WorldSpec& world, const GridAbstract
 Status RunSynthesize(const WorldSpec& world, const SynthesizeOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   // Everything that can be wrong with the input is checked before any work.
-  OutputDirectory output(options.out, {"synthesize", options.force, options.wait});
-  if ((options.min_reach || options.min_reach_fraction) && !world.synthesis.multistart) {
-    throw std::invalid_argument("--min-reach runs the multi-start CCP; drop --single-start");
-  }
+  OutputDirectory output(options.out, {.command = "synthesize",
+                                       .force = options.force,
+                                       .wait = options.wait,
+                                       .writes = {"report.json", "timings.json", "summary.md"}});
+  CheckSynthesisOptions(world, options);
   const GridAbstraction problem = BuildStudyAbstraction(world);
   spdlog::info("world {}", world.name);
   Policy min_dependency;

@@ -26,6 +26,10 @@ struct SynthesizeOptions {
   StageProgress progress;
 };
 
+// Throws std::invalid_argument on options that cannot go together on
+// `world` (checked before any computation).
+void CheckSynthesisOptions(const WorldSpec& world, const SynthesizeOptions& options);
+
 // The synthesis of `problem` (the world's grid game) and both policies' grid
 // figures, as the command computes them; pi_MD as a sparse policy in
 // `min_dependency` when found. Throws SolverError when the baseline fails.

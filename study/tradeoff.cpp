@@ -67,7 +67,10 @@ PlotFigure TradeoffFigure(const std::string& world, const PlotSeries& reach,
 }  // namespace
 
 void RunTradeoff(const WorldSpec& world, const TradeoffOptions& options) {
-  OutputDirectory output(options.out, {"tradeoff", options.force, options.wait});
+  OutputDirectory output(options.out, {.command = "tradeoff",
+                                       .force = options.force,
+                                       .wait = options.wait,
+                                       .writes = {"tradeoff.csv", "tradeoff.dat"}});
   if (options.betas.empty()) throw std::invalid_argument("--betas needs at least one value");
   const GridAbstraction problem = BuildStudyAbstraction(world);
   const MarkovGame& game = problem.game;

@@ -227,6 +227,26 @@ TEST(RunWarnings, FailFastOptimumIsShownWithItsFixes) {
   ExpectWarningsShown(run, dir.path() / "run.log");
 }
 
+// The fix the warning names is one `hush run` takes too: the constrained
+// pi_MD, with v_full at least the fraction of the maximum.
+TEST(RunWarnings, RunTakesTheMinReachFix) {
+  testing::TempDir dir;
+  const fs::path run = dir.path() / "run";
+  ASSERT_EQ(Hush("run " + testing::WorldPath("long_valley").string() + " --out " + run.string() +
+                     " --min-reach-fraction 0.8 --episodes 200 --physics-episodes 10"
+                     " --videos none --quiet",
+                 dir.path() / "run.log"),
+            0)
+      << Text(dir.path() / "run.log");
+  const auto report = nlohmann::json::parse(std::ifstream(run / "report.json"));
+  const auto& md = report["policies"]["min_dependency"];
+  ASSERT_TRUE(md.contains("constraint")) << md.dump().substr(0, 400);
+  const double level = md["constraint"]["min_reach"].get<double>();
+  EXPECT_NEAR(level, 0.8 * report["game"]["max_reach_avoid"].get<double>(), 1e-12);
+  EXPECT_TRUE(md["constraint"]["met"].get<bool>());
+  EXPECT_GE(md["reach_avoid_full"].get<double>(), level);
+}
+
 TEST_F(RunCommand, RenderDrawsTheSavedRecordsAgain) {
   ASSERT_EQ(code_, 0);
   const fs::path again = dir_->path() / "again";

@@ -223,13 +223,9 @@ TEST(OutputDirectory, AManifestNamingFilesOutsideItsDirectoryIsNotHushs) {
       << R"({"format": "hush output manifest 1", "files": ["../precious.txt", "precious.txt"]})";
   const Snapshot before = TakeSnapshot(temp.path());
   EXPECT_THROW(OutputDirectory(out, {"test", false}), OutputError);
-  {
-    // With --force the directory is foreign, its manifest included: the
-    // commit would replace the manifest, so it is refused as well.
-    OutputDirectory output(out, {"test", true});
-    output.Write("a.txt", "a");
-    EXPECT_THROW(output.Commit(), OutputError);
-  }
+  // With --force the directory is foreign, its manifest included: a commit
+  // would replace the manifest, so it is refused at once, before any work.
+  EXPECT_THROW(OutputDirectory(out, {"test", true}), OutputError);
   EXPECT_EQ(TakeSnapshot(temp.path()), before);
 }
 
@@ -272,6 +268,30 @@ TEST(OutputDirectory, ForceNeverReplacesAForeignFileOfTheSameName) {
     }
   }
   EXPECT_EQ(TakeSnapshot(temp.path()), before);
+}
+
+// A foreign file with the name of one the command always writes: refused
+// before any computation (the constructor), not after it at the commit.
+TEST(OutputDirectory, ForceRefusesAForeignFileOfAnAlwaysWrittenNameAtOnce) {
+  testing::TempDir temp;
+  const fs::path out = temp.path() / "thesis";
+  WriteForeignTree(out);
+  std::ofstream(out / "index.html") << "my own page\n";
+  const Snapshot before = TakeSnapshot(temp.path());
+  try {
+    OutputDirectory output(out, {.command = "test", .force = true, .writes = {"index.html"}});
+    FAIL() << "the collision was found only at the commit";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("index.html"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("would replace"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(TakeSnapshot(temp.path()), before);
+  // Names the command does not always write are still merged beside.
+  OutputDirectory output(out, {.command = "test", .force = true, .writes = {"report.json"}});
+  output.Write("report.json", "{}\n");
+  output.Commit();
+  EXPECT_TRUE(fs::exists(out / "report.json"));
+  EXPECT_TRUE(fs::exists(out / "index.html"));
 }
 
 TEST(OutputDirectory, ForeignFilesAppearingDuringTheRunStopTheCommit) {
@@ -600,6 +620,26 @@ TEST(HushOutput, AForeignDirectorySurvivesByteForByteAndExitsTwo) {
     const std::string message = ReadText(log);
     fs::remove(log);
     EXPECT_TRUE(IsOnlyAnOutError(message, out.string())) << message;
+    EXPECT_EQ(TakeSnapshot(temp.path()), before) << command;
+  }
+}
+
+// With --force, a foreign file the command would replace stops it before
+// any work: only the --out error is printed, and nothing changes.
+TEST(HushOutput, ForceStopsAtOnceOnAForeignFileItWouldReplace) {
+  testing::TempDir temp;
+  const fs::path out = temp.path() / "thesis";
+  WriteForeignTree(out);
+  std::ofstream(out / "summary.md") << "my own summary\n";
+  std::ofstream(out / "tradeoff.csv") << "my own table\n";
+  const Snapshot before = TakeSnapshot(temp.path());
+  for (const char* command : {"synthesize", "tradeoff"}) {
+    const fs::path log = temp.path().parent_path() / (temp.path().filename().string() + ".log");
+    EXPECT_EQ(RunShell(Logged(Hush(command, out, "--force"), log)), 2) << command;
+    const std::string message = ReadText(log);
+    fs::remove(log);
+    EXPECT_TRUE(IsOnlyAnOutError(message, out.string())) << message;
+    EXPECT_NE(message.find("would replace"), std::string::npos) << message;
     EXPECT_EQ(TakeSnapshot(temp.path()), before) << command;
   }
 }
