@@ -88,6 +88,8 @@ struct PanelRows {
   int team = -1;  // the team's link, with more than two robots
   int first_pair = 0;
   int shown_links = 0;
+  int more = -1;   // where too many pairs to fit: the row that counts the others
+  int hidden = 0;  // the pairs not shown
   int legend = 0;
   PanelRows(int robot_count, int row_count, int legend_rows) {
     links = robots + robot_count + 1;
@@ -97,6 +99,10 @@ struct PanelRows {
     // The legend at the bottom, the links in between as they fit.
     legend = std::max(first_pair, row_count - legend_rows);
     shown_links = std::clamp(legend - first_pair, 0, pairs);
+    if (shown_links < pairs && shown_links > 0) {
+      more = first_pair + --shown_links;
+      hidden = pairs - shown_links;
+    }
   }
 };
 
@@ -560,6 +566,11 @@ struct SceneRenderer::Impl {
         BlendSprite(image, regular_sprites.Get(LinkText(i, j, epoch), link_font),
                     {layout.TextLeft(), layout.RowBaseline(rows.first_pair + k)}, kText);
       }
+    }
+    if (rows.more >= 0) {
+      BlendSprite(
+          image, regular_sprites.Get("+ " + std::to_string(rows.hidden) + " more pairs", link_font),
+          {layout.TextLeft(), layout.RowBaseline(rows.more)}, kDimText);
     }
     if (rows.team >= 0 && rows.team < rows.legend) {
       const std::string team = epoch == nullptr           ? "team"
