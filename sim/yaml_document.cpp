@@ -174,6 +174,28 @@ void CheckText(std::string_view text, const std::filesystem::path& file, const s
   }
 }
 
+// What to add to a syntax error at `line` (1-based) whose line, or the one
+// before it, is indented with a tab: YAML forbids tabs there, and yaml-cpp's
+// message does not say so.
+std::string TabHint(std::string_view text, int line) {
+  size_t begin = 0;
+  for (int k = 1; k < line - 1 && begin != std::string_view::npos; ++k) {
+    begin = text.find('\n', begin);
+    if (begin != std::string_view::npos) ++begin;
+  }
+  for (int k = std::max(1, line - 1); k <= line && begin < text.size(); ++k) {
+    const size_t end = std::min(text.find('\n', begin), text.size());
+    const std::string_view row = text.substr(begin, end - begin);
+    const size_t indent = row.find_first_not_of(" \t");
+    if (row.substr(0, indent).find('\t') != std::string_view::npos) {
+      return "; line " + std::to_string(k) +
+             " is indented with a tab, which YAML does not allow: indent with spaces";
+    }
+    begin = end + 1;
+  }
+  return "";
+}
+
 YamlNode ReadTree(std::string_view text, const std::filesystem::path& file,
                   const std::string& kind) {
   const auto FailAt = [&](int line, const std::string& message) {
@@ -186,7 +208,8 @@ YamlNode ReadTree(std::string_view text, const std::filesystem::path& file,
     while (parser.HandleNextDocument(builder)) {
     }
   } catch (const YAML::Exception& e) {
-    FailAt(std::max(1, e.mark.line + 1), "YAML syntax error: " + e.msg);
+    const int line = std::max(1, e.mark.line + 1);
+    FailAt(line, "YAML syntax error: " + e.msg + TabHint(text, line));
   }
   if (!builder.root() || builder.root()->kind == YamlNode::Kind::kNull) {
     FailAt(1, kind + " is empty");

@@ -193,6 +193,11 @@ TEST(WorldFileErrors, DocumentsThatAreNotOneMapping) {
   EXPECT_EQ(ErrorOf(World("---\nname: second\n")),
             "4: a world file holds one YAML document; a second one starts here");
   EXPECT_EQ(ErrorOf("grid: [1, 2\nname: a\n").substr(0, 21), "2: YAML syntax error:");
+  // A tab in the indentation is named (yaml-cpp's own message does not).
+  const std::string tabbed = ErrorOf(World("synthesis:\n\titerations: 3\n"));
+  EXPECT_EQ(tabbed.substr(0, 21), "5: YAML syntax error:") << tabbed;
+  EXPECT_NE(tabbed.find("line 5 is indented with a tab"), std::string::npos) << tabbed;
+  EXPECT_EQ(ErrorOf("grid: [1, 2\nname: a\n").find("tab"), std::string::npos);
   EXPECT_EQ(ErrorOf("grid:\nsynthesis: {}\n"), "1: grid must be a mapping");
   // Empty values are on the line of their key or dash, not of the next token.
   EXPECT_EQ(ErrorOf(World("evaluation:\n  q:\n    -\n\n    - 0.5\n")),
