@@ -96,7 +96,9 @@ std::string BelowGridWarning(std::string_view policy, const std::string& links,
            ": near misses between robots in neighbouring cells, slip that differs "
            "from the physics' disturbances, or a calibration that does not match. Measure the "
            "grid's transitions in the physics with `hush evaluate WORLD --calibrate K`, or set " +
-           kRuleSetting + " to `no_swap` for a margin between the robots.";
+           kRuleSetting +
+           " to `no_swap` for a margin between the robots where the map leaves room for one "
+           "(a map whose robots cannot reach their goals under it is refused).";
   }
   return head + (dominant.empty() ? "Likely causes" : "Other causes") +
          ": the collision rule (swaps, near misses), slip that differs from the "
