@@ -257,14 +257,16 @@ std::string WhatFits(const WorldSpec& world, const MapSize& size, int agents, do
 }
 
 // Refuses a game with more than 5e7 joint states, or whose synthesis would
-// not fit in memory or in int indices, and says what would fit.
-void CheckGameSize(const WorldSpec& world, const GridMap& map, int agents, Place place,
-                   const ContinuousSpec& physics, const GridAbstractionOptions& options) {
+// not fit in memory or in int indices, and says what would fit; returns the
+// synthesis' estimated peak and the limit it was held to.
+SynthesisMemory CheckGameSize(const WorldSpec& world, const GridMap& map, int agents, Place place,
+                              const ContinuousSpec& physics,
+                              const GridAbstractionOptions& options) {
   const MapSize size = SizeOf(map);
   const bool default_limit = !(options.memory_limit > 0.0);
   const double limit = default_limit ? DefaultMemoryLimit() : options.memory_limit;
   std::string why = WhyNot(world, size, agents, limit);
-  if (why.empty()) return;
+  if (why.empty()) return {SynthesisBytes(world, DimensionsOf(size, agents), 0), limit};
   if (default_limit && why.find("of memory") != std::string::npos) {
     why += " (3/4 of this machine's memory)";
   }
@@ -460,11 +462,12 @@ struct CheckedLayout {
   std::vector<AgentPlaces> places;
   std::vector<GridAgent> agents;
   Place layout_place;
+  SynthesisMemory memory;
 };
 
 CheckedLayout CheckLayout(const WorldSpec& world, const GridAbstractionOptions& options) {
   const bool grid = world.grid.rows > 0;
-  CheckedLayout checked{ContinuousForm(world), {}, {}, {}, {}};
+  CheckedLayout checked{ContinuousForm(world), {}, {}, {}, {}, {}};
   const ContinuousSpec& physics = checked.physics;
   const Place whole = grid ? Place{world.grid.line} : Place{physics.line};
   checked.layout_place = grid ? Place{world.grid.layout_line} : whole;
@@ -476,7 +479,8 @@ CheckedLayout CheckLayout(const WorldSpec& world, const GridAbstractionOptions& 
   checked.places = PlacesOf(world, physics);
   checked.agents = AgentsOf(world, physics, checked.layout);
   CheckAgents(world, checked.layout.map, checked.agents, checked.places);
-  CheckGameSize(world, checked.layout.map, robots, checked.layout_place, physics, options);
+  checked.memory =
+      CheckGameSize(world, checked.layout.map, robots, checked.layout_place, physics, options);
   return checked;
 }
 
@@ -522,7 +526,8 @@ GridAbstraction BuildGridAbstraction(const WorldSpec& world,
                          .mountain_coverage = std::move(layout.mountain),
                          .water_coverage = std::move(layout.water),
                          .calibration = std::move(calibration),
-                         .slip = slip};
+                         .slip = slip,
+                         .memory = checked.memory};
 }
 
 }  // namespace hush

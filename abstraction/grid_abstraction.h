@@ -29,6 +29,12 @@
 
 namespace hush {
 
+// The synthesis' memory as estimated before the game is built.
+struct SynthesisMemory {
+  double estimate = 0.0;  // bytes at the peak (EstimatePeakBytes, an upper-ish bound)
+  double limit = 0.0;     // bytes the world was allowed
+};
+
 struct GridAbstraction {
   GridMap map;
   std::vector<GridAgent> agents;
@@ -46,6 +52,7 @@ struct GridAbstraction {
   std::vector<SlipCalibration> calibration;
   // Slip probability of the paper's model when given (NaN when calibrated).
   double slip = 0.0;
+  SynthesisMemory memory;
 };
 
 struct GridAbstractionOptions {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <chrono>
 
 #include "abstraction/world_settings.h"
 #include "planning/policy.h"
@@ -27,8 +28,28 @@ MaxReachAvoid SolveOptimum(const GridAbstraction& problem, const TransientTables
   spdlog::info("{} agents, {} joint states ({} transient), {} joint actions", game.num_agents(),
                game.num_joint_states(), problem.analysis.transient.size(),
                game.num_joint_actions());
+  if (problem.memory.limit > 0.0) {
+    spdlog::info("the synthesis will need at most about {} of memory (the limit is {:.3g} GB)",
+                 problem.memory.estimate < 1e9
+                     ? fmt::format("{:.0f} MB", problem.memory.estimate / 1e6)
+                     : fmt::format("{:.3g} GB", problem.memory.estimate / 1e9),
+                 problem.memory.limit / 1e9);
+  }
   ValueIterationOptions options;
   options.threads = threads;
+  // A line every 10 s while the sweeps take long (five agents: minutes).
+  const auto started = std::chrono::steady_clock::now();
+  double logged = 0.0;
+  options.on_sweep = [&](int sweep, double change) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (seconds < logged + 10.0) return;
+    logged = seconds;
+    spdlog::info(
+        "maximum reach-avoid probability: sweep {}, largest change {:.1e} (to reach {:.0e}), "
+        "{:.0f} s so far, {:.1f} s a sweep",
+        sweep, change, options.tolerance, seconds, seconds / sweep);
+  };
   MaxReachAvoid optimum = SolveMaxReachAvoid(game, problem.analysis, tables, options);
   spdlog::info("maximum reach-avoid probability {:.9f} ({} value-iteration sweeps)",
                optimum.initial_value, optimum.sweeps);

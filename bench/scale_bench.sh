@@ -5,19 +5,21 @@
 #    the same drift of a shared machine;
 #  - the default `hush synthesize` (5 starts, 10,000 episodes) of
 #    four_agent_crossing_7x7 with this checkout's build (and with the first
-#    build given, first, when --crossing-both).
+#    build given, first, when --crossing-both; not at all with --no-crossing).
 # Each run prints /usr/bin/time's wall seconds and peak memory and, where
 # perf is installed, the processor time and cycles it used: on a virtual
 # machine whose host takes time away, cycles vary less than wall time.
-#   bash bench/scale_bench.sh [--rounds N] [--crossing-both] [EARLIER_BUILD_DIR ...]
+#   bash bench/scale_bench.sh [--rounds N] [--crossing-both | --no-crossing] [EARLIER_BUILD_DIR ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=1
 both=0
+crossing_runs=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --rounds) rounds=$2; shift 2 ;;
     --crossing-both) both=1; shift ;;
+    --no-crossing) crossing_runs=0; shift ;;
     *) break ;;
   esac
 done
@@ -46,7 +48,8 @@ for ((r = 1; r <= rounds; ++r)); do
 done
 crossing=(build)
 if [ "$both" = 1 ] && [ $# -gt 0 ]; then crossing=("$1" build); fi
-for b in "${crossing[@]}"; do
+if [ "$crossing_runs" = 0 ]; then crossing=(); fi
+for b in ${crossing[@]+"${crossing[@]}"}; do
   echo "== $b: hush synthesize worlds/four_agent_crossing_7x7.yaml (default)"
   measure "$b/app/hush" synthesize worlds/four_agent_crossing_7x7.yaml --out "$work/crossing" \
     --force --quiet

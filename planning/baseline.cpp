@@ -274,6 +274,7 @@ MaxReachAvoid SolveMaxReachAvoid(const MarkovGame& game, const ReachAvoidAnalysi
     for (long long j = 0; j < n; ++j)
       largest = std::max(largest, std::abs(updated[j] - result.value[j]));
     result.value.swap(updated);
+    if (options.on_sweep) options.on_sweep(result.sweeps, largest);
     // Done when a sweep changes nothing, or hardly anything right after a
     // jump (the policy's value is then a fixed point up to the solve).
     if (largest <= options.tolerance || (jumped && largest <= options.policy_tolerance)) break;

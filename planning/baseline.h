@@ -17,6 +17,7 @@
 //  - a policy imported from CSV (policy.h).
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "planning/ipopt_program.h"
@@ -37,6 +38,9 @@ struct ValueIterationOptions {
   int plain_sweeps = 256;    // sweeps before the first jump
   int sweeps_per_jump = 32;  // sweeps between jumps
   int threads = 0;
+  // Called after every sweep with its number and the largest change of a
+  // value (progress of a large game); may be empty.
+  std::function<void(int sweep, double change)> on_sweep;
 };
 
 struct MaxReachAvoid {
