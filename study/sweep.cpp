@@ -56,15 +56,17 @@ void RequireFile(const SweepSpec& sweep, int line, int column, const std::filesy
 
 std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
   std::vector<PlannedJob> planned;
-  std::map<std::filesystem::path, WorldSpec> worlds;  // each world file read once
+  // Each world file read and checked once, with its game's dimensions.
+  std::map<std::filesystem::path, std::pair<WorldSpec, GameDimensions>> worlds;
   for (const SweepJob& job : sweep.jobs) {
     auto it = worlds.find(job.world);
     if (it == worlds.end()) {
       RequireFile(sweep, job.line, job.column, job.world, "the world file");
-      it = worlds.emplace(job.world, LoadWorld(job.world)).first;
+      WorldSpec loaded = LoadWorld(job.world);
       // What every job of the world would find first (a goal it cannot
       // reach, a game too large): before any job runs.
-      CheckGridWorld(it->second);
+      const GameDimensions game = CheckGridWorld(loaded);
+      it = worlds.emplace(job.world, std::pair{std::move(loaded), game}).first;
     }
     if (job.policy != "baseline" && job.policy != "min_dependency") {
       const bool placed = job.policy_line > 0;  // where the policy is named
@@ -72,11 +74,17 @@ std::vector<PlannedJob> Plan(const SweepSpec& sweep) {
                   placed ? job.policy_column : job.column, job.policy,
                   "policy is baseline, min_dependency or a policy CSV, but the file");
     }
-    WorldSpec world = it->second;
+    WorldSpec world = it->second.first;
     ApplyJob(job, world);
     const std::string key = JobKey(job, sweep.outputs);
-    planned.push_back(
-        {job, key, JobId(job, key), EstimatedSeconds(job, world, sweep.outputs), {}, {}, 0.0, -1});
+    planned.push_back({job,
+                       key,
+                       JobId(job, key),
+                       EstimatedSeconds(job, world, it->second.second, sweep.outputs),
+                       {},
+                       {},
+                       0.0,
+                       -1});
   }
   return planned;
 }

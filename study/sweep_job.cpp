@@ -161,14 +161,17 @@ std::optional<Json> CompletedRow(const std::filesystem::path& dir, const std::st
   return row;
 }
 
-double EstimatedSeconds(const SweepJob& job, const WorldSpec& world, SweepOutputs outputs) {
+double EstimatedSeconds(const SweepJob& job, const WorldSpec& world, const GameDimensions& game,
+                        SweepOutputs outputs) {
   const ContinuousSpec form = ContinuousForm(world);
   const double cells = world.continuous
                            ? static_cast<double>(form.abstraction.rows) * form.abstraction.cols
                            : static_cast<double>(world.grid.rows) * world.grid.cols;
   const double agents = static_cast<double>(form.physics.robots.size());
-  const double joint = std::pow(cells, agents) * std::pow(5.0, agents);  // states x actions
-  double synthesis = 2e-8 * joint;
+  // Transient state-action pairs (robots on distinct open cells): a 4-robot
+  // crossing of 12 open cells on a 5 x 5 map has 7.4 million; every joint
+  // state (25^4 x 625) would count 33 times more.
+  double synthesis = 2e-8 * game.transient_states * game.joint_actions;
   if (job.policy == "min_dependency") {
     const double starts = world.synthesis.multistart ? 3.0 + world.synthesis.starts : 1.0;
     synthesis *= starts * world.synthesis.iterations;

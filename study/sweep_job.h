@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "planning/memory_estimate.h"
 #include "study/report.h"
 #include "study/sweep_file.h"
 
@@ -35,8 +36,10 @@ std::optional<Json> CompletedRow(const std::filesystem::path& dir, const std::st
 std::string PolicyName(const std::string& policy);
 
 // A rough cost of the job in seconds on one core, for the order in which
-// jobs are handed out (the costliest first) and for --dry-run.
-// With `outputs: full`, the heatmaps and the video of episode 0 too.
-double EstimatedSeconds(const SweepJob& job, const WorldSpec& world, SweepOutputs outputs);
+// jobs are handed out (the costliest first) and for --dry-run, from its
+// game's dimensions (CheckGridWorld). With `outputs: full`, the heatmaps and
+// the video of episode 0 too.
+double EstimatedSeconds(const SweepJob& job, const WorldSpec& world, const GameDimensions& game,
+                        SweepOutputs outputs);
 
 }  // namespace hush
