@@ -551,8 +551,17 @@ void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return Json{{"seconds", seconds}, {"row", std::move(row)}}.dump();
   };
-  const auto total = static_cast<long long>(order.size());
-  if (cluster.rank() == 0 && progress) progress("sweep jobs", 0, total);
+  // Progress by the jobs' estimated costs, in thousandths of the whole: a
+  // pi_MD job may cost a hundred baseline jobs, and the time left must
+  // follow the costly ones (by count, two long jobs done of eight said
+  // "about 990 s left" with 37 s to go). By count where nothing is estimated.
+  double planned = 0.0;
+  for (std::size_t task : order) planned += jobs[task].estimate;
+  const bool by_cost = planned > 0.0;
+  const long long total = by_cost ? 1000 : static_cast<long long>(order.size());
+  const std::string stage = by_cost ? "sweep jobs, by estimated cost in thousandths" : "sweep jobs";
+  double finished_cost = 0.0;
+  if (cluster.rank() == 0 && progress) progress(stage, 0, total);
   WorkQueueOptions queue;
   queue.workers = workers;
   queue.on_result = [&](const TaskResult& result, std::size_t finished) {
@@ -571,7 +580,13 @@ void RunPending(Cluster& cluster, const std::vector<std::size_t>& order,
       spdlog::error("job {} ({}) failed on rank {}: {}", result.task, Describe(j.job), result.rank,
                     result.payload);
     }
-    if (progress) progress("sweep jobs", static_cast<long long>(finished), total);
+    finished_cost += j.estimate;
+    const long long done =
+        !by_cost ? static_cast<long long>(finished)
+        : finished == order.size()
+            ? total
+            : std::min(total - 1, static_cast<long long>(1000.0 * finished_cost / planned));
+    if (progress) progress(stage, done, total);
   };
   RunTasks(cluster, order, run, queue);
 }
