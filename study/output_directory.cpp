@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -772,6 +773,21 @@ Names StagedFiles(const fs::path& staging) {
 
 }  // namespace
 
+namespace {
+
+// The text of a lock file another process holds: it writes its PID right
+// after it takes the lock, so an empty file is given up to 100 ms.
+std::optional<std::string> HolderText(int fd) {
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    std::optional<std::string> text = ReadFd(fd);
+    if (!text || !text->empty()) return text;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return ReadFd(fd);
+}
+
+}  // namespace
+
 OutputLock::OutputLock(const fs::path& given, const fs::path& dir, bool wait)
     : path_(dir.parent_path() / ("." + dir.filename().string() + kLockSuffix)) {
   for (int attempt = 0; attempt < 100; ++attempt) {
@@ -793,7 +809,7 @@ OutputLock::OutputLock(const fs::path& given, const fs::path& dir, bool wait)
     }
     Locking locking = LockFile(fd.get(), false);
     if (locking == Locking::kBusy) {
-      const std::optional<std::string> holder = ReadFd(fd.get());
+      const std::optional<std::string> holder = HolderText(fd.get());
       const std::string pid = holder && !holder->empty() && IsLockText(*holder)
                                   ? "hush process " + holder->substr(0, holder->size() - 1)
                                   : "another hush process";
